@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.10)
+project(hexa_model)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib hexa_msgs geometry_msgs nav_msgs
+  rosgraph_msgs tf2_ros)
+find_package(Eigen3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES hexa_model
+  CATKIN_DEPENDS roscpp nodelet hexa_msgs geometry_msgs nav_msgs rosgraph_msgs tf2_ros
+  DEPENDS EIGEN3
+)
+
+# Pure library: standard library + Eigen (+ yaml-cpp for the airframe file reader). No ROS.
+add_library(hexa_model
+  src/lib/vehicle_params.cpp
+  src/lib/vehicle_params_io.cpp
+)
+target_include_directories(hexa_model PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+target_link_libraries(hexa_model PRIVATE yaml-cpp)
+
+install(TARGETS hexa_model
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # The airframe files live in hexa_bringup/config (DESIGN.md); tests read them from the source tree.
+  set(HEXA_CONFIG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../hexa_bringup/config)
+  catkin_add_gtest(test_vehicle_params test/test_vehicle_params.cpp)
+  target_link_libraries(test_vehicle_params hexa_model gtest_main)
+  target_compile_definitions(test_vehicle_params PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
+endif()

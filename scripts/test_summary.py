@@ -1,0 +1,50 @@
+#!/usr/bin/env python3
+"""Counts the test cases of every JUnit result file under a catkin build space.
+
+catkin_test_results adds the <testsuites> totals of new gtest versions to those of their
+<testsuite> children and so reports twice the real number; this counts <testcase> elements.
+Prints one line per failing case and a final summary; exits 1 when anything failed or no
+result exists.
+"""
+import pathlib
+import sys
+import xml.etree.ElementTree as ET
+
+
+def main(build_dir):
+    files = sorted(pathlib.Path(build_dir).glob("*/test_results/**/*.xml"))
+    total = failures = errors = skipped = 0
+    broken = []
+    for f in files:
+        try:
+            root = ET.parse(f).getroot()
+        except ET.ParseError as e:
+            broken.append(f"{f}: unreadable result file ({e})")
+            continue
+        if root.tag not in ("testsuite", "testsuites"):
+            continue
+        for case in root.iter("testcase"):
+            total += 1
+            name = f"{case.get('classname', '')}.{case.get('name', '')}"
+            if case.find("failure") is not None:
+                failures += 1
+                print(f"FAILED  {name}  ({f.name})")
+            elif case.find("error") is not None:
+                errors += 1
+                print(f"ERROR   {name}  ({f.name})")
+            elif case.find("skipped") is not None or case.get("status") == "notrun":
+                skipped += 1
+        # A rostest whose launch failed reports a suite-level error without test cases.
+        if root.tag == "testsuite" and root.find("testcase") is None and int(root.get("errors", "0")) > 0:
+            errors += 1
+            print(f"ERROR   {f.name}: test suite did not run")
+    for b in broken:
+        print(b)
+    ok = total > 0 and failures == 0 and errors == 0 and not broken
+    print(f"{len(files)} result files, {total} tests, {failures} failures, {errors} errors, "
+          f"{skipped} skipped")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1] if len(sys.argv) > 1 else "."))
