@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.10)
+project(hexa_control)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS hexa_model hexa_msgs roscpp nodelet pluginlib
+  dynamic_reconfigure geometry_msgs)
+find_package(Eigen3 REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES hexa_control
+  CATKIN_DEPENDS hexa_model hexa_msgs roscpp nodelet dynamic_reconfigure geometry_msgs
+  DEPENDS EIGEN3
+)
+
+# Pure library: standard library + Eigen only. Every .cpp in src/lib belongs to it.
+file(GLOB HEXA_CONTROL_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/lib/*.cpp)
+add_library(hexa_control ${HEXA_CONTROL_LIB_SOURCES})
+target_include_directories(hexa_control PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+
+install(TARGETS hexa_control
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # Library tests: each test/lib/test_*.cpp is one gtest executable. Closed-loop tests fly the
+  # real plant and allocation libraries (hexa_model, hexa_allocation).
+  find_package(hexa_allocation REQUIRED)
+  set(HEXA_CONFIG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../hexa_bringup/config)
+  file(GLOB HEXA_CONTROL_LIB_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/lib/test_*.cpp)
+  foreach(test_source ${HEXA_CONTROL_LIB_TESTS})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    catkin_add_gtest(${test_name} ${test_source})
+    target_include_directories(${test_name} PRIVATE ${catkin_INCLUDE_DIRS} ${hexa_allocation_INCLUDE_DIRS}
+      ${CMAKE_CURRENT_SOURCE_DIR}/test/lib)
+    target_link_libraries(${test_name} hexa_control ${catkin_LIBRARIES} ${hexa_allocation_LIBRARIES} gtest_main)
+    target_compile_definitions(${test_name} PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
+  endforeach()
+endif()
