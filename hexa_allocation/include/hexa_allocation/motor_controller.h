@@ -1,0 +1,67 @@
+// Motor control (lecture 11, section 5): commanded rotor speeds -> throttle sigma in [0, 1].
+//   closed loop  PID on the speed error using the measured rotor speeds (plant state)
+//   open loop    sigma = a * omega_cmd + b, a = 1 / C_R, b = -omega_b / C_R (inverse of the
+//                steady state of the motor model omega = C_R sigma + omega_b)
+// Pure Eigen; no ROS.
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "hexa_model/vehicle_params.h"
+
+namespace hexa_allocation {
+
+enum class MotorControlMode { kClosedLoopPid, kOpenLoop };
+
+// "pid" or "open_loop"; throws std::invalid_argument otherwise.
+MotorControlMode motorControlModeFromString(const std::string& mode);
+std::string toString(MotorControlMode mode);
+
+// The PID acts on the throttle-equivalent error e = (omega_cmd - omega_measured) / C_R, so the
+// gains are dimensionless (kp), 1/s (ki) and s (kd) and the same values suit motors of
+// different size. sigma = sigma_ff + kp e + ki * integral(e) - kd * d(omega_measured/C_R)/dt
+// with sigma_ff = 0 (pure PID, as the lecture) unless feedforward is true (open-loop map added).
+struct MotorPidGains {
+  double kp = 2.0;                   // 1
+  double ki = 100.0;                 // 1/s
+  double kd = 0.0;                   // s
+  double derivative_filter = 0.005;  // s, time constant of the first-order filter on the derivative
+  bool feedforward = false;          // add the open-loop map as feed-forward
+};
+
+class MotorSpeedController {
+ public:
+  // Throws std::invalid_argument for num_rotors < 1, C_R <= 0 or invalid gains.
+  MotorSpeedController(const hexa_model::MotorParams& motor, int num_rotors, MotorControlMode mode,
+                       const MotorPidGains& gains = MotorPidGains());
+
+  // speed_cmd, measured: rad/s, size numRotors(); dt: s (> 0). Returns throttle in [0, 1].
+  // Measured speeds are ignored in open-loop mode. Throws std::invalid_argument on wrong sizes
+  // or dt <= 0 (the nodelet checks first).
+  Eigen::VectorXd throttle(const Eigen::VectorXd& speed_cmd, const Eigen::VectorXd& measured,
+                           double dt);
+
+  // Open-loop map for one rotor, clamped to [0, 1].
+  double openLoopThrottle(double speed_cmd) const;
+
+  void setGains(const MotorPidGains& gains);  // keeps the integrators (bumpless)
+  void setMode(MotorControlMode mode);        // resets the integrators
+  void reset();
+
+  const MotorPidGains& gains() const { return gains_; }
+  MotorControlMode mode() const { return mode_; }
+  int numRotors() const { return static_cast<int>(integral_.size()); }
+
+ private:
+  hexa_model::MotorParams motor_;
+  MotorControlMode mode_;
+  MotorPidGains gains_;
+  Eigen::VectorXd integral_;          // throttle units (ki * integral of e)
+  Eigen::VectorXd derivative_;        // filtered d(measured/C_R)/dt, 1/s
+  Eigen::VectorXd last_measured_;     // throttle-equivalent measured speed
+  bool has_last_ = false;
+};
+
+}  // namespace hexa_allocation
