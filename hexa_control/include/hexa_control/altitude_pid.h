@@ -1,0 +1,76 @@
+// Altitude PID of the paper's Fig. 6 with tilt compensation, anti-windup and thrust limits.
+//
+//     e_z   = z_c - z                                  (world ENU, m)
+//     a_cmd = K_p e_z + K_i integral(e_z) - K_d z_dot  (m/s^2; derivative on the measured
+//                                                       vertical velocity: no kick at steps)
+//     a_cmd clipped to [-max_descent_acceleration, max_climb_acceleration]
+//     thrust = m (g + a_cmd) / max(cos(phi) cos(theta), min_tilt_cosine)
+//     thrust clipped to [thrust_min, thrust_max]
+// The paper gives no altitude gains or structure beyond "PID"; the mass/gravity feed-forward and
+// the derivative on measurement are ours (README.md).
+// Anti-windup: the integral is clamped to |K_i integral| <= integral_limit and does not
+// integrate while the output is clipped (acceleration or thrust) in the direction the error
+// would push it further (conditional integration). dt rule: controller.h.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "hexa_control/controller.h"
+
+namespace hexa_control {
+
+struct AltitudeModel {
+  double mass = 0.0;     // kg (> 0)
+  double gravity = 0.0;  // m/s^2, magnitude (> 0)
+};
+
+struct AltitudeGains {
+  double kp = 4.0;   // 1/s^2. Closed-loop tuned, see README.md "Gains".
+  double ki = 0.5;   // 1/s^3
+  double kd = 4.0;   // 1/s
+  double integral_limit = 2.0;             // m/s^2, bound of |K_i integral(e_z)|
+  double max_climb_acceleration = 6.0;     // m/s^2 (> 0)
+  double max_descent_acceleration = 6.0;   // m/s^2 (> 0, < g keeps thrust positive)
+  double min_tilt_cosine = 0.5;            // floor of cos(phi) cos(theta) (0, 1]
+  double thrust_min = 0.0;                 // N
+  double thrust_max = 1e9;                 // N; set from the airframe (e.g. 0.9 * n c_T w_max^2)
+  double max_dt = kDefaultMaxDt;           // s
+};
+
+struct AltitudeInput {
+  double altitude_cmd = 0.0;       // m, z_c (world ENU)
+  double altitude = 0.0;           // m, z
+  double vertical_velocity = 0.0;  // m/s, z_dot (world)
+  double roll = 0.0;               // rad, phi (tilt compensation)
+  double pitch = 0.0;              // rad, theta
+  bool state_stale = false;        // no integration this step
+};
+
+struct AltitudeOutput {
+  double thrust = 0.0;        // N, total thrust demand along body z
+  double error = 0.0;         // m, z_c - z
+  double acceleration = 0.0;  // m/s^2, a_cmd after its limits
+  bool saturated = false;     // acceleration or thrust clipped this step
+};
+
+class AltitudePid {
+ public:
+  // Throws std::invalid_argument on an invalid model or gains.
+  AltitudePid(const AltitudeModel& model, const AltitudeGains& gains = AltitudeGains());
+  // Takes effect at the next update(); the integral state is kept. Throws on invalid values.
+  void setGains(const AltitudeGains& gains);
+  const AltitudeGains& gains() const { return gains_; }
+  AltitudeOutput update(const AltitudeInput& in, double dt);
+  void reset();  // integral = 0
+  // Presets the integral so that the first output equals `thrust` at the given tilt (bumpless
+  // start from a known thrust, e.g. hover, or on a switch from direct thrust).
+  void initializeFromThrust(double thrust, double roll, double pitch);
+  double integral() const { return integral_; }  // m s, integral(e_z)
+
+ private:
+  AltitudeModel model_;
+  AltitudeGains gains_;
+  double integral_ = 0.0;
+};
+
+}  // namespace hexa_control
