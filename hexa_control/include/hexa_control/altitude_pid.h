@@ -60,6 +60,7 @@ class AltitudePid {
   // Takes effect at the next update(); the integral state is kept. Throws on invalid values.
   void setGains(const AltitudeGains& gains);
   const AltitudeGains& gains() const { return gains_; }
+  // Throws std::invalid_argument on non-finite inputs (callers refuse such input first).
   AltitudeOutput update(const AltitudeInput& in, double dt);
   void reset();  // integral = 0
   // Presets the integral so that the first output equals `thrust` at the given tilt (bumpless
@@ -68,6 +69,10 @@ class AltitudePid {
   double integral() const { return integral_; }  // m s, integral(e_z)
 
  private:
+  double clampIntegral(double integral) const;
+  double tiltCosine(double roll, double pitch) const;
+  AltitudeOutput evaluate(const AltitudeInput& in, double integral) const;
+
   AltitudeModel model_;
   AltitudeGains gains_;
   double integral_ = 0.0;

@@ -22,8 +22,9 @@
 // and ideal actuators the error then obeys (1 + K_d) e2_dot = -K_p e2: a first-order decay with
 // time constant (1 + K_d)/K_p (tested). The filter shifts the dominant pole: the error then
 // obeys T_f s^2 + (1 + K_d + K_p T_f) s + K_p = 0.
-// Discrete-time stability of the backward difference needs K_d < 1 (root at z ~ -K_d); setGains()
-// refuses K_d >= 1 when T_f < dt would not damp it (documented in README.md).
+// Discrete time: the derivative of step k uses omega_k - omega_{k-1}, i.e. the acceleration
+// produced by the previous step's torque, which adds a root near z = -K_d (alternating mode) to
+// the loop: K_d < 1 is required with T_f = 0; the filter damps it (README.md, "Derivative").
 //
 // Adaptive vector (eqs. 21-23): with a model error eps (rad/s^2) the error dynamics are
 //     e2_dot = -v_pd + (v_ad - eps).
@@ -94,6 +95,8 @@ class RateDi : public RateController {
   void setModel(const RateModel& model);
   const RateModel& model() const { return model_; }
 
+  // Throws std::invalid_argument if rate_cmd or rate is not finite (callers refuse such input
+  // first). Rotor speeds of the wrong size or non-finite: the gyroscopic term is omitted.
   RateOutput update(const RateInput& in, double dt) override;
   void reset() override;  // v_ad = 0, derivative memory cleared
   // Clears the adaptive vector only (dynamic_reconfigure "reset").

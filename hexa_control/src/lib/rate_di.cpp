@@ -1,0 +1,117 @@
+#include "hexa_control/rate_di.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+
+namespace hexa_control {
+
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("RateDi: " + what);
+}
+
+bool allFinite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+}  // namespace
+
+void RateModel::validate() const {
+  require(inertia.allFinite(), "inertia must be finite");
+  require((inertia - inertia.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * inertia.norm(),
+          "inertia must be symmetric");
+  Eigen::LLT<Eigen::Matrix3d> llt(inertia);
+  require(llt.info() == Eigen::Success, "inertia must be positive definite");
+  require(std::isfinite(rotor_inertia) && rotor_inertia >= 0.0, "rotor_inertia must be finite and >= 0");
+  for (int i = 0; i < spin.size(); ++i)
+    require(spin(i) == 1.0 || spin(i) == -1.0, "spin entries must be +1 (CCW) or -1 (CW)");
+}
+
+RateDi::RateDi(const RateModel& model, const RateDiGains& gains) {
+  setModel(model);
+  setGains(gains);
+}
+
+void RateDi::setModel(const RateModel& model) {
+  model.validate();
+  model_ = model;
+}
+
+void RateDi::setGains(const RateDiGains& g) {
+  require(allFinite(g.kp) && (g.kp.array() > 0.0).all(), "kp must be finite and > 0");
+  require(allFinite(g.kd) && (g.kd.array() >= 0.0).all(), "kd must be finite and >= 0");
+  require(std::isfinite(g.derivative_filter_time_constant) && g.derivative_filter_time_constant >= 0.0,
+          "derivative_filter_time_constant must be finite and >= 0");
+  require(allFinite(g.gamma) && (g.gamma.array() >= 0.0).all(), "gamma must be finite and >= 0");
+  require(allFinite(g.v_ad_limit) && (g.v_ad_limit.array() > 0.0).all(),
+          "v_ad_limit must be finite and > 0");
+  require(std::isfinite(g.max_dt) && g.max_dt > 0.0, "max_dt must be finite and > 0");
+  gains_ = g;
+  if (!gains_.adaptive_enabled) v_ad_.setZero();
+  // A tighter bound applies at once (projection onto the new box).
+  v_ad_ = v_ad_.cwiseMax(-gains_.v_ad_limit).cwiseMin(gains_.v_ad_limit);
+}
+
+void RateDi::reset() {
+  v_ad_.setZero();
+  previous_rate_.setZero();
+  rate_derivative_.setZero();
+  has_previous_ = false;
+}
+
+void RateDi::resetAdaptation() { v_ad_.setZero(); }
+
+RateOutput RateDi::update(const RateInput& in, double dt) {
+  require(allFinite(in.rate_cmd) && allFinite(in.rate), "rate_cmd and rate must be finite");
+  RateOutput out;
+  const bool advance = usableDt(dt, gains_.max_dt) && !in.state_stale;
+  const bool gap = std::isfinite(dt) && dt > gains_.max_dt && !in.state_stale;
+
+  // Derivative of the measured rate (e2_dot = -d(omega)/dt, derivative on measurement).
+  if (!has_previous_ || gap) {
+    previous_rate_ = in.rate;
+    rate_derivative_.setZero();
+    has_previous_ = true;
+  } else if (advance) {
+    const Eigen::Vector3d raw = (in.rate - previous_rate_) / dt;
+    const double tf = gains_.derivative_filter_time_constant;
+    rate_derivative_ += (dt / (tf + dt)) * (raw - rate_derivative_);  // tf = 0: raw
+    previous_rate_ = in.rate;
+  }
+
+  out.rate_error = in.rate_cmd - in.rate;
+  out.rate_error_derivative = -rate_derivative_;
+  out.v_pd = gains_.kp.cwiseProduct(out.rate_error) + gains_.kd.cwiseProduct(out.rate_error_derivative);
+
+  // Adaptive vector (eqs. 21-23, sign discussed in rate_di.h).
+  if (gains_.adaptive_enabled) {
+    const double sign = gains_.adaptation_law == AdaptationLaw::kStable ? -1.0 : 1.0;
+    for (int i = 0; i < 3; ++i) {
+      out.adaptation_frozen[i] = !advance || in.axis_saturated[i];
+      if (out.adaptation_frozen[i]) continue;
+      const double next = v_ad_(i) + sign * gains_.gamma(i) * out.rate_error(i) * dt;
+      v_ad_(i) = std::clamp(next, -gains_.v_ad_limit(i), gains_.v_ad_limit(i));
+    }
+  } else {
+    v_ad_.setZero();
+  }
+  out.v_ad = v_ad_;
+  out.v = out.v_pd - out.v_ad;
+
+  // eq. (20): tau = I (-F2 + v) = omega x I omega + omega x h + I v.
+  const Eigen::Vector3d& w = in.rate;
+  out.torque = model_.inertia * out.v + w.cross(model_.inertia * w);
+  if (gains_.gyro_compensation && in.rotor_speeds.size() == model_.spin.size() &&
+      model_.spin.size() > 0 && in.rotor_speeds.allFinite()) {
+    const Eigen::Vector3d h(0.0, 0.0, model_.rotor_inertia * model_.spin.dot(in.rotor_speeds));
+    out.torque += w.cross(h);
+    out.gyro_compensated = true;
+  }
+  return out;
+}
+
+}  // namespace hexa_control
