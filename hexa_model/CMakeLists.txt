@@ -23,6 +23,9 @@ catkin_package(
 add_library(hexa_model
   src/lib/vehicle_params.cpp
   src/lib/vehicle_params_io.cpp
+  src/lib/rotation.cpp
+  src/lib/motor_model.cpp
+  src/lib/multirotor_plant.cpp
 )
 target_include_directories(hexa_model PUBLIC include ${EIGEN3_INCLUDE_DIRS})
 target_link_libraries(hexa_model PRIVATE yaml-cpp)
@@ -39,4 +42,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_vehicle_params test/test_vehicle_params.cpp)
   target_link_libraries(test_vehicle_params hexa_model gtest_main)
   target_compile_definitions(test_vehicle_params PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
+  catkin_add_gtest(test_rotation_motor test/test_rotation_motor.cpp)
+  target_link_libraries(test_rotation_motor hexa_model gtest_main)
+  catkin_add_gtest(test_plant test/test_plant.cpp)
+  target_link_libraries(test_plant hexa_model gtest_main)
+  target_compile_definitions(test_plant PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
 endif()

@@ -109,7 +109,8 @@ class MultirotorPlant {
   // zero while on the ground.
   Eigen::Vector3d accelerationWorld() const;
   // Total torque (N m, body) acting at the current state: rotors + gyroscopic + inertial
-  // coupling -omega x I omega + drag + external (+ acceleration reaction), i.e. I omega'.
+  // coupling -omega x I omega + drag + external (+ acceleration reaction), i.e. I omega' in
+  // flight (the ground reaction that holds a landed vehicle is not included).
   Eigen::Vector3d bodyTorque() const;
   // Throttle in force (after clamping), per motor.
   const Eigen::VectorXd& throttle() const { return motors_.throttle(); }
@@ -119,7 +120,12 @@ class MultirotorPlant {
 
  private:
   struct Derivative;
+  // Rigid-body derivative at state s, tau seconds into the current step (motor speeds exact).
   Derivative derivative(const PlantState& s, double tau) const;
+  PlantState advanced(const PlantState& s, const Derivative& d, double h) const;
+  RotorWrench rotorWrenchNow(const Eigen::VectorXd& speeds) const;  // with efficiencies
+  Eigen::Vector3d netBodyTorque(const Eigen::Vector3d& omega, const Eigen::VectorXd& speeds,
+                                const Eigen::VectorXd& accelerations) const;
   bool groundHolds(const PlantState& s) const;
   void putOnGround(PlantState& s) const;
 
@@ -127,6 +133,8 @@ class MultirotorPlant {
   PlantOptions options_;
   MotorModel motors_;
   PlantState state_;
+  double reset_time_ = 0.0;
+  std::uint64_t reset_step_ = 0;
   Eigen::VectorXd efficiency_;
   Eigen::Vector3d force_ext_body_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d torque_ext_body_ = Eigen::Vector3d::Zero();
