@@ -30,11 +30,21 @@ add_library(hexa_model
 target_include_directories(hexa_model PUBLIC include ${EIGEN3_INCLUDE_DIRS})
 target_link_libraries(hexa_model PRIVATE yaml-cpp)
 
-install(TARGETS hexa_model
+# Thin ROS wrappers.
+add_library(hexa_model_nodelets
+  src/nodelets/plant_nodelet.cpp
+  src/nodelets/command_echo_nodelet.cpp
+)
+target_include_directories(hexa_model_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
+target_link_libraries(hexa_model_nodelets hexa_model ${catkin_LIBRARIES})
+add_dependencies(hexa_model_nodelets ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS hexa_model hexa_model_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # The airframe files live in hexa_bringup/config (DESIGN.md); tests read them from the source tree.
@@ -47,4 +57,12 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_plant test/test_plant.cpp)
   target_link_libraries(test_plant hexa_model gtest_main)
   target_compile_definitions(test_plant PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
+
+  # Nodelet tier: the plant loaded into a manager (rostest picks a free master port).
+  find_package(rostest REQUIRED)
+  add_rostest(test/plant_hz.test)
+  add_rostest_gtest(test_plant_lockstep test/plant_lockstep.test test/test_plant_lockstep.cpp)
+  target_include_directories(test_plant_lockstep PRIVATE include ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_plant_lockstep hexa_model ${catkin_LIBRARIES} gtest)
+  add_dependencies(test_plant_lockstep hexa_model_nodelets ${catkin_EXPORTED_TARGETS})
 endif()
