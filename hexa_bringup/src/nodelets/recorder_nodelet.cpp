@@ -1,0 +1,267 @@
+// hexa_bringup/Recorder: lossless in-manager bag recorder.
+//
+// Why: `rosbag record` receives over TCP and drops 10-17 % of the messages when a lockstep
+// graph free-runs at a few thousand steps/s. Loaded into the same manager, this nodelet gets
+// every message as an intra-process ConstPtr (no serialisation, no socket) and hands it to a
+// writer thread through an unbounded queue:
+//   - subscriber queues have size 0 (= unbounded in roscpp), so roscpp never discards;
+//   - the callback only appends a pointer to WriteQueue (never blocks on the disk);
+//   - the writer thread takes the whole backlog per lock and writes it with the rosbag C++ API.
+// Nothing is ever dropped. The plant does not know about the recorder (no back-pressure): the
+// writer is much faster than the graph (see README, "Recording"); if it ever falls behind, the
+// backlog (memory) grows and a throttled warning names it once it exceeds ~warn_backlog.
+//
+// Bag time of a message = its header stamp (sim time of the step it answers) when it has a
+// non-zero one, else ros::Time::now() (sim time under /use_sim_time). The file is written as
+// <bag>.active and renamed to <bag> when closed, like `rosbag record`.
+#include <atomic>
+#include <cstdio>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <type_traits>
+#include <vector>
+
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/WrenchStamped.h>
+#include <hexa_msgs/AllocationStatus.h>
+#include <hexa_msgs/AttitudeSetpoint.h>
+#include <hexa_msgs/ControllerStatus.h>
+#include <hexa_msgs/MotorCommand.h>
+#include <hexa_msgs/PlantState.h>
+#include <hexa_msgs/PlantStatus.h>
+#include <hexa_msgs/RateSetpoint.h>
+#include <hexa_msgs/RotorFault.h>
+#include <hexa_msgs/RotorSpeeds.h>
+#include <hexa_msgs/TorqueThrust.h>
+#include <hexa_msgs/topics.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <rosbag/bag.h>
+#include <rosbag/exceptions.h>
+#include <topic_tools/shape_shifter.h>
+
+#include "hexa_bringup/write_queue.h"
+
+namespace hexa_bringup {
+
+namespace {
+
+// Messages with a std_msgs/Header have `header.stamp`; the others are stamped on receipt.
+template <class M, class = void>
+struct HasHeader : std::false_type {};
+template <class M>
+struct HasHeader<M, std::void_t<decltype(std::declval<M>().header.stamp)>> : std::true_type {};
+
+template <class M>
+ros::Time bagTime(const M& msg) {
+  ros::Time t;
+  if constexpr (HasHeader<M>::value) t = msg.header.stamp;
+  if (t.isZero()) t = ros::Time::now();
+  if (t < ros::TIME_MIN) t = ros::TIME_MIN;  // rosbag refuses time 0 (before the first /clock)
+  return t;
+}
+
+const std::vector<std::string> kDefaultTopics = {
+    hexa_msgs::topics::kState,          hexa_msgs::topics::kRateSetpoint,
+    hexa_msgs::topics::kAttitudeSetpoint, hexa_msgs::topics::kTorqueThrust,
+    hexa_msgs::topics::kRotorSpeedCmd,  hexa_msgs::topics::kMotorCmd,
+    hexa_msgs::topics::kAllocationStatus, hexa_msgs::topics::kRateStatus,
+    hexa_msgs::topics::kAttitudeStatus, hexa_msgs::topics::kPlantStatus,
+    hexa_msgs::topics::kDisturbance,    hexa_msgs::topics::kRotorFault};
+
+std::string baseName(const std::string& topic) {
+  const auto slash = topic.find_last_of('/');
+  return slash == std::string::npos ? topic : topic.substr(slash + 1);
+}
+
+}  // namespace
+
+class Recorder : public nodelet::Nodelet {
+ public:
+  ~Recorder() override { stop(); }
+
+ private:
+  // One waiting message: which topic, its bag time and the message itself (type-erased).
+  struct Item {
+    std::size_t topic = 0;
+    ros::Time time;
+    boost::shared_ptr<void const> msg;
+  };
+  using WriteFn = void (*)(rosbag::Bag&, const std::string&, const ros::Time&,
+                           const boost::shared_ptr<void const>&);
+  struct Topic {
+    std::string name;      // resolved, as written into the bag
+    WriteFn write = nullptr;
+    std::uint64_t received = 0;  // callback thread only
+    std::uint64_t written = 0;   // writer thread only
+    ros::Subscriber sub;
+  };
+
+  template <class M>
+  static void writeAs(rosbag::Bag& bag, const std::string& topic, const ros::Time& time,
+                      const boost::shared_ptr<void const>& msg) {
+    bag.write(topic, time, boost::static_pointer_cast<M const>(msg));
+  }
+
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+
+    std::string bag_path;
+    if (!pnh.getParam("bag", bag_path) || bag_path.empty()) {
+      NODELET_FATAL("~bag (path of the bag file to write) is required");
+      throw std::runtime_error("hexa_bringup/Recorder: ~bag is required");
+    }
+    std::vector<std::string> topics = kDefaultTopics;
+    if (pnh.hasParam("topics") && !pnh.getParam("topics", topics)) {
+      NODELET_FATAL("~topics must be a list of topic names");
+      throw std::runtime_error("hexa_bringup/Recorder: ~topics must be a list of strings");
+    }
+    std::string compression = pnh.param<std::string>("compression", "none");
+    int warn_backlog = pnh.param("warn_backlog", 200000);
+    warn_backlog_ = warn_backlog > 0 ? static_cast<std::size_t>(warn_backlog) : 0;
+
+    bag_path_ = bag_path;
+    active_path_ = bag_path + ".active";
+    try {
+      bag_.open(active_path_, rosbag::bagmode::Write);
+      if (compression == "lz4") {
+        bag_.setCompression(rosbag::compression::LZ4);
+      } else if (compression == "bz2") {
+        bag_.setCompression(rosbag::compression::BZ2);
+      } else if (compression != "none") {
+        NODELET_FATAL("~compression must be none, lz4 or bz2 (got '%s')", compression.c_str());
+        throw std::runtime_error("hexa_bringup/Recorder: bad ~compression");
+      }
+    } catch (const rosbag::BagException& e) {
+      NODELET_FATAL("cannot open bag '%s': %s", active_path_.c_str(), e.what());
+      throw;
+    }
+
+    topics_.reserve(topics.size());
+    for (const auto& t : topics) {
+      topics_.emplace_back();
+      topics_.back().name = nh.resolveName(t);
+    }
+    writer_ = std::thread([this] { writeLoop(); });
+
+    // Subscriptions last: callbacks may start as soon as the first one exists.
+    const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+    for (std::size_t i = 0; i < topics.size(); ++i) subscribe(i, baseName(topics[i]), hints);
+
+    std::ostringstream names;
+    for (const auto& t : topics_) names << ' ' << t.name;
+    NODELET_INFO("recording%s into %s", names.str().c_str(), bag_path_.c_str());
+  }
+
+  void subscribe(std::size_t i, const std::string& base, const ros::TransportHints& hints) {
+    namespace t = hexa_msgs::topics;
+    if (base == t::kState) return subscribeAs<hexa_msgs::PlantState>(i, hints);
+    if (base == t::kRateSetpoint) return subscribeAs<hexa_msgs::RateSetpoint>(i, hints);
+    if (base == t::kAttitudeSetpoint) return subscribeAs<hexa_msgs::AttitudeSetpoint>(i, hints);
+    if (base == t::kTorqueThrust) return subscribeAs<hexa_msgs::TorqueThrust>(i, hints);
+    if (base == t::kRotorSpeedCmd) return subscribeAs<hexa_msgs::RotorSpeeds>(i, hints);
+    if (base == t::kMotorCmd) return subscribeAs<hexa_msgs::MotorCommand>(i, hints);
+    if (base == t::kAllocationStatus) return subscribeAs<hexa_msgs::AllocationStatus>(i, hints);
+    if (base == t::kRateStatus || base == t::kAttitudeStatus)
+      return subscribeAs<hexa_msgs::ControllerStatus>(i, hints);
+    if (base == t::kPlantStatus) return subscribeAs<hexa_msgs::PlantStatus>(i, hints);
+    if (base == t::kDisturbance) return subscribeAs<geometry_msgs::WrenchStamped>(i, hints);
+    if (base == t::kRotorFault) return subscribeAs<hexa_msgs::RotorFault>(i, hints);
+    if (base == t::kPositionSetpoint) return subscribeAs<geometry_msgs::PoseStamped>(i, hints);
+    if (base == t::kOdom) return subscribeAs<nav_msgs::Odometry>(i, hints);
+    // Any other topic: type taken from the publisher. Intra-process delivery then serialises
+    // once (no zero-copy), still lossless.
+    subscribeAs<topic_tools::ShapeShifter>(i, hints);
+  }
+
+  template <class M>
+  void subscribeAs(std::size_t i, const ros::TransportHints& hints) {
+    topics_[i].write = &Recorder::writeAs<M>;
+    // Queue size 0 = unbounded: roscpp never discards a message for this subscriber.
+    topics_[i].sub = getNodeHandle().subscribe<M>(
+        topics_[i].name, 0,
+        boost::function<void(const boost::shared_ptr<M const>&)>(
+            [this, i](const boost::shared_ptr<M const>& msg) { enqueue(i, bagTime(*msg), msg); }),
+        ros::VoidConstPtr(), hints);
+  }
+
+  void enqueue(std::size_t i, const ros::Time& time, const boost::shared_ptr<void const>& msg) {
+    ++topics_[i].received;  // nodelet callbacks of one nodelet run one at a time
+    const std::size_t backlog = queue_.push(Item{i, time, msg});
+    if (warn_backlog_ > 0 && backlog > warn_backlog_) {
+      NODELET_WARN_THROTTLE(5.0,
+                            "recorder backlog of %zu messages: the bag writer is slower than the "
+                            "graph; nothing is dropped, memory grows",
+                            backlog);
+    }
+  }
+
+  void writeLoop() {
+    std::deque<Item> batch;
+    while (queue_.popAll(batch)) {
+      for (const Item& item : batch) {
+        Topic& topic = topics_[item.topic];
+        try {
+          topic.write(bag_, topic.name, item.time, item.msg);
+          ++topic.written;
+        } catch (const rosbag::BagException& e) {
+          ++write_errors_;
+          NODELET_ERROR_THROTTLE(1.0, "bag write failed on %s: %s (%llu failed writes)",
+                                 topic.name.c_str(), e.what(),
+                                 static_cast<unsigned long long>(write_errors_.load()));
+        }
+      }
+    }
+  }
+
+  // Unsubscribes, drains the queue, closes the bag and logs what was written.
+  void stop() {
+    std::lock_guard<std::mutex> lock(stop_mutex_);
+    if (stopped_ || !writer_.joinable()) return;
+    stopped_ = true;
+    for (auto& t : topics_) t.sub.shutdown();
+    queue_.close();
+    writer_.join();
+    bag_.close();
+    if (std::rename(active_path_.c_str(), bag_path_.c_str()) != 0) {
+      ROS_ERROR("hexa_bringup/Recorder: cannot rename %s to %s", active_path_.c_str(),
+                bag_path_.c_str());
+    }
+    std::ostringstream counts;
+    std::uint64_t total = 0;
+    for (const auto& t : topics_) {
+      counts << "\n  " << t.name << ": " << t.written << " written";
+      if (t.written != t.received) counts << " of " << t.received << " received";
+      total += t.written;
+    }
+    // ROS_INFO, not NODELET_INFO: the nodelet is being destroyed.
+    ROS_INFO("hexa_bringup/Recorder: %s closed, %llu messages written (peak backlog %zu, %llu "
+             "failed writes):%s",
+             bag_path_.c_str(), static_cast<unsigned long long>(total), queue_.peakBacklog(),
+             static_cast<unsigned long long>(write_errors_.load()), counts.str().c_str());
+  }
+
+  rosbag::Bag bag_;
+  std::string bag_path_;
+  std::string active_path_;
+  std::vector<Topic> topics_;
+  WriteQueue<Item> queue_;
+  std::thread writer_;
+  std::size_t warn_backlog_ = 0;
+  std::atomic<std::uint64_t> write_errors_{0};
+  std::mutex stop_mutex_;
+  bool stopped_ = false;
+};
+
+}  // namespace hexa_bringup
+
+PLUGINLIB_EXPORT_CLASS(hexa_bringup::Recorder, nodelet::Nodelet)
