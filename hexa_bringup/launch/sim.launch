@@ -1,0 +1,82 @@
+<?xml version="1.0"?>
+<!-- One simulated hexacopter, flown in the chosen control mode. Defaults: the paper's
+     hexacopter, attitude mode, DI controller, lockstep paced to wall time, one nodelet manager,
+     hovering where it starts (1 m). Every argument: hexa_bringup/README.md.
+       roslaunch hexa_bringup sim.launch
+       roslaunch hexa_bringup sim.launch mode:=rate scenario:=paper_fig8 shutdown_after:=true
+       roslaunch hexa_bringup sim.launch controller:=pid plant_airframe:=my_heavier_copy rviz:=true -->
+<launch>
+  <!-- vehicle -->
+  <arg name="ns" default="hexa"/>
+  <arg name="airframe" default="hexa_x_paper"/>
+  <arg name="plant_airframe" default="$(arg airframe)"/>
+  <arg name="x" default="0.0"/>
+  <arg name="y" default="0.0"/>
+  <arg name="z" default="1.0"/>
+  <arg name="yaw" default="0.0"/>
+  <!-- control -->
+  <arg name="mode" default="attitude"/>
+  <arg name="controller" default="di"/>
+  <arg name="altitude" default=""/>
+  <arg name="use_allocation_feedback" default="true"/>
+  <arg name="strategy" default="pseudo_inverse"/>
+  <arg name="motor_input" default="throttle"/>
+  <arg name="motor_control" default="pid"/>
+  <arg name="ideal_motors" default="false"/>
+  <arg name="apply_rotor_faults" default="true"/>
+  <!-- time -->
+  <arg name="real_time_factor" default="1.0"/>
+  <arg name="lockstep" default="true"/>
+  <arg name="lockstep_timeout" default=""/>
+  <arg name="rate" default="1000"/>
+  <arg name="one_manager" default="true"/>
+  <!-- tools -->
+  <arg name="rviz" default="false"/>
+  <arg name="markers" default="$(arg rviz)"/>
+  <arg name="marker_rate" default="30"/>
+  <arg name="record" default="false"/>
+  <arg name="bag" default="$(optenv PWD /tmp)/$(arg ns).bag"/>
+  <arg name="scenario" default="hover"/>
+  <arg name="shutdown_after" default="false"/>
+  <arg name="status" default="true"/>
+  <arg name="status_period" default="2.0"/>
+
+  <!-- The plant publishes /clock; every node computes with sim time. -->
+  <param name="/use_sim_time" value="true"/>
+
+  <include file="$(find hexa_bringup)/launch/vehicle.launch">
+    <arg name="ns" value="$(arg ns)"/>
+    <arg name="airframe" value="$(arg airframe)"/>
+    <arg name="plant_airframe" value="$(arg plant_airframe)"/>
+    <arg name="x" value="$(arg x)"/>
+    <arg name="y" value="$(arg y)"/>
+    <arg name="z" value="$(arg z)"/>
+    <arg name="yaw" value="$(arg yaw)"/>
+    <arg name="mode" value="$(arg mode)"/>
+    <arg name="controller" value="$(arg controller)"/>
+    <arg name="altitude" value="$(arg altitude)"/>
+    <arg name="use_allocation_feedback" value="$(arg use_allocation_feedback)"/>
+    <arg name="strategy" value="$(arg strategy)"/>
+    <arg name="motor_input" value="$(arg motor_input)"/>
+    <arg name="motor_control" value="$(arg motor_control)"/>
+    <arg name="ideal_motors" value="$(arg ideal_motors)"/>
+    <arg name="apply_rotor_faults" value="$(arg apply_rotor_faults)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="lockstep" value="$(arg lockstep)"/>
+    <arg name="lockstep_timeout" value="$(arg lockstep_timeout)"/>
+    <arg name="rate" value="$(arg rate)"/>
+    <arg name="one_manager" value="$(arg one_manager)"/>
+    <arg name="tf_prefix" value=""/>
+    <arg name="publish_clock" value="true"/>
+    <arg name="markers" value="$(arg markers)"/>
+    <arg name="marker_rate" value="$(arg marker_rate)"/>
+    <arg name="record" value="$(arg record)"/>
+    <arg name="bag" value="$(arg bag)"/>
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="shutdown_after" value="$(arg shutdown_after)"/>
+    <arg name="status" value="$(arg status)"/>
+    <arg name="status_period" value="$(arg status_period)"/>
+  </include>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find hexa_rviz)/config/hexa.rviz"/>
+</launch>

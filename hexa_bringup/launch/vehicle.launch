@@ -1,0 +1,136 @@
+<?xml version="1.0"?>
+<!-- One simulated vehicle in namespace `ns`: plant, control chain for the chosen mode, and the
+     optional markers, recorder, scenario player and status line. Included by sim.launch (one
+     vehicle) and multi.launch (several); every argument is documented in hexa_bringup/README.md.
+     With one_manager:=true every nodelet is loaded into <ns>/manager; with false each stage is a
+     `nodelet standalone` process of the same name: same graph, same topics, same parameters. -->
+<launch>
+  <arg name="ns" default="hexa"/>
+  <arg name="airframe" default="hexa_x_paper"/>
+  <arg name="plant_airframe" default="$(arg airframe)"/>
+  <!-- An airframe is a name in config/ or an absolute path of a YAML file. -->
+  <arg name="vehicle_file" default="$(eval airframe if str(airframe).startswith('/') else find('hexa_bringup') + '/config/' + str(airframe) + '.yaml')"/>
+  <arg name="plant_vehicle_file" default="$(eval plant_airframe if str(plant_airframe).startswith('/') else find('hexa_bringup') + '/config/' + str(plant_airframe) + '.yaml')"/>
+  <arg name="mode" default="attitude"/>
+  <arg name="controller" default="di"/>
+  <arg name="real_time_factor" default="1.0"/>
+  <arg name="lockstep" default="true"/>
+  <arg name="lockstep_timeout" default=""/>
+  <arg name="rate" default="1000"/>
+  <arg name="one_manager" default="true"/>
+  <arg name="motor_input" default="throttle"/>
+  <arg name="motor_control" default="pid"/>
+  <arg name="strategy" default="pseudo_inverse"/>
+  <arg name="use_allocation_feedback" default="true"/>
+  <arg name="ideal_motors" default="false"/>
+  <arg name="apply_rotor_faults" default="true"/>
+  <arg name="x" default="0.0"/>
+  <arg name="y" default="0.0"/>
+  <arg name="z" default="1.0"/>
+  <arg name="yaw" default="0.0"/>
+  <arg name="altitude" default=""/>
+  <arg name="tf_prefix" default=""/>
+  <arg name="publish_clock" default="true"/>
+  <arg name="markers" default="false"/>
+  <arg name="marker_rate" default="30"/>
+  <arg name="record" default="false"/>
+  <arg name="bag" default="$(optenv PWD /tmp)/$(arg ns).bag"/>
+  <arg name="scenario" default="hover"/>
+  <arg name="shutdown_after" default="false"/>
+  <arg name="status" default="true"/>
+  <arg name="status_period" default="2.0"/>
+
+  <!-- Refuse misspelt choices here, before anything starts (the message names the argument). -->
+  <arg name="_mode" value="$(eval mode if mode in ('rate', 'attitude', 'position') else arg('mode must be rate, attitude or position, not ' + str(mode)))"/>
+  <arg name="_controller" value="$(eval controller if controller in ('di', 'pid') else arg('controller must be di or pid, not ' + str(controller)))"/>
+  <arg name="_motor_input" value="$(eval motor_input if motor_input in ('throttle', 'rotor_speed') else arg('motor_input must be throttle or rotor_speed, not ' + str(motor_input)))"/>
+
+  <arg name="_cmd" value="$(eval 'load' if one_manager else 'standalone')"/>
+  <arg name="_manager" value="$(eval 'manager' if one_manager else '')"/>
+
+  <group ns="$(arg ns)">
+    <node if="$(arg one_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager"
+          output="screen" required="true"/>
+
+    <node pkg="nodelet" type="nodelet" name="plant" output="screen" required="true"
+          args="$(arg _cmd) hexa_model/Plant $(arg _manager)">
+      <param name="vehicle_file" value="$(arg plant_vehicle_file)"/>
+      <param name="rate" value="$(arg rate)"/>
+      <param name="real_time_factor" value="$(arg real_time_factor)"/>
+      <param name="lockstep" value="$(arg lockstep)"/>
+      <param if="$(eval lockstep_timeout != '')" name="lockstep_timeout" value="$(arg lockstep_timeout)"/>
+      <param name="motor_input" value="$(arg _motor_input)"/>
+      <rosparam param="initial_position" subst_value="true">[$(arg x), $(arg y), $(arg z)]</rosparam>
+      <param name="initial_yaw" value="$(arg yaw)"/>
+      <param name="tf_prefix" value="$(arg tf_prefix)"/>
+      <param name="ideal_motors" value="$(arg ideal_motors)"/>
+      <param name="apply_rotor_faults" value="$(arg apply_rotor_faults)"/>
+      <param name="publish_clock" value="$(arg publish_clock)"/>
+    </node>
+
+    <node if="$(eval mode == 'position')" pkg="nodelet" type="nodelet" name="position"
+          output="screen" required="true" args="$(arg _cmd) hexa_control/Position $(arg _manager)">
+      <param name="vehicle_file" value="$(arg vehicle_file)"/>
+      <param name="lockstep" value="$(arg lockstep)"/>
+    </node>
+
+    <node if="$(eval mode != 'rate')" pkg="nodelet" type="nodelet" name="attitude"
+          output="screen" required="true" args="$(arg _cmd) hexa_control/Attitude $(arg _manager)">
+      <param name="vehicle_file" value="$(arg vehicle_file)"/>
+      <param name="controller" value="$(arg _controller)"/>
+      <param name="setpoint_stream" value="$(eval mode == 'position')"/>
+      <param name="lockstep" value="$(arg lockstep)"/>
+      <param if="$(eval mode == 'attitude' and altitude != '')" name="initial_altitude" value="$(arg altitude)"/>
+    </node>
+
+    <node pkg="nodelet" type="nodelet" name="rate" output="screen" required="true"
+          args="$(arg _cmd) hexa_control/Rate $(arg _manager)">
+      <param name="vehicle_file" value="$(arg vehicle_file)"/>
+      <param name="controller" value="$(arg _controller)"/>
+      <param name="setpoint_stream" value="$(eval mode != 'rate')"/>
+      <param name="lockstep" value="$(arg lockstep)"/>
+      <param name="use_allocation_feedback" value="$(arg use_allocation_feedback)"/>
+      <param if="$(eval mode == 'rate' and altitude != '')" name="initial_altitude" value="$(arg altitude)"/>
+    </node>
+
+    <node pkg="nodelet" type="nodelet" name="allocation" output="screen" required="true"
+          args="$(arg _cmd) hexa_allocation/Allocation $(arg _manager)">
+      <param name="vehicle_file" value="$(arg vehicle_file)"/>
+      <param name="strategy" value="$(arg strategy)"/>
+    </node>
+
+    <!-- motor_input:=rotor_speed bypasses the motor controller: the plant takes rotor_speed_cmd. -->
+    <node if="$(eval motor_input == 'throttle')" pkg="nodelet" type="nodelet" name="motor_controller"
+          output="screen" required="true"
+          args="$(arg _cmd) hexa_allocation/MotorController $(arg _manager)">
+      <param name="vehicle_file" value="$(arg vehicle_file)"/>
+      <param name="mode" value="$(arg motor_control)"/>
+    </node>
+
+    <node if="$(arg markers)" pkg="nodelet" type="nodelet" name="markers" output="screen"
+          required="true" args="$(arg _cmd) hexa_rviz/Markers $(arg _manager)">
+      <param name="vehicle_file" value="$(arg vehicle_file)"/>
+      <param name="rate" value="$(arg marker_rate)"/>
+      <param name="tf_prefix" value="$(arg tf_prefix)"/>
+    </node>
+
+    <node if="$(arg record)" pkg="nodelet" type="nodelet" name="recorder" output="screen"
+          required="true" args="$(arg _cmd) hexa_bringup/Recorder $(arg _manager)">
+      <param name="bag" value="$(arg bag)"/>
+    </node>
+
+    <!-- required only when it is meant to end the launch (scenario over). -->
+    <node pkg="hexa_bringup" type="scenario_player" name="scenario_player" output="screen"
+          required="$(arg shutdown_after)">
+      <param name="scenario" value="$(arg scenario)"/>
+      <param name="mode" value="$(arg _mode)"/>
+      <param name="vehicle_file" value="$(arg vehicle_file)"/>
+      <param name="tf_prefix" value="$(arg tf_prefix)"/>
+      <param name="shutdown_after" value="$(arg shutdown_after)"/>
+    </node>
+
+    <node if="$(arg status)" pkg="hexa_bringup" type="status" name="status" output="screen">
+      <param name="period" value="$(arg status_period)"/>
+    </node>
+  </group>
+</launch>

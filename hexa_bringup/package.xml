@@ -1,0 +1,42 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>hexa_bringup</name>
+  <version>0.1.0</version>
+  <description>One-command simulation of the hexa nodelet suite: sim.launch (one vehicle, every
+    control mode, one manager or one process per stage), multi.launch (several vehicles), the
+    airframe files, a scenario player (timed setpoints in sim time), a console status line, and
+    the lossless recorder, bag analysis, replay and benchmark tools.</description>
+  <maintainer email="dev@hexa.invalid">hexa developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>hexa_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>rosbag</depend>
+  <depend>rosbag_storage</depend>
+  <depend>topic_tools</depend>
+  <depend>nav_msgs</depend>
+  <depend>rosgraph_msgs</depend>
+
+  <!-- The stages sim.launch loads. -->
+  <exec_depend>hexa_model</exec_depend>
+  <exec_depend>hexa_allocation</exec_depend>
+  <exec_depend>hexa_control</exec_depend>
+  <exec_depend>hexa_rviz</exec_depend>
+  <exec_depend>rviz</exec_depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+
+  <test_depend>rostest</test_depend>
+  <test_depend>rosunit</test_depend>
+  <test_depend>roslaunch</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
+</package>

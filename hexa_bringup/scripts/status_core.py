@@ -1,0 +1,76 @@
+"""One-line console status of a running vehicle (formatting only, no ROS import).
+
+The status node hands in the latest messages (hexa_msgs PlantState, PlantStatus,
+AllocationStatus, ControllerStatus, or None when none arrived yet) and the wall time; this
+module measures the real-time factor between two lines and formats them.
+"""
+import math
+
+AXES = ("thrust", "roll", "pitch", "yaw")  # AllocationStatus.AXIS_* order
+
+
+def _deg(rad):
+    return math.degrees(rad)
+
+
+class StatusLine(object):
+    def __init__(self, label):
+        self.label = label
+        self._last = None  # (sim s, wall s) of the previous line
+
+    def measure_rtf(self, sim, wall):
+        """Sim seconds per wall second since the previous call (None on the first call)."""
+        rtf = None
+        if self._last is not None and wall > self._last[1]:
+            rtf = (sim - self._last[0]) / (wall - self._last[1])
+        self._last = (sim, wall)
+        return rtf
+
+    def format(self, wall, state, plant=None, alloc=None, controllers=()):
+        if state is None:
+            return "%s  waiting for the first state (is the plant running?)" % self.label
+        sim = state.header.stamp.to_sec()
+        rtf = self.measure_rtf(sim, wall)
+        parts = [self.label, "t %.3f s" % sim]
+        rate = "rtf %s" % ("%.2f" % rtf if rtf is not None else "-")
+        if plant is not None:
+            target = plant.target_real_time_factor
+            rate += " (target %s%s)" % ("max" if target == 0 else "%g" % target,
+                                        ", lockstep" if plant.lockstep else ", free-running")
+        parts.append(rate)
+        if rtf is not None and rtf == 0.0:
+            parts.append("STALLED (no new state: lockstep waiting for motor_cmd?)")
+        p = state.position
+        e = state.euler
+        parts.append("pos %.2f %.2f %.2f m" % (p.x, p.y, p.z))
+        parts.append("rpy %.1f %.1f %.1f deg" % (_deg(e.x), _deg(e.y), _deg(e.z)))
+        if state.on_ground:
+            parts.append("ON GROUND")
+        if alloc is not None:
+            parts.append("thrust %.1f/%.1f N" % (alloc.achieved_thrust, alloc.demanded_thrust))
+            sat = [AXES[i] for i, s in enumerate(alloc.axis_saturated) if s and i < len(AXES)]
+            rotors = [str(i + 1) for i, s in enumerate(alloc.rotor_saturated) if s]
+            text = ",".join(sat) if sat else "-"
+            if rotors:
+                text += " rotors " + ",".join(rotors)
+            parts.append("sat " + text)
+            failed = ["%d(%.0f%%)" % (i + 1, 100.0 * eff)
+                      for i, eff in enumerate(alloc.rotor_efficiency) if eff < 1.0]
+            parts.append("failed " + (",".join(failed) if failed else "-"))
+        else:
+            parts.append("no allocation_status")
+        drops = []
+        if plant is not None:
+            drops.append("cmd rejected %d clamped %d stale %d" % (
+                plant.commands_rejected, plant.commands_clamped, plant.commands_stale))
+            drops.append("missed %d timeouts %d" % (plant.deadlines_missed,
+                                                    plant.lockstep_timeouts))
+        if alloc is not None:
+            drops.append("alloc rejected %d" % alloc.rejected_inputs)
+        for c in controllers:
+            if c is not None:
+                drops.append("%s rejected %d stale %d" % (c.stage, c.rejected_setpoints,
+                                                          c.stale_states))
+        if drops:
+            parts.append("| " + ", ".join(drops))
+        return "  ".join(parts)
