@@ -443,15 +443,30 @@ void PlantNodelet::watchdogCallback(const ros::WallTimerEvent&) {
 
 void PlantNodelet::freeRunCallback(const ros::WallTimerEvent&) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (published_once_ && (!have_command_ || last_command_step_ != plant_->state().step)) {
-    // The answer to the state just published did not arrive in time: hold the last command.
-    ++counters_.deadlines_missed;
-  }
+  const ros::WallTime now = ros::WallTime::now();
   if (!published_once_) {
-    publishState(false);
+    publishState(false);  // state 0; the schedule starts here
     return;
   }
-  stepAndPublish();
+  // Sim time follows wall time * real_time_factor: take every step that is due (a late timer
+  // tick is caught up), but never more than kMaxCatchUp per tick; beyond that the schedule
+  // restarts (the plant runs slower than requested, visible in plant_status).
+  constexpr std::uint64_t kMaxCatchUp = 20;
+  const double wall_dt = plant_->options().dt / real_time_factor_;
+  const std::uint64_t due_step = pace_ref_step_ + static_cast<std::uint64_t>((now - pace_ref_wall_).toSec() / wall_dt);
+  std::uint64_t steps = due_step > plant_->state().step ? due_step - plant_->state().step : 0;
+  if (steps > kMaxCatchUp) {
+    steps = kMaxCatchUp;
+    pace_ref_wall_ = now;
+    pace_ref_step_ = plant_->state().step + steps;
+  }
+  for (std::uint64_t i = 0; i < steps; ++i) {
+    if (!have_command_ || last_command_step_ != plant_->state().step) {
+      // The answer to the state just published has not arrived: hold the last command.
+      ++counters_.deadlines_missed;
+    }
+    stepAndPublish();
+  }
 }
 
 void PlantNodelet::disturbanceCallback(const geometry_msgs::WrenchStamped::ConstPtr& msg) {
