@@ -226,11 +226,12 @@ class MarkersNodelet : public nodelet::Nodelet {
     markers.push_back(body);
 
     Marker nose = makeMarker("nose", 0, Marker::ARROW, colours::kNose);
-    nose.points.push_back(hexa_msgs::toPointMsg(p));
-    nose.points.push_back(hexa_msgs::toPointMsg(p + q * Eigen::Vector3d(0.8 * arm, 0.0, 0.0)));
-    nose.scale.x = 0.08 * arm;
-    nose.scale.y = 0.16 * arm;
-    nose.scale.z = 0.2 * arm;
+    // Slightly above the rotor plane and past the front discs, so it is never hidden.
+    nose.points.push_back(hexa_msgs::toPointMsg(p + q * Eigen::Vector3d(0.0, 0.0, 0.08 * arm)));
+    nose.points.push_back(hexa_msgs::toPointMsg(p + q * Eigen::Vector3d(1.2 * arm, 0.0, 0.08 * arm)));
+    nose.scale.x = 0.1 * arm;
+    nose.scale.y = 0.2 * arm;
+    nose.scale.z = 0.25 * arm;
     markers.push_back(nose);
 
     for (int i = 0; i < geometry_->numRotors(); ++i) {
@@ -292,7 +293,7 @@ class MarkersNodelet : public nodelet::Nodelet {
       for (const auto& point : geometry_->ghostLines(p, qd)) {
         ghost.points.push_back(hexa_msgs::toPointMsg(point));
       }
-      ghost.scale.x = 0.05 * arm;
+      ghost.scale.x = 0.08 * arm;
       markers.push_back(ghost);
     } else {
       markers.push_back(deleted("attitude_setpoint", 0));
