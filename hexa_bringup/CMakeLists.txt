@@ -26,6 +26,18 @@ install(TARGETS hexa_bringup_nodelets
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# Library-only loop of the graph benchmark (scripts/benchmark_graph): plant, controller and
+# allocation libraries in one process, no ROS messages.
+find_package(hexa_model REQUIRED)
+find_package(hexa_control REQUIRED)
+find_package(hexa_allocation REQUIRED)
+add_executable(benchmark_library_loop src/bench/benchmark_library_loop.cpp)
+target_include_directories(benchmark_library_loop PRIVATE ${hexa_control_INCLUDE_DIRS}
+  ${hexa_allocation_INCLUDE_DIRS} ${hexa_model_INCLUDE_DIRS})
+target_link_libraries(benchmark_library_loop ${hexa_control_LIBRARIES} ${hexa_allocation_LIBRARIES}
+  ${hexa_model_LIBRARIES})
+install(TARGETS benchmark_library_loop RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 # --- Python tools (run with /usr/bin/python3; helper modules sit next to the scripts) -------------
@@ -33,6 +45,8 @@ catkin_install_python(PROGRAMS
   scripts/scenario_player
   scripts/status
   scripts/analyze
+  scripts/replay
+  scripts/benchmark_graph
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES
   scripts/scenario_player_core.py
@@ -56,7 +70,19 @@ if(CATKIN_ENABLE_TESTING)
 
   hexa_add_pyunit(test/test_scenario_player.py)
   hexa_add_pyunit(test/test_status.py)
+  # Launch files (helper "bringup"): every file, and the argument combinations that switch
+  # branches (modes, one process per stage, tools on, rotor-speed bypass).
+  roslaunch_add_file_check(launch/sim.launch)
+  roslaunch_add_file_check(launch/sim.launch mode:=rate)
+  roslaunch_add_file_check(launch/sim.launch mode:=position one_manager:=false)
+  roslaunch_add_file_check(launch/sim.launch controller:=pid motor_input:=rotor_speed record:=true rviz:=true)
+  roslaunch_add_file_check(launch/vehicle.launch)
+  roslaunch_add_file_check(launch/multi.launch)
+  add_rostest(test/scenario_player_node.test)
+  add_rostest(test/sim_hover.test)
+  add_rostest(test/sim_hover_processes.test)
   # Recording, analysis, replay (helper "record").
   hexa_add_pyunit(test/test_analyze.py)
   add_rostest(test/test_record_bench.test)
+  add_rostest(test/test_replay_allocation.test)
 endif()

@@ -19,7 +19,7 @@
   <arg name="controller" default="di"/>
   <arg name="altitude" default=""/>
   <arg name="use_allocation_feedback" default="true"/>
-  <arg name="strategy" default="pseudo_inverse"/>
+  <arg name="strategy" default="sequential_desaturation"/>
   <arg name="motor_input" default="throttle"/>
   <arg name="motor_control" default="pid"/>
   <arg name="ideal_motors" default="false"/>
@@ -78,5 +78,8 @@
     <arg name="status_period" value="$(arg status_period)"/>
   </include>
 
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find hexa_rviz)/config/hexa.rviz"/>
+  <!-- rviz in the vehicle's namespace: the display config's topics are relative. -->
+  <include if="$(arg rviz)" file="$(find hexa_rviz)/launch/rviz.launch">
+    <arg name="ns" value="$(arg ns)"/>
+  </include>
 </launch>

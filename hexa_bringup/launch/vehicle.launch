@@ -20,7 +20,7 @@
   <arg name="one_manager" default="true"/>
   <arg name="motor_input" default="throttle"/>
   <arg name="motor_control" default="pid"/>
-  <arg name="strategy" default="pseudo_inverse"/>
+  <arg name="strategy" default="sequential_desaturation"/>
   <arg name="use_allocation_feedback" default="true"/>
   <arg name="ideal_motors" default="false"/>
   <arg name="apply_rotor_faults" default="true"/>
@@ -80,6 +80,7 @@
       <param name="controller" value="$(arg _controller)"/>
       <param name="setpoint_stream" value="$(eval mode == 'position')"/>
       <param name="lockstep" value="$(arg lockstep)"/>
+      <param name="tf_prefix" value="$(arg tf_prefix)"/>
       <param if="$(eval mode == 'attitude' and altitude != '')" name="initial_altitude" value="$(arg altitude)"/>
     </node>
 
@@ -90,6 +91,7 @@
       <param name="setpoint_stream" value="$(eval mode != 'rate')"/>
       <param name="lockstep" value="$(arg lockstep)"/>
       <param name="use_allocation_feedback" value="$(arg use_allocation_feedback)"/>
+      <param name="tf_prefix" value="$(arg tf_prefix)"/>
       <param if="$(eval mode == 'rate' and altitude != '')" name="initial_altitude" value="$(arg altitude)"/>
     </node>
 
@@ -111,7 +113,6 @@
           required="true" args="$(arg _cmd) hexa_rviz/Markers $(arg _manager)">
       <param name="vehicle_file" value="$(arg vehicle_file)"/>
       <param name="rate" value="$(arg marker_rate)"/>
-      <param name="tf_prefix" value="$(arg tf_prefix)"/>
     </node>
 
     <node if="$(arg record)" pkg="nodelet" type="nodelet" name="recorder" output="screen"
