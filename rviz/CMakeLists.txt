@@ -40,6 +40,8 @@ catkin_install_python(PROGRAMS scripts/fake_vehicle.py scripts/rviz_screenshot.p
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch IGNORE_UNSET_ARGS)
   # The airframe files live in hexa_bringup/config (DESIGN.md); tests read them from the source tree.
   set(HEXA_CONFIG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../hexa_bringup/config)
   catkin_add_gtest(test_marker_geometry test/test_marker_geometry.cpp)

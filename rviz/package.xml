@@ -25,6 +25,7 @@
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>roslaunch</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>xvfb</test_depend>
   <test_depend>imagemagick</test_depend>

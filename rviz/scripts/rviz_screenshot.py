@@ -159,8 +159,22 @@ def screenshot(env, path):
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=60)
 
 
+def package_path(name, fallback):
+    """Where a package's share files are (source or install space), else `fallback`."""
+    try:
+        import rospkg
+        return rospkg.RosPack().get_path(name)
+    except Exception:  # rospkg missing or package not on ROS_PACKAGE_PATH
+        return fallback
+
+
 def default_vehicle_file():
-    return os.path.normpath(os.path.join(PKG, "..", "hexa_bringup", "config", "hexa_x_paper.yaml"))
+    bringup = package_path("hexa_bringup", os.path.join(PKG, "..", "hexa_bringup"))
+    return os.path.normpath(os.path.join(bringup, "config", "hexa_x_paper.yaml"))
+
+
+def default_config():
+    return os.path.join(package_path("hexa_rviz", PKG), "config", "hexa.rviz")
 
 
 def run(args):
@@ -250,7 +264,7 @@ def main():
     ap.add_argument("--output", help="where to copy the final screenshot (PNG)")
     ap.add_argument("--baseline", help="where to copy the screenshot without markers (PNG)")
     ap.add_argument("--vehicle-file", default=default_vehicle_file())
-    ap.add_argument("--config", default=os.path.join(PKG, "config", "hexa.rviz"))
+    ap.add_argument("--config", default=default_config())
     ap.add_argument("--ns", default="hexa")
     ap.add_argument("--size", default="1024x768", help="screen size WxH")
     ap.add_argument("--timeout", type=float, default=180.0,
