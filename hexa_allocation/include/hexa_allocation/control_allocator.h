@@ -79,6 +79,7 @@ class ControlAllocator {
   Eigen::Vector4d axis_scale_;          // wrench authority per axis (N, N m)
   Eigen::Matrix<double, kNumAxes, Eigen::Dynamic> m_;   // normalised B over healthy rotors
   Eigen::Matrix<double, Eigen::Dynamic, kNumAxes> p_;   // pseudo-inverse over kept axes (0 columns otherwise)
+  Eigen::Matrix<double, Eigen::Dynamic, kNumAxes> p_controllable_;  // over controllable axes only
   Eigen::VectorXd x_min_, x_max_;       // (speed_min / speed_max)^2, 1
   std::array<bool, kNumAxes> axis_kept_{};          // survived the rank / conditioning guard
   std::array<bool, kNumAxes> axis_controllable_{};  // kept and reachable both ways around hover

@@ -22,13 +22,14 @@ std::string toString(MotorControlMode mode);
 // The PID acts on the throttle-equivalent error e = (omega_cmd - omega_measured) / C_R, so the
 // gains are dimensionless (kp), 1/s (ki) and s (kd) and the same values suit motors of
 // different size. sigma = sigma_ff + kp e + ki * integral(e) - kd * d(omega_measured/C_R)/dt
-// with sigma_ff = 0 (pure PID, as the lecture) unless feedforward is true (open-loop map added).
+// where sigma_ff is the open-loop map when feedforward is true (default: the PID then only
+// corrects what the motor model gets wrong) and 0 otherwise (the lecture's pure PID).
 struct MotorPidGains {
   double kp = 2.0;                   // 1
   double ki = 100.0;                 // 1/s
   double kd = 0.0;                   // s
   double derivative_filter = 0.005;  // s, time constant of the first-order filter on the derivative
-  bool feedforward = false;          // add the open-loop map as feed-forward
+  bool feedforward = true;           // add the open-loop map as feed-forward
 };
 
 class MotorSpeedController {
@@ -37,9 +38,10 @@ class MotorSpeedController {
   MotorSpeedController(const hexa_model::MotorParams& motor, int num_rotors, MotorControlMode mode,
                        const MotorPidGains& gains = MotorPidGains());
 
-  // speed_cmd, measured: rad/s, size numRotors(); dt: s (> 0). Returns throttle in [0, 1].
-  // Measured speeds are ignored in open-loop mode. Throws std::invalid_argument on wrong sizes
-  // or dt <= 0 (the nodelet checks first).
+  // speed_cmd, measured: rad/s, size numRotors(); dt: s, the time the previous output was
+  // applied (>= 0; 0 on the first call: no integration, no derivative). Returns throttle in
+  // [0, 1]. Measured speeds and dt are ignored in open-loop mode. Throws std::invalid_argument
+  // on wrong sizes or a negative / non-finite dt (the nodelet checks first).
   Eigen::VectorXd throttle(const Eigen::VectorXd& speed_cmd, const Eigen::VectorXd& measured,
                            double dt);
 

@@ -1,0 +1,217 @@
+// hexa_allocation/Allocation: torque_thrust -> rotor_speed_cmd + allocation_status.
+// Thin wrapper: validates messages and parameters, calls hexa_allocation::ControlAllocator.
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <string>
+
+#include <boost/make_shared.hpp>
+#include <boost/thread/recursive_mutex.hpp>
+#include <dynamic_reconfigure/server.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+
+#include "hexa_allocation/AllocationConfig.h"
+#include "hexa_allocation/control_allocator.h"
+#include "hexa_model/vehicle_params_io.h"
+#include "hexa_msgs/AllocationStatus.h"
+#include "hexa_msgs/RotorFault.h"
+#include "hexa_msgs/RotorSpeeds.h"
+#include "hexa_msgs/TorqueThrust.h"
+#include "hexa_msgs/conversions.h"
+#include "hexa_msgs/topics.h"
+
+namespace hexa_allocation {
+
+// A demand beyond this multiple of the vehicle's wrench authority (all rotors at speed_max) is
+// not a saturating controller any more but a fault (unit error, overflow): it is refused.
+constexpr double kAbsurdDemandFactor = 10.0;
+
+// Settings changed at run time (dynamic_reconfigure), as a plain struct.
+struct AllocationSettings {
+  std::string strategy;
+  double yaw_margin = 0.0;
+};
+
+class AllocationNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+
+    std::string vehicle_file;
+    if (!pnh.getParam("vehicle_file", vehicle_file) || vehicle_file.empty()) {
+      NODELET_FATAL("~vehicle_file is not set: the allocation needs the airframe YAML "
+                    "(hexa_bringup/config/<airframe>.yaml); there is no default");
+      throw std::runtime_error("hexa_allocation/Allocation: ~vehicle_file not set");
+    }
+    AllocationSettings settings;
+    pnh.param<std::string>("strategy", settings.strategy, "sequential_desaturation");
+    pnh.param("yaw_margin", settings.yaw_margin, 0.0);
+    try {
+      params_ = hexa_model::loadVehicleParams(vehicle_file);
+      applySettings(settings);  // throws on an unknown strategy or a bad margin
+    } catch (const std::exception& e) {
+      NODELET_FATAL("hexa_allocation/Allocation: %s", e.what());
+      throw;
+    }
+    authority_ = wrenchAuthority(params_);
+
+    speeds_pub_ = nh.advertise<hexa_msgs::RotorSpeeds>(hexa_msgs::topics::kRotorSpeedCmd, 10);
+    status_pub_ =
+        nh.advertise<hexa_msgs::AllocationStatus>(hexa_msgs::topics::kAllocationStatus, 10);
+    demand_sub_ = nh.subscribe(hexa_msgs::topics::kTorqueThrust, 10,
+                               &AllocationNodelet::onTorqueThrust, this);
+    fault_sub_ =
+        nh.subscribe(hexa_msgs::topics::kRotorFault, 10, &AllocationNodelet::onRotorFault, this);
+
+    // The server reads ~strategy / ~yaw_margin itself; the callback validates and applies.
+    reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh);
+    reconfigure_->setCallback(
+        boost::bind(&AllocationNodelet::onReconfigure, this, boost::placeholders::_1,
+                    boost::placeholders::_2));
+    NODELET_INFO("hexa_allocation/Allocation: %s, %d rotors, strategy %s, yaw_margin %.2f",
+                 params_.name.c_str(), params_.numRotors(), allocator_->strategy().c_str(),
+                 allocator_->yawMargin());
+  }
+
+  // Builds a new allocator when the strategy changes (efficiencies carried over). Throws.
+  void applySettings(const AllocationSettings& s) {
+    if (!allocator_ || allocator_->strategy() != s.strategy) {
+      auto fresh = makeAllocator(s.strategy, params_);
+      if (allocator_) {
+        for (int i = 0; i < allocator_->numRotors(); ++i) {
+          fresh->setRotorEfficiency(i, allocator_->rotorEfficiency()(i));
+        }
+      }
+      fresh->setYawMargin(s.yaw_margin);
+      allocator_ = std::move(fresh);
+    } else {
+      allocator_->setYawMargin(s.yaw_margin);
+    }
+  }
+
+  void onReconfigure(AllocationConfig& config, uint32_t /*level*/) {
+    AllocationSettings s;
+    s.strategy = config.strategy;
+    s.yaw_margin = config.yaw_margin;
+    std::lock_guard<std::mutex> lock(mutex_);
+    try {
+      applySettings(s);
+    } catch (const std::exception& e) {
+      NODELET_ERROR("hexa_allocation/Allocation: reconfigure refused: %s", e.what());
+    }
+    // Report what is in force (dynparam get shows it).
+    config.strategy = allocator_->strategy();
+    config.yaw_margin = allocator_->yawMargin();
+  }
+
+  // Why a demand is refused, or empty when it is acceptable.
+  std::string checkDemand(const hexa_msgs::TorqueThrust& m) const {
+    if (!std::isfinite(m.thrust) || !hexa_msgs::allFinite(m.torque)) return "non-finite value";
+    const Eigen::Vector4d d(m.thrust, m.torque.x, m.torque.y, m.torque.z);
+    for (int a = 0; a < kNumAxes; ++a) {
+      if (std::abs(d(a)) > kAbsurdDemandFactor * authority_(a)) {
+        std::ostringstream os;
+        os << "axis " << a << " demand " << d(a) << " exceeds " << kAbsurdDemandFactor
+           << " x the vehicle's authority " << authority_(a);
+        return os.str();
+      }
+    }
+    return std::string();
+  }
+
+  void onTorqueThrust(const hexa_msgs::TorqueThrust::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (has_step_ && msg->step < last_step_) {
+      NODELET_WARN_THROTTLE(1.0, "torque_thrust step went back from %lu to %lu (plant reset?)",
+                            static_cast<unsigned long>(last_step_),
+                            static_cast<unsigned long>(msg->step));
+    }
+    last_step_ = msg->step;
+    has_step_ = true;
+    const std::string problem = checkDemand(*msg);
+    if (problem.empty()) {
+      last_valid_demand_ << msg->thrust, msg->torque.x, msg->torque.y, msg->torque.z;
+    } else {
+      ++rejected_inputs_;
+      NODELET_WARN_THROTTLE(1.0,
+                            "torque_thrust step %lu refused (%s): holding the last valid demand "
+                            "(%lu refused so far)",
+                            static_cast<unsigned long>(msg->step), problem.c_str(),
+                            static_cast<unsigned long>(rejected_inputs_));
+    }
+    const AllocationResult r = allocator_->allocate(last_valid_demand_);
+
+    auto speeds = boost::make_shared<hexa_msgs::RotorSpeeds>();
+    speeds->header = msg->header;
+    speeds->step = msg->step;
+    speeds->speeds = hexa_msgs::toStdVector(r.rotor_speeds);
+    speeds_pub_.publish(speeds);
+
+    auto status = boost::make_shared<hexa_msgs::AllocationStatus>();
+    status->header = msg->header;
+    status->step = msg->step;
+    status->strategy = allocator_->strategy();
+    status->demanded_torque = hexa_msgs::toVector3Msg(r.demanded.tail<3>());
+    status->demanded_thrust = r.demanded(kThrust);
+    status->achieved_torque = hexa_msgs::toVector3Msg(r.achieved.tail<3>());
+    status->achieved_thrust = r.achieved(kThrust);
+    for (int a = 0; a < kNumAxes; ++a) {
+      status->axis_saturated[a] = r.axis_saturated[a];
+      status->axis_controllable[a] = r.axis_controllable[a];
+    }
+    status->rotor_saturated.assign(r.rotor_saturated.begin(), r.rotor_saturated.end());
+    status->rotor_efficiency = hexa_msgs::toStdVector(allocator_->rotorEfficiency());
+    status->condition_number = r.condition_number;
+    status->rejected_inputs = rejected_inputs_;
+    status_pub_.publish(status);
+  }
+
+  void onRotorFault(const hexa_msgs::RotorFault::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const int n = allocator_->numRotors();
+    if (msg->rotor < 1 || msg->rotor > n || !std::isfinite(msg->efficiency) ||
+        msg->efficiency < 0.0 || msg->efficiency > 1.0) {
+      NODELET_WARN_THROTTLE(1.0,
+                            "rotor_fault refused: rotor %u must be in 1..%d and efficiency %g in "
+                            "[0, 1]",
+                            static_cast<unsigned>(msg->rotor), n, msg->efficiency);
+      return;
+    }
+    allocator_->setRotorEfficiency(msg->rotor - 1, msg->efficiency);
+    static const char* kAxisNames[kNumAxes] = {"thrust", "roll", "pitch", "yaw"};
+    std::string lost;
+    for (int a = 0; a < kNumAxes; ++a) {
+      if (!allocator_->axisControllable()[a]) lost += std::string(" ") + kAxisNames[a];
+    }
+    NODELET_WARN("rotor %u efficiency set to %.3f; allocation recomputed from the remaining "
+                 "rotors (condition number %.2f)%s%s",
+                 static_cast<unsigned>(msg->rotor), msg->efficiency,
+                 allocator_->conditionNumber(), lost.empty() ? "" : "; no longer controllable:",
+                 lost.c_str());
+  }
+
+  using ReconfigureServer = dynamic_reconfigure::Server<AllocationConfig>;
+
+  hexa_model::VehicleParams params_;
+  Eigen::Vector4d authority_ = Eigen::Vector4d::Ones();
+  std::mutex mutex_;  // guards everything below (callbacks may run on several threads)
+  std::unique_ptr<ControlAllocator> allocator_;
+  // Safe output: zero demand (all healthy rotors at speed_min) until a valid demand arrives.
+  Eigen::Vector4d last_valid_demand_ = Eigen::Vector4d::Zero();
+  std::uint64_t rejected_inputs_ = 0;
+  std::uint64_t last_step_ = 0;
+  bool has_step_ = false;
+
+  ros::Publisher speeds_pub_, status_pub_;
+  ros::Subscriber demand_sub_, fault_sub_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::shared_ptr<ReconfigureServer> reconfigure_;
+};
+
+}  // namespace hexa_allocation
+
+PLUGINLIB_EXPORT_CLASS(hexa_allocation::AllocationNodelet, nodelet::Nodelet)

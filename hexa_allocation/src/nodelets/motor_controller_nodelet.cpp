@@ -1,0 +1,238 @@
+// hexa_allocation/MotorController: rotor_speed_cmd k + state k (paired by step) -> motor_cmd k.
+// Thin wrapper around hexa_allocation::MotorSpeedController; answers every step exactly once.
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <boost/make_shared.hpp>
+#include <boost/thread/recursive_mutex.hpp>
+#include <diagnostic_msgs/DiagnosticStatus.h>
+#include <diagnostic_msgs/KeyValue.h>
+#include <dynamic_reconfigure/server.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+
+#include "hexa_allocation/MotorControllerConfig.h"
+#include "hexa_allocation/motor_controller.h"
+#include "hexa_model/vehicle_params_io.h"
+#include "hexa_msgs/MotorCommand.h"
+#include "hexa_msgs/PlantState.h"
+#include "hexa_msgs/RotorSpeeds.h"
+#include "hexa_msgs/conversions.h"
+#include "hexa_msgs/step_pairing.h"
+#include "hexa_msgs/topics.h"
+
+namespace hexa_allocation {
+
+constexpr const char* kMotorStatusTopic = "motor_status";  // diagnostic_msgs/DiagnosticStatus, 1 Hz
+
+struct MotorSettings {
+  MotorControlMode mode = MotorControlMode::kClosedLoopPid;
+  MotorPidGains gains;
+};
+
+class MotorControllerNodelet : public nodelet::Nodelet {
+ private:
+  using Pairing = hexa_msgs::StepPairing<hexa_msgs::PlantState::ConstPtr,
+                                         hexa_msgs::RotorSpeeds::ConstPtr>;
+
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    std::string vehicle_file;
+    if (!pnh.getParam("vehicle_file", vehicle_file) || vehicle_file.empty()) {
+      NODELET_FATAL("~vehicle_file is not set: the motor controller needs the airframe YAML "
+                    "(hexa_bringup/config/<airframe>.yaml); there is no default");
+      throw std::runtime_error("hexa_allocation/MotorController: ~vehicle_file not set");
+    }
+    std::string mode;
+    pnh.param<std::string>("mode", mode, "pid");
+    MotorPidGains g;
+    pnh.param("kp", g.kp, g.kp);
+    pnh.param("ki", g.ki, g.ki);
+    pnh.param("kd", g.kd, g.kd);
+    pnh.param("derivative_filter", g.derivative_filter, g.derivative_filter);
+    pnh.param("feedforward", g.feedforward, g.feedforward);
+    try {
+      params_ = hexa_model::loadVehicleParams(vehicle_file);
+      controller_ = std::make_unique<MotorSpeedController>(
+          params_.motor, params_.numRotors(), motorControlModeFromString(mode), g);
+    } catch (const std::exception& e) {
+      NODELET_FATAL("hexa_allocation/MotorController: %s", e.what());
+      throw;
+    }
+    // Safe command until a valid one arrives: motors stopped.
+    last_valid_speeds_ = Eigen::VectorXd::Zero(params_.numRotors());
+
+    motor_pub_ = nh.advertise<hexa_msgs::MotorCommand>(hexa_msgs::topics::kMotorCmd, 10);
+    status_pub_ = nh.advertise<diagnostic_msgs::DiagnosticStatus>(kMotorStatusTopic, 1);
+    state_sub_ =
+        nh.subscribe(hexa_msgs::topics::kState, 10, &MotorControllerNodelet::onState, this);
+    cmd_sub_ = nh.subscribe(hexa_msgs::topics::kRotorSpeedCmd, 10,
+                            &MotorControllerNodelet::onSpeedCmd, this);
+    status_timer_ =
+        nh.createWallTimer(ros::WallDuration(1.0), &MotorControllerNodelet::publishStatus, this);
+
+    reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh);
+    reconfigure_->setCallback(boost::bind(&MotorControllerNodelet::onReconfigure, this,
+                                          boost::placeholders::_1, boost::placeholders::_2));
+    NODELET_INFO("hexa_allocation/MotorController: %s, %d motors, mode %s",
+                 params_.name.c_str(), params_.numRotors(),
+                 toString(controller_->mode()).c_str());
+  }
+
+  void onReconfigure(MotorControllerConfig& config, uint32_t /*level*/) {
+    MotorSettings s;
+    s.gains.kp = config.kp;
+    s.gains.ki = config.ki;
+    s.gains.kd = config.kd;
+    s.gains.derivative_filter = config.derivative_filter;
+    s.gains.feedforward = config.feedforward;
+    std::lock_guard<std::mutex> lock(mutex_);
+    try {
+      s.mode = motorControlModeFromString(config.mode);
+      controller_->setGains(s.gains);
+      controller_->setMode(s.mode);
+    } catch (const std::exception& e) {
+      NODELET_ERROR("hexa_allocation/MotorController: reconfigure refused: %s", e.what());
+    }
+    const MotorPidGains& g = controller_->gains();
+    config.mode = toString(controller_->mode());
+    config.kp = g.kp;
+    config.ki = g.ki;
+    config.kd = g.kd;
+    config.derivative_filter = g.derivative_filter;
+    config.feedforward = g.feedforward;
+  }
+
+  void onState(const hexa_msgs::PlantState::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (auto pair = pairing_.addA(msg)) compute(*pair->first, *pair->second);
+  }
+
+  void onSpeedCmd(const hexa_msgs::RotorSpeeds::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    hexa_msgs::RotorSpeeds::ConstPtr cmd = msg;
+    const int n = params_.numRotors();
+    if (static_cast<int>(msg->speeds.size()) != n || !hexa_msgs::allFinite(msg->speeds)) {
+      // Still answer the step (lockstep), with the last valid command.
+      ++rejected_commands_;
+      NODELET_WARN_THROTTLE(1.0,
+                            "rotor_speed_cmd step %lu refused (%zu entries for %d motors or "
+                            "non-finite): holding the last valid command (%lu refused so far)",
+                            static_cast<unsigned long>(msg->step), msg->speeds.size(), n,
+                            static_cast<unsigned long>(rejected_commands_));
+      auto held = boost::make_shared<hexa_msgs::RotorSpeeds>();
+      held->header = msg->header;
+      held->step = msg->step;
+      held->speeds = hexa_msgs::toStdVector(last_valid_speeds_);
+      cmd = held;
+    } else {
+      bool clamped = false;
+      Eigen::VectorXd v = hexa_msgs::toEigen(msg->speeds);
+      for (int i = 0; i < n; ++i) {
+        const double c = std::clamp(v(i), 0.0, params_.motor.speed_max);
+        clamped = clamped || c != v(i);
+        v(i) = c;
+      }
+      if (clamped) {
+        ++clamped_commands_;
+        NODELET_WARN_THROTTLE(1.0, "rotor_speed_cmd step %lu clamped into [0, %g] rad/s",
+                              static_cast<unsigned long>(msg->step), params_.motor.speed_max);
+        auto fixed = boost::make_shared<hexa_msgs::RotorSpeeds>(*msg);
+        fixed->speeds = hexa_msgs::toStdVector(v);
+        cmd = fixed;
+      }
+      last_valid_speeds_ = v;
+    }
+    if (auto pair = pairing_.addB(cmd)) compute(*pair->first, *pair->second);
+  }
+
+  void compute(const hexa_msgs::PlantState& state, const hexa_msgs::RotorSpeeds& cmd) {
+    const int n = params_.numRotors();
+    const Eigen::VectorXd speed_cmd = hexa_msgs::toEigen(cmd.speeds);
+    // dt = time the previous throttle was applied (sim time between paired states).
+    double dt = 0.0;
+    if (has_last_stamp_) dt = (state.header.stamp - last_stamp_).toSec();
+    if (!std::isfinite(dt) || dt < 0.0) dt = 0.0;
+    last_stamp_ = state.header.stamp;
+    has_last_stamp_ = true;
+
+    Eigen::VectorXd throttle;
+    const bool measured_ok =
+        static_cast<int>(state.rotor_speeds.size()) == n && hexa_msgs::allFinite(state.rotor_speeds);
+    if (controller_->mode() == MotorControlMode::kClosedLoopPid && !measured_ok) {
+      ++open_loop_fallbacks_;
+      NODELET_WARN_THROTTLE(1.0,
+                            "state step %lu has no usable rotor_speeds (%zu entries for %d): "
+                            "open-loop throttle for this step",
+                            static_cast<unsigned long>(state.step), state.rotor_speeds.size(), n);
+      throttle.resize(n);
+      for (int i = 0; i < n; ++i) throttle(i) = controller_->openLoopThrottle(speed_cmd(i));
+    } else {
+      const Eigen::VectorXd measured =
+          measured_ok ? hexa_msgs::toEigen(state.rotor_speeds) : Eigen::VectorXd::Zero(n);
+      throttle = controller_->throttle(speed_cmd, measured, dt);
+    }
+    if (!throttle.allFinite()) {  // last line of defence: nothing non-finite reaches the motors
+      ++rejected_commands_;
+      NODELET_ERROR_THROTTLE(1.0, "non-finite throttle at step %lu replaced by 0",
+                             static_cast<unsigned long>(state.step));
+      throttle = throttle.unaryExpr([](double x) { return std::isfinite(x) ? x : 0.0; });
+    }
+    auto m = boost::make_shared<hexa_msgs::MotorCommand>();
+    m->header = state.header;
+    m->step = state.step;
+    m->throttle = hexa_msgs::toStdVector(throttle);
+    motor_pub_.publish(m);
+    ++steps_;
+  }
+
+  void publishStatus(const ros::WallTimerEvent&) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto s = boost::make_shared<diagnostic_msgs::DiagnosticStatus>();
+    s->name = getName();
+    s->hardware_id = params_.name;
+    const bool trouble = rejected_commands_ + open_loop_fallbacks_ + clamped_commands_ > 0;
+    s->level = trouble ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
+    s->message = trouble ? "inputs refused or replaced (see counters)" : "ok";
+    auto kv = [&](const std::string& k, const std::string& v) {
+      diagnostic_msgs::KeyValue e;
+      e.key = k;
+      e.value = v;
+      s->values.push_back(e);
+    };
+    kv("mode", toString(controller_->mode()));
+    kv("steps", std::to_string(steps_));
+    kv("rejected_commands", std::to_string(rejected_commands_));
+    kv("clamped_commands", std::to_string(clamped_commands_));
+    kv("open_loop_fallbacks", std::to_string(open_loop_fallbacks_));
+    kv("dropped_states", std::to_string(pairing_.droppedA()));
+    kv("dropped_commands", std::to_string(pairing_.droppedB()));
+    status_pub_.publish(s);
+  }
+
+  using ReconfigureServer = dynamic_reconfigure::Server<MotorControllerConfig>;
+
+  hexa_model::VehicleParams params_;
+  std::mutex mutex_;  // guards everything below
+  std::unique_ptr<MotorSpeedController> controller_;
+  Pairing pairing_;
+  Eigen::VectorXd last_valid_speeds_;
+  ros::Time last_stamp_;
+  bool has_last_stamp_ = false;
+  std::uint64_t steps_ = 0, rejected_commands_ = 0, clamped_commands_ = 0,
+                open_loop_fallbacks_ = 0;
+
+  ros::Publisher motor_pub_, status_pub_;
+  ros::Subscriber state_sub_, cmd_sub_;
+  ros::WallTimer status_timer_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::shared_ptr<ReconfigureServer> reconfigure_;
+};
+
+}  // namespace hexa_allocation
+
+PLUGINLIB_EXPORT_CLASS(hexa_allocation::MotorControllerNodelet, nodelet::Nodelet)
