@@ -59,5 +59,15 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${test_name} PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
   endforeach()
 
-#ROSTEST
+  # rostest with a gtest node (add_rostest_gtest cannot pass launch arguments).
+  add_executable(test_allocation_nodelets EXCLUDE_FROM_ALL test/test_allocation_nodelets.cpp)
+  target_include_directories(test_allocation_nodelets PRIVATE ${GTEST_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_allocation_nodelets ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+  if(TARGET tests)
+    add_dependencies(tests test_allocation_nodelets)
+  endif()
+  add_rostest(test/allocation_nodelets.test
+    ARGS vehicle_file:=${HEXA_CONFIG_DIR}/hexa_x_paper.yaml
+    DEPENDENCIES test_allocation_nodelets)
+  add_dependencies(test_allocation_nodelets hexa_allocation_nodelets ${PROJECT_NAME}_gencfg)
 endif()
