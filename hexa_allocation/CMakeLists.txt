@@ -40,7 +40,11 @@ target_include_directories(hexa_allocation_nodelets PRIVATE include ${catkin_INC
 target_link_libraries(hexa_allocation_nodelets hexa_allocation ${catkin_LIBRARIES})
 add_dependencies(hexa_allocation_nodelets ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS hexa_allocation hexa_allocation_nodelets
+# Benchmark of the allocation time (prints a table): rosrun hexa_allocation bench_allocation <config dir>
+add_executable(bench_allocation src/tools/bench_allocation.cpp)
+target_link_libraries(bench_allocation hexa_allocation)
+
+install(TARGETS hexa_allocation hexa_allocation_nodelets bench_allocation
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -4,6 +4,7 @@
 #include <limits>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 
 namespace hexa_allocation {
@@ -72,6 +73,72 @@ std::optional<Eigen::VectorXd> enumerate(const Eigen::VectorXd& c, const Eigen::
   return best;
 }
 
+// Rows g z <= h + tolerance for all rows? Stops at the first violated row.
+template <class Vec>
+bool feasible(const Eigen::MatrixXd& g, const Eigen::VectorXd& h, const Vec& z, double tolerance) {
+  const Eigen::Index m = g.rows();
+  for (Eigen::Index r = 0; r < m; ++r) {
+    double lhs = 0.0;
+    for (Eigen::Index c = 0; c < z.size(); ++c) lhs += g(r, c) * z(c);
+    if (lhs > h(r) + tolerance) return false;
+  }
+  return true;
+}
+
+// Fast paths for 2 and 3 unknowns (the desaturation's LPs, solved every saturated step):
+// Cramer's rule and an early-out feasibility test instead of a general LU.
+std::optional<Eigen::VectorXd> enumerate2(const Eigen::VectorXd& c, const Eigen::MatrixXd& g,
+                                          const Eigen::VectorXd& h, double tolerance) {
+  const Eigen::Index m = g.rows();
+  const double scale = g.cwiseAbs().maxCoeff();
+  const double det_min = 1e-12 * scale * scale;
+  std::optional<Eigen::VectorXd> best;
+  double best_value = -std::numeric_limits<double>::infinity();
+  Eigen::Vector2d z;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    for (Eigen::Index j = i + 1; j < m; ++j) {
+      const double det = g(i, 0) * g(j, 1) - g(i, 1) * g(j, 0);
+      if (std::abs(det) <= det_min) continue;
+      z << (h(i) * g(j, 1) - g(i, 1) * h(j)) / det, (g(i, 0) * h(j) - h(i) * g(j, 0)) / det;
+      const double value = c.dot(z);
+      if (value <= best_value || !feasible(g, h, z, tolerance)) continue;
+      best_value = value;
+      best = Eigen::VectorXd(z);
+    }
+  }
+  return best;
+}
+
+std::optional<Eigen::VectorXd> enumerate3(const Eigen::VectorXd& c, const Eigen::MatrixXd& g,
+                                          const Eigen::VectorXd& h, double tolerance) {
+  const Eigen::Index m = g.rows();
+  const double scale = g.cwiseAbs().maxCoeff();
+  const double det_min = 1e-12 * scale * scale * scale;
+  std::optional<Eigen::VectorXd> best;
+  double best_value = -std::numeric_limits<double>::infinity();
+  Eigen::Vector3d z;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const Eigen::Vector3d a = g.row(i).transpose();
+    for (Eigen::Index j = i + 1; j < m; ++j) {
+      const Eigen::Vector3d b = g.row(j).transpose();
+      const Eigen::Vector3d ab = a.cross(b);
+      if (ab.squaredNorm() <= det_min * det_min / (scale * scale)) continue;  // parallel planes
+      for (Eigen::Index k = j + 1; k < m; ++k) {
+        const Eigen::Vector3d cc = g.row(k).transpose();
+        const double det = ab.dot(cc);
+        if (std::abs(det) <= det_min) continue;
+        // Solution of [a b c]^T z = (h_i, h_j, h_k) via the adjugate.
+        z = (h(i) * b.cross(cc) + h(j) * cc.cross(a) + h(k) * ab) / det;
+        const double value = c.dot(z);
+        if (value <= best_value || !feasible(g, h, z, tolerance)) continue;
+        best_value = value;
+        best = Eigen::VectorXd(z);
+      }
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 std::optional<Eigen::VectorXd> maximiseOverVertices(const Eigen::VectorXd& c,
@@ -87,8 +154,8 @@ std::optional<Eigen::VectorXd> maximiseOverVertices(const Eigen::VectorXd& c,
   if (m < d || binomial(m, d) > max_subsets) return std::nullopt;
   switch (d) {
     case 1: return enumerate<1>(c, g, h, tolerance);
-    case 2: return enumerate<2>(c, g, h, tolerance);
-    case 3: return enumerate<3>(c, g, h, tolerance);
+    case 2: return enumerate2(c, g, h, tolerance);
+    case 3: return enumerate3(c, g, h, tolerance);
     default: return enumerate<Eigen::Dynamic>(c, g, h, tolerance);
   }
 }
