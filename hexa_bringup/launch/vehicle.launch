@@ -52,22 +52,6 @@
     <node if="$(arg one_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager"
           output="screen" required="true"/>
 
-    <node pkg="nodelet" type="nodelet" name="plant" output="screen" required="true"
-          args="$(arg _cmd) hexa_model/Plant $(arg _manager)">
-      <param name="vehicle_file" value="$(arg plant_vehicle_file)"/>
-      <param name="rate" value="$(arg rate)"/>
-      <param name="real_time_factor" value="$(arg real_time_factor)"/>
-      <param name="lockstep" value="$(arg lockstep)"/>
-      <param if="$(eval lockstep_timeout != '')" name="lockstep_timeout" value="$(arg lockstep_timeout)"/>
-      <param name="motor_input" value="$(arg _motor_input)"/>
-      <rosparam param="initial_position" subst_value="true">[$(arg x), $(arg y), $(arg z)]</rosparam>
-      <param name="initial_yaw" value="$(arg yaw)"/>
-      <param name="tf_prefix" value="$(arg tf_prefix)"/>
-      <param name="ideal_motors" value="$(arg ideal_motors)"/>
-      <param name="apply_rotor_faults" value="$(arg apply_rotor_faults)"/>
-      <param name="publish_clock" value="$(arg publish_clock)"/>
-    </node>
-
     <node if="$(eval mode == 'position')" pkg="nodelet" type="nodelet" name="position"
           output="screen" required="true" args="$(arg _cmd) hexa_control/Position $(arg _manager)">
       <param name="vehicle_file" value="$(arg vehicle_file)"/>
@@ -118,6 +102,24 @@
     <node if="$(arg record)" pkg="nodelet" type="nodelet" name="recorder" output="screen"
           required="true" args="$(arg _cmd) hexa_bringup/Recorder $(arg _manager)">
       <param name="bag" value="$(arg bag)"/>
+    </node>
+
+    <!-- The plant comes last: its first state should find the chain subscribed (a stage that
+         computed a step whose output nobody received yet would otherwise wait for a republish). -->
+    <node pkg="nodelet" type="nodelet" name="plant" output="screen" required="true"
+          args="$(arg _cmd) hexa_model/Plant $(arg _manager)">
+      <param name="vehicle_file" value="$(arg plant_vehicle_file)"/>
+      <param name="rate" value="$(arg rate)"/>
+      <param name="real_time_factor" value="$(arg real_time_factor)"/>
+      <param name="lockstep" value="$(arg lockstep)"/>
+      <param if="$(eval lockstep_timeout != '')" name="lockstep_timeout" value="$(arg lockstep_timeout)"/>
+      <param name="motor_input" value="$(arg _motor_input)"/>
+      <rosparam param="initial_position" subst_value="true">[$(arg x), $(arg y), $(arg z)]</rosparam>
+      <param name="initial_yaw" value="$(arg yaw)"/>
+      <param name="tf_prefix" value="$(arg tf_prefix)"/>
+      <param name="ideal_motors" value="$(arg ideal_motors)"/>
+      <param name="apply_rotor_faults" value="$(arg apply_rotor_faults)"/>
+      <param name="publish_clock" value="$(arg publish_clock)"/>
     </node>
 
     <!-- required only when it is meant to end the launch (scenario over). -->
