@@ -39,12 +39,18 @@ target_include_directories(hexa_model_nodelets PRIVATE include ${catkin_INCLUDE_
 target_link_libraries(hexa_model_nodelets hexa_model ${catkin_LIBRARIES})
 add_dependencies(hexa_model_nodelets ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS hexa_model hexa_model_nodelets
+# Benchmark tool (library step cost), run by scripts/benchmark_plant.py.
+add_executable(plant_step_benchmark src/tools/plant_step_benchmark.cpp)
+target_link_libraries(plant_step_benchmark hexa_model)
+
+install(TARGETS hexa_model hexa_model_nodelets plant_step_benchmark
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS scripts/benchmark_plant.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # The airframe files live in hexa_bringup/config (DESIGN.md); tests read them from the source tree.

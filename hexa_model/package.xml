@@ -19,6 +19,8 @@
   <depend>nav_msgs</depend>
   <depend>rosgraph_msgs</depend>
   <depend>tf2_ros</depend>
+  <exec_depend>rospy</exec_depend>      <!-- scripts/benchmark_plant.py -->
+  <exec_depend>roslaunch</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
 

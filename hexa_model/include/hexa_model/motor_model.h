@@ -49,6 +49,9 @@ class MotorModel {
   // (the jump at a command change is not modelled as an impulse).
   Eigen::VectorXd accelerationsAt(double tau) const;
 
+  // Both of the above into preallocated vectors (resized if needed), for the integrator's hot path.
+  void sample(double tau, Eigen::VectorXd& speeds, Eigen::VectorXd& accelerations) const;
+
   // Moves the state dt seconds forward (exact solution).
   void advance(double dt);
 

@@ -119,10 +119,9 @@ class MultirotorPlant {
   const PlantOptions& options() const { return options_; }
 
  private:
-  struct Derivative;
-  // Rigid-body derivative at state s, tau seconds into the current step (motor speeds exact).
-  Derivative derivative(const PlantState& s, double tau) const;
-  PlantState advanced(const PlantState& s, const Derivative& d, double h) const;
+  struct RigidBody;  // (p, v, q, omega) and their derivatives, fixed size
+  // Rigid-body derivative at x with the rotor speeds and accelerations of that instant.
+  RigidBody derivative(const RigidBody& x, const Eigen::VectorXd& speeds, const Eigen::VectorXd& accelerations) const;
   RotorWrench rotorWrenchNow(const Eigen::VectorXd& speeds) const;  // with efficiencies
   Eigen::Vector3d netBodyTorque(const Eigen::Vector3d& omega, const Eigen::VectorXd& speeds,
                                 const Eigen::VectorXd& accelerations) const;
@@ -141,6 +140,8 @@ class MultirotorPlant {
   Eigen::Matrix3d inertia_inv_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> rotor_positions_;
   Eigen::VectorXd spin_;
+  // Motor speeds/accelerations at the RK4 sub-stage times (tau = 0, dt/2, dt); no allocation per step.
+  Eigen::VectorXd w_start_, w_mid_, w_end_, a_start_, a_mid_, a_end_;
 };
 
 }  // namespace hexa_model

@@ -62,6 +62,24 @@ Eigen::VectorXd MotorModel::accelerationsAt(double tau) const {
   return (target_ - speedsAt(tau)) / params_.time_constant;
 }
 
-void MotorModel::advance(double dt) { speeds_ = speedsAt(dt); }
+void MotorModel::sample(double tau, Eigen::VectorXd& speeds, Eigen::VectorXd& accelerations) const {
+  if (ideal_) {
+    speeds = target_;
+    accelerations.setZero(speeds_.size());
+    return;
+  }
+  const double decay = std::exp(-tau / params_.time_constant);
+  speeds = (target_ + (speeds_ - target_) * decay).cwiseMax(0.0);
+  accelerations = (target_ - speeds) / params_.time_constant;
+}
+
+void MotorModel::advance(double dt) {
+  if (ideal_) {
+    speeds_ = target_;
+    return;
+  }
+  const double decay = std::exp(-dt / params_.time_constant);
+  speeds_ = (target_ + (speeds_ - target_) * decay).cwiseMax(0.0);  // coefficient-wise: no temporary
+}
 
 }  // namespace hexa_model

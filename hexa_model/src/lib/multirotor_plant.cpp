@@ -69,12 +69,17 @@ RotorWrench rotorWrench(const Eigen::VectorXd& rotor_speeds, const VehicleParams
                   params.torque_coefficient);
 }
 
-// Time derivative of the rigid-body state (p, v, q, omega).
-struct MultirotorPlant::Derivative {
+// Rigid-body state (p, v, q, omega) or its time derivative; q as (w, x, y, z) coefficients.
+struct MultirotorPlant::RigidBody {
   Eigen::Vector3d position;
   Eigen::Vector3d velocity;
-  Eigen::Vector4d orientation;  // (w, x, y, z) coefficients of q'
+  Eigen::Vector4d orientation;
   Eigen::Vector3d angular_velocity;
+
+  RigidBody plus(const RigidBody& d, double h) const {
+    return {position + h * d.position, velocity + h * d.velocity, orientation + h * d.orientation,
+            angular_velocity + h * d.angular_velocity};
+  }
 };
 
 namespace {
@@ -176,24 +181,23 @@ Eigen::Vector3d MultirotorPlant::netBodyTorque(const Eigen::Vector3d& omega,
   return torque;
 }
 
-MultirotorPlant::Derivative MultirotorPlant::derivative(const PlantState& s, double tau) const {
-  const Eigen::VectorXd speeds = motors_.speedsAt(tau);
-  const Eigen::VectorXd accelerations = motors_.accelerationsAt(tau);
+MultirotorPlant::RigidBody MultirotorPlant::derivative(const RigidBody& x, const Eigen::VectorXd& speeds,
+                                                       const Eigen::VectorXd& accelerations) const {
   // RK4 sub-stages carry a slightly non-unit q: rotate with its normalised version.
-  const Eigen::Matrix3d R = s.orientation.normalized().toRotationMatrix();
-  const Eigen::Vector3d v_body = R.transpose() * s.velocity;
+  const Eigen::Quaterniond q = fromWxyz(x.orientation);
+  const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
+  const Eigen::Vector3d v_body = R.transpose() * x.velocity;
 
   const RotorWrench rotors = rotorWrenchNow(speeds);
   Eigen::Vector3d force_body = Eigen::Vector3d(0.0, 0.0, rotors.thrust) + force_ext_body_;
   if (options_.drag) force_body -= params_.linear_drag.cwiseProduct(v_body);
 
-  Derivative d;
-  d.position = s.velocity;
+  RigidBody d;
+  d.position = x.velocity;
   d.velocity = R * force_body / params_.mass - Eigen::Vector3d(0.0, 0.0, params_.gravity);
   // q' = 1/2 q (x) (0, omega): omega is in body axes.
-  const Eigen::Quaterniond& q = s.orientation;
   const Eigen::Vector3d qv(q.x(), q.y(), q.z());
-  const Eigen::Vector3d& w = s.angular_velocity;
+  const Eigen::Vector3d& w = x.angular_velocity;
   d.orientation << -0.5 * qv.dot(w), 0.5 * (q.w() * w + qv.cross(w));
   d.angular_velocity = inertia_inv_ * netBodyTorque(w, speeds, accelerations);
   return d;
@@ -225,15 +229,19 @@ void MultirotorPlant::step() {
     // Resting on the ground: only time and the motors move.
   } else {
     s.on_ground = false;
-    const Derivative k1 = derivative(s, 0.0);
-    const Derivative k2 = derivative(advanced(s, k1, 0.5 * dt), 0.5 * dt);
-    const Derivative k3 = derivative(advanced(s, k2, 0.5 * dt), 0.5 * dt);
-    const Derivative k4 = derivative(advanced(s, k3, dt), dt);
+    motors_.sample(0.0, w_start_, a_start_);
+    motors_.sample(0.5 * dt, w_mid_, a_mid_);
+    motors_.sample(dt, w_end_, a_end_);
+    const RigidBody x{s.position, s.velocity, coeffsWxyz(s.orientation), s.angular_velocity};
+    const RigidBody k1 = derivative(x, w_start_, a_start_);
+    const RigidBody k2 = derivative(x.plus(k1, 0.5 * dt), w_mid_, a_mid_);
+    const RigidBody k3 = derivative(x.plus(k2, 0.5 * dt), w_mid_, a_mid_);
+    const RigidBody k4 = derivative(x.plus(k3, dt), w_end_, a_end_);
     const double h6 = dt / 6.0;
     s.position += h6 * (k1.position + 2.0 * k2.position + 2.0 * k3.position + k4.position);
     s.velocity += h6 * (k1.velocity + 2.0 * k2.velocity + 2.0 * k3.velocity + k4.velocity);
-    s.orientation = fromWxyz(coeffsWxyz(s.orientation) +
-                             h6 * (k1.orientation + 2.0 * k2.orientation + 2.0 * k3.orientation + k4.orientation))
+    s.orientation = fromWxyz(x.orientation + h6 * (k1.orientation + 2.0 * k2.orientation + 2.0 * k3.orientation +
+                                                   k4.orientation))
                         .normalized();
     s.angular_velocity += h6 * (k1.angular_velocity + 2.0 * k2.angular_velocity +
                                 2.0 * k3.angular_velocity + k4.angular_velocity);
@@ -246,18 +254,10 @@ void MultirotorPlant::step() {
   s.time = reset_time_ + static_cast<double>(s.step - reset_step_) * dt;
 }
 
-PlantState MultirotorPlant::advanced(const PlantState& s, const Derivative& d, double h) const {
-  PlantState out = s;
-  out.position += h * d.position;
-  out.velocity += h * d.velocity;
-  out.orientation = fromWxyz(coeffsWxyz(s.orientation) + h * d.orientation);
-  out.angular_velocity += h * d.angular_velocity;
-  return out;
-}
-
 Eigen::Vector3d MultirotorPlant::accelerationWorld() const {
   if (groundHolds(state_)) return Eigen::Vector3d::Zero();
-  return derivative(state_, 0.0).velocity;
+  const RigidBody x{state_.position, state_.velocity, coeffsWxyz(state_.orientation), state_.angular_velocity};
+  return derivative(x, motors_.speedsAt(0.0), motors_.accelerationsAt(0.0)).velocity;
 }
 
 Eigen::Vector3d MultirotorPlant::bodyTorque() const {
