@@ -187,6 +187,27 @@ TEST_P(Strategies, AlmostDeadRotorIsNotInvertedIntoHugeGains) {
             100.0 * hexa_allocation::makeAllocator(GetParam(), p)->allocationMatrix().cwiseAbs().maxCoeff());
 }
 
+TEST_P(Strategies, EveryCombinationOfFailedRotorsIsSafe) {
+  // All 64 fault patterns of the hexacopter, including none and all rotors failed.
+  const auto p = airframe("hexa_x_paper");
+  const Eigen::Vector4d auth = hexa_allocation::wrenchAuthority(p);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (int mask = 0; mask < 64; ++mask) {
+    const auto alloc = hexa_allocation::makeAllocator(GetParam(), p);
+    for (int i = 0; i < 6; ++i) alloc->setRotorEfficiency(i, (mask >> i) & 1 ? 0.0 : 1.0);
+    EXPECT_TRUE(std::isfinite(alloc->conditionNumber())) << "mask " << mask;
+    EXPECT_LE(alloc->conditionNumber(), 100.0) << "mask " << mask;
+    EXPECT_TRUE(alloc->allocationMatrix().allFinite());
+    for (int k = 0; k < 20; ++k) {
+      const Eigen::Vector4d d(auth(0) * u(rng), auth(1) * u(rng), auth(2) * u(rng), auth(3) * u(rng));
+      const AllocationResult r = alloc->allocate(d);
+      expectSpeedsInLimits(*alloc, r);
+      EXPECT_TRUE(r.achieved.allFinite());
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Allocation, Strategies,
                          ::testing::Values("pseudo_inverse", "sequential_desaturation"));
 
