@@ -38,7 +38,7 @@ Eigen::Matrix3d bodyRatesFromEulerRates(double roll, double pitch);
 struct AttitudeDiGains {
   // 1/s, outer-loop bandwidths K_phi, K_theta, K_psi (eq. 16). Closed-loop tuned values,
   // see README.md "Gains". Must be > 0.
-  Eigen::Vector3d bandwidth{8.0, 8.0, 6.0};
+  Eigen::Vector3d bandwidth{8.0, 8.0, 8.0};
   // Add the command's Euler-angle rate (r_dot of eq. 14) before the inversion.
   bool euler_rate_feedforward = true;
   // rad/s, |P_c|, |Q_c|, |R_c| limits applied to the output (body axes). Must be > 0.

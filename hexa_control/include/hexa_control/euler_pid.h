@@ -22,7 +22,7 @@
 namespace hexa_control {
 
 struct EulerPidAttitudeGains {
-  Eigen::Vector3d k_theta{8.0, 8.0, 6.0};  // 1/s, diagonal of K_Theta. Closed-loop tuned.
+  Eigen::Vector3d k_theta{8.0, 8.0, 8.0};  // 1/s, diagonal of K_Theta. Closed-loop tuned.
   bool euler_rate_feedforward = false;     // add Theta_dot_d to omega_d (not in the lecture)
   Eigen::Vector3d rate_limit{3.5, 3.5, 2.0};  // rad/s (> 0)
 };
@@ -41,11 +41,13 @@ class EulerPidAttitude : public AttitudeController {
 };
 
 struct RatePidGains {
-  // N m s/rad, K_wp; defaults = Table 1 inertia diag * RateDiGains defaults so that both
-  // controllers have the same nominal bandwidth (README.md "Gains").
-  Eigen::Vector3d kp{11.145, 10.954, 21.836};
-  Eigen::Vector3d ki{0.0, 0.0, 0.0};     // N m/rad, K_wi
-  Eigen::Vector3d kd{0.1486, 0.14605, 0.29115};  // N m s^2/rad, K_wd
+  // N m s/rad, K_wp; kp and kd = Table 1 inertia diag * RateDiGains defaults, so that both
+  // controllers have the same nominal proportional/derivative action (README.md "Gains").
+  Eigen::Vector3d kp{11.145, 10.954, 11.646};
+  // N m/rad, K_wi: a compromise between the disturbance rejection and the overshoot it causes
+  // on rate steps (measured trade-off in README.md).
+  Eigen::Vector3d ki{15.0, 15.0, 15.0};
+  Eigen::Vector3d kd{0.1486, 0.14605, 0.0};  // N m s^2/rad, K_wd (yaw 0: see rate_di.h)
   double derivative_filter_time_constant = 0.0;  // s (>= 0)
   Eigen::Vector3d integral_limit{2.0, 2.0, 1.0};  // N m, bound of |K_wi integral(e_w)|
   double max_dt = kDefaultMaxDt;  // s

@@ -33,6 +33,18 @@
 // Departure 2, stable law (kStable, default): d(v_ad)/dt = -gamma e2, giving
 //     (1 + K_d) s^2 + K_p s + gamma = 0 (stable for every gamma > 0), and v_ad -> eps: for a
 // constant disturbance torque d, v_ad -> I^-1 d (tested).
+// Departure 3 (what the adaptation integrates, AdaptationError): eq. (23) integrates the
+// tracking error e2 itself (kTrackingError). e2 is large during every commanded step, so any
+// gamma fast enough to reject a disturbance in about a second also winds v_ad up during the step
+// and overshoots it (10 % at gamma = 100 on the Fig. 8 steps). kReferenceModel (default)
+// integrates instead the part of e2 that the designed dynamics do not explain:
+//     e_ad = e2 - e2_ref,   e2_ref = omega_c - omega_ref,
+//     T_a omega_ref'' + (1 + K_d) omega_ref' + K_p omega_ref = K_p omega_c
+// (the designed first-order loop of eq. 19, with the actuator lag T_a = RateModel::
+// actuator_time_constant when it is known, e.g. the motor time constant). With an exact model
+// e_ad = 0 and v_ad stays 0 through steps; with a constant model error eps the error dynamics
+// are the same as above, (1 + K_d) s^2 + K_p s + gamma (exact for T_a = 0), and still v_ad -> eps.
+// omega_ref restarts from the measured rate at reset(), at a gap and when adaptation is off.
 // v_ad is bounded per axis to [-v_ad_limit, v_ad_limit] (projection onto the box: an axis at
 // its bound stops integrating outwards). Adaptation is frozen on an axis whose torque the
 // allocation reported saturated (RateInput::axis_saturated) and on every axis when the state is
@@ -51,29 +63,41 @@ struct RateModel {
   double rotor_inertia = 0.0;                             // kg m^2, I_r of one motor + propeller
   // Per rotor, paper numbering: +1 CCW seen from above, -1 CW (hexa_model::spinSign).
   Eigen::VectorXd spin;
+  // s, first-order lag between the torque demand and the torque (motor time constant T_m of the
+  // vehicle file); used only by the adaptation's reference model. 0 = no lag.
+  double actuator_time_constant = 0.0;
   // Throws std::invalid_argument unless the inertia is finite, symmetric and positive
-  // definite, rotor_inertia >= 0 and every spin entry is +-1.
+  // definite, rotor_inertia >= 0, actuator_time_constant >= 0 and every spin entry is +-1.
   void validate() const;
 };
 
+enum class AdaptationError {
+  kReferenceModel,  // e_ad = omega_ref - omega (default; departure, see above)
+  kTrackingError,   // e_ad = e2 = omega_c - omega (eq. 23 as printed)
+};
+
 enum class AdaptationLaw {
-  kStable,   // d(v_ad)/dt = -gamma e2 (default; departure from the paper, see above)
-  kPrinted,  // d(v_ad)/dt = +gamma e2 (as printed; unstable, kept to demonstrate it)
+  kStable,   // d(v_ad)/dt = -gamma e_ad (default; departure from the paper, see above)
+  kPrinted,  // d(v_ad)/dt = +gamma e_ad (as printed; unstable, kept to demonstrate it)
 };
 
 struct RateDiGains {
   // 1/s, proportional gain K_p per axis (eq. 19). Closed-loop tuned, see README.md "Gains".
-  Eigen::Vector3d kp{37.5, 37.5, 37.5};
+  Eigen::Vector3d kp{37.5, 37.5, 20.0};
   // dimensionless, derivative gain K_d per axis (eq. 19). Designed time constant
-  // (1 + K_d)/K_p = 0.04 s with the defaults.
-  Eigen::Vector3d kd{0.5, 0.5, 0.5};
+  // (1 + K_d)/K_p = 0.04 s (roll, pitch) and 0.05 s (yaw) with the defaults. Yaw has no
+  // derivative: the reaction torque of accelerating rotors (plant option, on by default) makes
+  // the yaw torque respond ~37x faster than c_Q w^2 alone (a lead with its zero near 1.3 rad/s),
+  // and K_d > 0 on yaw then destabilises the loop (README.md "Yaw and the rotor reaction torque").
+  Eigen::Vector3d kd{0.5, 0.5, 0.0};
   // s, T_f of the first-order low-pass filter on the measured rate derivative (>= 0).
   double derivative_filter_time_constant = 0.0;
   // Adaptive vector on/off. Switching it off holds v_ad at zero (clears it).
   bool adaptive_enabled = true;
   AdaptationLaw adaptation_law = AdaptationLaw::kStable;
+  AdaptationError adaptation_error = AdaptationError::kReferenceModel;
   // 1/s, adaptation gain gamma per axis (v_ad in rad/s^2, e2 in rad/s). Must be >= 0.
-  Eigen::Vector3d gamma{100.0, 100.0, 100.0};
+  Eigen::Vector3d gamma{300.0, 300.0, 300.0};
   // rad/s^2, bound of |v_ad| per axis (> 0).
   Eigen::Vector3d v_ad_limit{10.0, 10.0, 5.0};
   // Include the rotor gyroscopic term -omega x h in F2 (needs RateInput::rotor_speeds).
@@ -102,14 +126,19 @@ class RateDi : public RateController {
   // Clears the adaptive vector only (dynamic_reconfigure "reset").
   void resetAdaptation();
   const Eigen::Vector3d& adaptiveVector() const { return v_ad_; }
+  const Eigen::Vector3d& referenceRate() const { return reference_rate_; }  // omega_ref, rad/s
   std::string name() const override { return "di"; }
 
  private:
+  void advanceReference(const Eigen::Vector3d& rate_cmd, double dt);
+
   RateModel model_;
   RateDiGains gains_;
   Eigen::Vector3d v_ad_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d previous_rate_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d rate_derivative_ = Eigen::Vector3d::Zero();  // filtered d(omega)/dt
+  Eigen::Vector3d reference_rate_ = Eigen::Vector3d::Zero();       // omega_ref
+  Eigen::Vector3d reference_acceleration_ = Eigen::Vector3d::Zero();  // omega_ref'
   bool has_previous_ = false;
 };
 

@@ -16,6 +16,7 @@ inline RateModel rateModelFromVehicle(const hexa_model::VehicleParams& p) {
   m.rotor_inertia = p.rotor_inertia;
   m.spin.resize(p.numRotors());
   for (int i = 0; i < p.numRotors(); ++i) m.spin(i) = hexa_model::spinSign(p.rotors[i].spin);
+  m.actuator_time_constant = p.motor.time_constant;
   m.validate();
   return m;
 }

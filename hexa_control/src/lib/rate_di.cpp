@@ -27,6 +27,8 @@ void RateModel::validate() const {
   Eigen::LLT<Eigen::Matrix3d> llt(inertia);
   require(llt.info() == Eigen::Success, "inertia must be positive definite");
   require(std::isfinite(rotor_inertia) && rotor_inertia >= 0.0, "rotor_inertia must be finite and >= 0");
+  require(std::isfinite(actuator_time_constant) && actuator_time_constant >= 0.0,
+          "actuator_time_constant must be finite and >= 0");
   for (int i = 0; i < spin.size(); ++i)
     require(spin(i) == 1.0 || spin(i) == -1.0, "spin entries must be +1 (CCW) or -1 (CW)");
 }
@@ -58,12 +60,33 @@ void RateDi::setGains(const RateDiGains& g) {
 
 void RateDi::reset() {
   v_ad_.setZero();
+  reference_rate_.setZero();
+  reference_acceleration_.setZero();
   previous_rate_.setZero();
   rate_derivative_.setZero();
   has_previous_ = false;
 }
 
 void RateDi::resetAdaptation() { v_ad_.setZero(); }
+
+void RateDi::advanceReference(const Eigen::Vector3d& rate_cmd, double dt) {
+  // T_a w'' + (1 + K_d) w' + K_p w = K_p w_c, semi-implicit Euler (exact enough at dt << T_a;
+  // T_a = 0: the first-order model, integrated exactly).
+  const double ta = model_.actuator_time_constant;
+  for (int i = 0; i < 3; ++i) {
+    const double kp = gains_.kp(i), damping = 1.0 + gains_.kd(i);
+    if (ta <= 0.0) {
+      const double decay = std::exp(-kp / damping * dt);
+      reference_rate_(i) = rate_cmd(i) + (reference_rate_(i) - rate_cmd(i)) * decay;
+      reference_acceleration_(i) = kp / damping * (rate_cmd(i) - reference_rate_(i));
+    } else {
+      // Implicit in the acceleration: stable for any dt.
+      const double force = kp * (rate_cmd(i) - reference_rate_(i));
+      reference_acceleration_(i) = (ta * reference_acceleration_(i) + dt * force) / (ta + dt * damping + dt * dt * kp);
+      reference_rate_(i) += dt * reference_acceleration_(i);
+    }
+  }
+}
 
 RateOutput RateDi::update(const RateInput& in, double dt) {
   require(allFinite(in.rate_cmd) && allFinite(in.rate), "rate_cmd and rate must be finite");
@@ -75,6 +98,8 @@ RateOutput RateDi::update(const RateInput& in, double dt) {
   if (!has_previous_ || gap) {
     previous_rate_ = in.rate;
     rate_derivative_.setZero();
+    reference_rate_ = in.rate;
+    reference_acceleration_.setZero();
     has_previous_ = true;
   } else if (advance) {
     const Eigen::Vector3d raw = (in.rate - previous_rate_) / dt;
@@ -87,17 +112,22 @@ RateOutput RateDi::update(const RateInput& in, double dt) {
   out.rate_error_derivative = -rate_derivative_;
   out.v_pd = gains_.kp.cwiseProduct(out.rate_error) + gains_.kd.cwiseProduct(out.rate_error_derivative);
 
-  // Adaptive vector (eqs. 21-23, sign discussed in rate_di.h).
+  // Adaptive vector (eqs. 21-23, sign and error discussed in rate_di.h).
   if (gains_.adaptive_enabled) {
     const double sign = gains_.adaptation_law == AdaptationLaw::kStable ? -1.0 : 1.0;
+    const bool reference = gains_.adaptation_error == AdaptationError::kReferenceModel;
     for (int i = 0; i < 3; ++i) {
       out.adaptation_frozen[i] = !advance || in.axis_saturated[i];
       if (out.adaptation_frozen[i]) continue;
-      const double next = v_ad_(i) + sign * gains_.gamma(i) * out.rate_error(i) * dt;
+      const double e_ad = reference ? reference_rate_(i) - in.rate(i) : out.rate_error(i);
+      const double next = v_ad_(i) + sign * gains_.gamma(i) * e_ad * dt;
       v_ad_(i) = std::clamp(next, -gains_.v_ad_limit(i), gains_.v_ad_limit(i));
     }
+    if (advance) advanceReference(in.rate_cmd, dt);
   } else {
     v_ad_.setZero();
+    reference_rate_ = in.rate;
+    reference_acceleration_.setZero();
   }
   out.v_ad = v_ad_;
   out.v = out.v_pd - out.v_ad;
