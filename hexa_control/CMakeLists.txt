@@ -11,6 +11,9 @@ find_package(catkin REQUIRED COMPONENTS hexa_model hexa_msgs roscpp nodelet plug
   dynamic_reconfigure geometry_msgs)
 find_package(Eigen3 REQUIRED)
 
+# Live gains of the nodelets (cfg/*.cfg, README "Live tuning").
+generate_dynamic_reconfigure_options(cfg/Attitude.cfg cfg/Rate.cfg cfg/Position.cfg)
+
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES hexa_control
@@ -23,11 +26,23 @@ file(GLOB HEXA_CONTROL_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 add_library(hexa_control ${HEXA_CONTROL_LIB_SOURCES})
 target_include_directories(hexa_control PUBLIC include ${EIGEN3_INCLUDE_DIRS})
 
-install(TARGETS hexa_control
+# Thin ROS wrappers (src/nodelets): message/parameter conversion around the library.
+add_library(hexa_control_nodelets
+  src/nodelets/attitude_nodelet.cpp
+  src/nodelets/rate_nodelet.cpp
+  src/nodelets/position_nodelet.cpp
+)
+target_include_directories(hexa_control_nodelets PRIVATE include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+target_link_libraries(hexa_control_nodelets hexa_control ${catkin_LIBRARIES})
+add_dependencies(hexa_control_nodelets ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS hexa_control hexa_control_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY cfg DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # Library tests: each test/lib/test_*.cpp is one gtest executable. Closed-loop tests fly the
@@ -43,4 +58,17 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${test_name} hexa_control ${catkin_LIBRARIES} ${hexa_allocation_LIBRARIES} gtest_main)
     target_compile_definitions(${test_name} PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
   endforeach()
+
+  # Nodelet tests (test/ros): each *.test loads nodelets into a manager; python test nodes feed
+  # synthetic states (or the real plant and allocation for the closed-loop smoke test).
+  find_package(rostest REQUIRED)
+  file(GLOB HEXA_CONTROL_ROS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/*.test)
+  foreach(ros_test ${HEXA_CONTROL_ROS_TESTS})
+    add_rostest(${ros_test} DEPENDENCIES hexa_control_nodelets)
+  endforeach()
+  # .cfg defaults = library defaults (no master needed).
+  catkin_add_gtest(test_cfg_defaults test/ros/test_cfg_defaults.cpp)
+  target_include_directories(test_cfg_defaults PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_cfg_defaults hexa_control ${catkin_LIBRARIES} gtest_main)
+  add_dependencies(test_cfg_defaults ${PROJECT_NAME}_gencfg)
 endif()

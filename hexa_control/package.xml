@@ -20,6 +20,7 @@
   <depend>geometry_msgs</depend>
   <test_depend>hexa_allocation</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rospy</test_depend>
   <test_depend>rosunit</test_depend>
 
   <export>

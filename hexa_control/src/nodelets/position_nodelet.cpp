@@ -1,0 +1,441 @@
+// hexa_control/Position: position_setpoint (geometry_msgs/PoseStamped) or a trajectory + state ->
+// attitude_setpoint (roll, pitch, yaw + THRUST_DIRECT thrust, same step and stamp as the state) +
+// position_status. Thin wrapper of the lecture-11 section-2 controllers of position_control.h and
+// the references of trajectory.h (README "Nodelets").
+//
+// Triggered by every fresh state (the position stage has one streamed input); the last valid
+// position setpoint is held (until the first one: the first state's position and yaw). With
+// ~trajectory circle (dynamic_reconfigure) a horizontal circle through the current reference
+// point is flown from the next step on; position setpoints are then ignored (warned) until
+// ~trajectory is set back to setpoint, which holds the circle's current point.
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include <boost/make_shared.hpp>
+#include <boost/thread/recursive_mutex.hpp>
+#include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+
+#include <Eigen/Geometry>
+#include <hexa_msgs/AttitudeSetpoint.h>
+#include <hexa_msgs/ControllerStatus.h>
+#include <hexa_msgs/PlantState.h>
+#include <hexa_msgs/conversions.h>
+#include <hexa_msgs/topics.h>
+
+#include "hexa_control/PositionConfig.h"
+#include "hexa_control/attitude_di.h"
+#include "hexa_control/position_control.h"
+#include "hexa_control/trajectory.h"
+#include "hexa_control/vehicle_model.h"
+#include "nodelet_common.h"
+
+namespace hexa_control {
+
+namespace nc = nodelet_common;
+
+constexpr double kNoLimit = 1e300;  // the library's "no saturation"
+
+struct PositionSettings {
+  std::string controller = "cascade";
+  std::string trajectory = "setpoint";
+  double bumpless_time = 0.05;
+  CascadeGains cascade;
+  TraditionalPidGains traditional;
+  PositionLimits limits;
+  double thrust_min_fraction = 0.1;
+  double thrust_max_fraction = 0.9;
+  double circle_radius = 2.0;
+  double circle_speed = 1.0;
+  double circle_ramp_time = 2.0;
+};
+
+struct PositionStage {
+  CascadePositionController cascade;
+  TraditionalPositionPid traditional;
+  RotationMatrixPositionController rotation;
+};
+
+struct PositionStepOutput {
+  Eigen::Vector3d y = Eigen::Vector3d::Zero();  // roll (rad), pitch (rad), thrust (N)
+  double yaw = 0.0;
+  bool valid = true;
+  bool tilt_saturated = false;
+};
+
+static PositionStepOutput runStage(PositionStage& st, const PositionSettings& s, const PositionReference& ref,
+                                   const PositionMeasurement& meas, const Eigen::Matrix3d& attitude, double dt) {
+  PositionStepOutput out;
+  if (s.controller == "rotation_matrix") {
+    const RotationCommand c = st.rotation.update(ref, meas, dt, attitude);
+    out.y << c.roll, c.pitch, c.thrust;
+    out.yaw = c.yaw;
+    out.valid = c.valid;
+    out.tilt_saturated = c.tilt_saturated;
+  } else {
+    const EulerAttitudeCommand c =
+        s.controller == "traditional" ? st.traditional.update(ref, meas, dt) : st.cascade.update(ref, meas, dt);
+    out.y << c.roll, c.pitch, c.thrust;
+    out.yaw = c.yaw;
+    out.valid = c.valid;
+    out.tilt_saturated = c.tilt_saturated;
+  }
+  return out;
+}
+
+class PositionNodelet : public nodelet::Nodelet {
+ private:
+  using Config = hexa_control::PositionConfig;
+  using ReconfigureServer = dynamic_reconfigure::Server<Config>;
+
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    try {
+      vehicle_ = nc::loadVehicle(pnh);
+      plant_.mass = vehicle_.mass;
+      plant_.gravity = vehicle_.gravity;
+      max_total_thrust_ = maxTotalThrust(vehicle_);
+      limits_ = nc::readSetpointLimits(pnh, max_total_thrust_);
+      pnh.param("max_horizontal_setpoint", max_horizontal_, 1000.0);
+      if (!(std::isfinite(max_horizontal_) && max_horizontal_ > 0.0))
+        throw std::invalid_argument("~max_horizontal_setpoint must be finite and > 0 m");
+      pnh.param("lockstep", lockstep_, true);
+      std::string tf_prefix;
+      pnh.param<std::string>("tf_prefix", tf_prefix, "");
+      world_frame_ = hexa_msgs::topics::kWorldFrame;
+      body_frame_ = tf_prefix + hexa_msgs::topics::kBodyFrame;
+      const PositionSettings defaults = withDerived(PositionSettings());
+      stage_ = std::make_unique<PositionStage>(
+          PositionStage{CascadePositionController(plant_, defaults.cascade, defaults.limits),
+                        TraditionalPositionPid(plant_, defaults.traditional, defaults.limits),
+                        RotationMatrixPositionController(plant_, defaults.cascade, defaults.limits)});
+    } catch (const std::exception& e) {
+      NODELET_FATAL("hexa_control/Position: %s", e.what());
+      throw;
+    }
+    attitude_pub_ = nh.advertise<hexa_msgs::AttitudeSetpoint>(hexa_msgs::topics::kAttitudeSetpoint, 10);
+    status_pub_ = nh.advertise<hexa_msgs::ControllerStatus>("position_status", 10);
+
+    reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh);
+    reconfigure_->setCallback(boost::bind(&PositionNodelet::onReconfigure, this, boost::placeholders::_1,
+                                          boost::placeholders::_2));
+    if (!in_force_) {
+      NODELET_FATAL("hexa_control/Position: the initial parameters were refused (see the error above)");
+      throw std::invalid_argument("hexa_control/Position: invalid initial parameters");
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      applySettings(*pending_);
+      pending_.reset();
+    }
+    const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+    state_sub_ = nh.subscribe(hexa_msgs::topics::kState, 10, &PositionNodelet::onState, this, hints);
+    setpoint_sub_ =
+        nh.subscribe(hexa_msgs::topics::kPositionSetpoint, 10, &PositionNodelet::onSetpoint, this, hints);
+    NODELET_INFO("hexa_control/Position: %s, controller %s, saturation %s", vehicle_.name.c_str(),
+                 in_force_->controller.c_str(),
+                 in_force_->limits.mode == SaturationMode::kPerAxis ? "per_axis" : "sat_gd");
+  }
+
+  // Fills the values that depend on the airframe (thrust limits in N).
+  PositionSettings withDerived(PositionSettings s) const {
+    s.limits.thrust_min = s.thrust_min_fraction * vehicle_.mass * vehicle_.gravity;
+    s.limits.thrust_max = s.thrust_max_fraction * max_total_thrust_;
+    return s;
+  }
+
+  static double limitOrNone(double v) { return v > 0.0 ? v : kNoLimit; }
+  static double noneAsZero(double v) { return v >= kNoLimit ? 0.0 : v; }
+
+  PositionSettings settingsFromConfig(const Config& c) const {
+    PositionSettings s;
+    s.controller = c.controller;
+    s.trajectory = c.trajectory;
+    s.bumpless_time = c.bumpless_time;
+    s.cascade.position_p = Eigen::Vector3d(c.position_p_xy, c.position_p_xy, c.position_p_z);
+    s.cascade.velocity_p = Eigen::Vector3d(c.velocity_p_xy, c.velocity_p_xy, c.velocity_p_z);
+    s.cascade.velocity_i = Eigen::Vector3d(c.velocity_i_xy, c.velocity_i_xy, c.velocity_i_z);
+    s.cascade.velocity_d = Eigen::Vector3d(c.velocity_d_xy, c.velocity_d_xy, c.velocity_d_z);
+    s.cascade.integral_limit = c.integral_limit;
+    s.cascade.derivative_cutoff = c.derivative_cutoff;
+    s.cascade.tilt_compensation = c.tilt_compensation;
+    s.traditional.kp = Eigen::Vector3d(c.pd_kp_xy, c.pd_kp_xy, c.pd_kp_z);
+    s.traditional.kd = Eigen::Vector3d(c.pd_kd_xy, c.pd_kd_xy, c.pd_kd_z);
+    s.traditional.tilt_compensation = c.tilt_compensation;
+    s.limits.mode = c.saturation == "per_axis" ? SaturationMode::kPerAxis : SaturationMode::kDirectionPreserving;
+    s.limits.tilt = c.tilt_limit;
+    s.limits.horizontal_velocity_error = limitOrNone(c.horizontal_velocity_error_limit);
+    s.limits.vertical_velocity_error = limitOrNone(c.vertical_velocity_error_limit);
+    s.limits.horizontal_acceleration = limitOrNone(c.horizontal_acceleration_limit);
+    s.limits.vertical_acceleration = limitOrNone(c.vertical_acceleration_limit);
+    s.thrust_min_fraction = c.thrust_min_fraction;
+    s.thrust_max_fraction = c.thrust_max_fraction;
+    s.circle_radius = c.circle_radius;
+    s.circle_speed = c.circle_speed;
+    s.circle_ramp_time = c.circle_ramp_time;
+    return withDerived(s);
+  }
+
+  static void configFromSettings(const PositionSettings& s, Config& c) {
+    c.controller = s.controller;
+    c.trajectory = s.trajectory;
+    c.bumpless_time = s.bumpless_time;
+    c.position_p_xy = s.cascade.position_p(0), c.position_p_z = s.cascade.position_p(2);
+    c.velocity_p_xy = s.cascade.velocity_p(0), c.velocity_p_z = s.cascade.velocity_p(2);
+    c.velocity_i_xy = s.cascade.velocity_i(0), c.velocity_i_z = s.cascade.velocity_i(2);
+    c.velocity_d_xy = s.cascade.velocity_d(0), c.velocity_d_z = s.cascade.velocity_d(2);
+    c.integral_limit = s.cascade.integral_limit;
+    c.derivative_cutoff = s.cascade.derivative_cutoff;
+    c.tilt_compensation = s.cascade.tilt_compensation;
+    c.pd_kp_xy = s.traditional.kp(0), c.pd_kp_z = s.traditional.kp(2);
+    c.pd_kd_xy = s.traditional.kd(0), c.pd_kd_z = s.traditional.kd(2);
+    c.saturation = s.limits.mode == SaturationMode::kPerAxis ? "per_axis" : "sat_gd";
+    c.tilt_limit = s.limits.tilt;
+    c.horizontal_velocity_error_limit = noneAsZero(s.limits.horizontal_velocity_error);
+    c.vertical_velocity_error_limit = noneAsZero(s.limits.vertical_velocity_error);
+    c.horizontal_acceleration_limit = noneAsZero(s.limits.horizontal_acceleration);
+    c.vertical_acceleration_limit = noneAsZero(s.limits.vertical_acceleration);
+    c.thrust_min_fraction = s.thrust_min_fraction;
+    c.thrust_max_fraction = s.thrust_max_fraction;
+    c.circle_radius = s.circle_radius;
+    c.circle_speed = s.circle_speed;
+    c.circle_ramp_time = s.circle_ramp_time;
+  }
+
+  void onReconfigure(Config& config, uint32_t /*level*/) {
+    const PositionSettings s = settingsFromConfig(config);
+    try {
+      if (s.controller != "cascade" && s.controller != "traditional" && s.controller != "rotation_matrix")
+        throw std::invalid_argument("controller must be cascade, traditional or rotation_matrix, not '" +
+                                    s.controller + "'");
+      if (s.trajectory != "setpoint" && s.trajectory != "circle")
+        throw std::invalid_argument("trajectory must be setpoint or circle, not '" + s.trajectory + "'");
+      if (config.saturation != "sat_gd" && config.saturation != "per_axis")
+        throw std::invalid_argument("saturation must be sat_gd or per_axis, not '" + config.saturation + "'");
+      validate(s.limits);
+      validate(s.cascade);
+      validate(s.traditional);
+      CircleTrajectory(Eigen::Vector3d::Zero(), s.circle_radius, s.circle_speed, 0.0, s.circle_ramp_time, 0.0);
+    } catch (const std::exception& e) {
+      NODELET_ERROR("hexa_control/Position: reconfigure refused, previous values stay in force: %s", e.what());
+      if (in_force_) configFromSettings(*in_force_, config);
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      pending_ = s;
+    }
+    in_force_ = s;
+    configFromSettings(s, config);
+  }
+
+  // Gains and limits are swapped keeping every integral (setGains keeps the state); a controller
+  // that becomes active starts from its own state; the output jump is faded out (bumpless_time).
+  void applySettings(const PositionSettings& s) {
+    PositionStage& st = *stage_;
+    st.cascade.setGains(s.cascade);
+    st.cascade.setLimits(s.limits);
+    st.traditional.setGains(s.traditional);
+    st.traditional.setLimits(s.limits);
+    st.rotation.setGains(s.cascade);
+    st.rotation.setLimits(s.limits);
+    if (s.controller != active_.controller) {
+      if (s.controller == "cascade") st.cascade.reset();
+      if (s.controller == "rotation_matrix") st.rotation.reset();
+    }
+    trajectory_change_ = s.trajectory != active_.trajectory || (s.trajectory == "circle" &&
+                         (s.circle_radius != active_.circle_radius || s.circle_speed != active_.circle_speed ||
+                          s.circle_ramp_time != active_.circle_ramp_time));
+    active_ = s;
+  }
+
+  // ---------------------------------------------------------------- inputs
+  std::string checkSetpoint(const geometry_msgs::PoseStamped& m, Eigen::Vector3d& p, double& yaw) const {
+    if (!m.header.frame_id.empty() && m.header.frame_id != world_frame_)
+      return "frame_id '" + m.header.frame_id + "' is not '" + world_frame_ + "' (no tf lookup here)";
+    if (!hexa_msgs::allFinite(m.pose.position) || !hexa_msgs::allFinite(m.pose.orientation))
+      return "not finite";
+    p = hexa_msgs::toEigen(m.pose.position);
+    if (std::abs(p.x()) > max_horizontal_ || std::abs(p.y()) > max_horizontal_)
+      return nc::outside("|x| or |y| (m)", std::max(std::abs(p.x()), std::abs(p.y())), 0.0, max_horizontal_);
+    if (p.z() < limits_.min_altitude || p.z() > limits_.max_altitude)
+      return nc::outside("z (m)", p.z(), limits_.min_altitude, limits_.max_altitude);
+    const Eigen::Quaterniond q = hexa_msgs::toEigen(m.pose.orientation);
+    if (std::abs(q.norm() - 1.0) > 0.01)
+      return "orientation is not a unit quaternion (norm " + std::to_string(q.norm()) +
+             "); give e.g. orientation: {w: 1.0} for yaw 0";
+    const Eigen::Quaterniond u = q.normalized();
+    yaw = std::atan2(2.0 * (u.w() * u.z() + u.x() * u.y()), 1.0 - 2.0 * (u.y() * u.y() + u.z() * u.z()));
+    return "";
+  }
+
+  void onSetpoint(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Eigen::Vector3d p;
+    double yaw = 0.0;
+    const std::string bad = checkSetpoint(*msg, p, yaw);
+    if (!bad.empty()) {
+      ++rejected_setpoints_;
+      NODELET_WARN_THROTTLE(1.0, "position_setpoint refused (%s): holding the last valid setpoint (%lu refused)",
+                            bad.c_str(), static_cast<unsigned long>(rejected_setpoints_));
+      return;
+    }
+    if (active_.trajectory != "setpoint") {
+      NODELET_WARN_THROTTLE(1.0, "position_setpoint ignored: trajectory '%s' is in force (dynparam set "
+                            "trajectory setpoint first)", active_.trajectory.c_str());
+      return;
+    }
+    target_ = SetpointTrajectory(p, yaw).sample(0.0);
+    have_target_ = true;
+  }
+
+  void onState(const hexa_msgs::PlantState::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::string bad = nc::checkState(*msg);
+    if (!bad.empty() || !hexa_msgs::allFinite(msg->orientation)) {
+      ++stale_states_;
+      NODELET_WARN_THROTTLE(1.0, "state step %lu not used (%s)", static_cast<unsigned long>(msg->step),
+                            bad.empty() ? "orientation not finite" : bad.c_str());
+      return;
+    }
+    const auto verdict = guard_.check(*msg);
+    if (verdict != nc::StateGuard::Verdict::kFresh) {
+      ++stale_states_;
+      NODELET_WARN_THROTTLE(1.0, "state step %lu not used: %s; %lu stale so far",
+                            static_cast<unsigned long>(msg->step), nc::verdictName(verdict),
+                            static_cast<unsigned long>(stale_states_));
+      return;
+    }
+    compute(*msg);
+  }
+
+  // ---------------------------------------------------------------- one step (under mutex_)
+  void compute(const hexa_msgs::PlantState& x) {
+    const double dt = guard_.accept(x);
+    const double t = x.header.stamp.toSec();
+    if (!have_target_) {
+      target_ = SetpointTrajectory(hexa_msgs::toEigen(x.position), x.euler.z).sample(0.0);
+      have_target_ = true;
+    }
+    std::optional<PositionStage> old_stage;
+    PositionSettings old_settings;
+    if (pending_) {
+      old_stage = *stage_;
+      old_settings = active_;
+      try {
+        applySettings(*pending_);
+      } catch (const std::exception& e) {
+        NODELET_ERROR("hexa_control/Position: settings not applied: %s", e.what());
+        *stage_ = *old_stage;
+        active_ = old_settings;
+        old_stage.reset();
+      }
+      pending_.reset();
+    }
+    if (trajectory_change_) {
+      trajectory_change_ = false;
+      if (active_.trajectory == "circle") {
+        // The circle passes through the current reference point, which is its phase-0 point.
+        const Eigen::Vector3d center = target_.position - Eigen::Vector3d(active_.circle_radius, 0.0, 0.0);
+        circle_ = std::make_unique<CircleTrajectory>(center, active_.circle_radius, active_.circle_speed, 0.0,
+                                                     active_.circle_ramp_time, target_.yaw);
+        circle_start_ = t;
+      } else {
+        circle_.reset();  // hold where the circle's reference was, at rest
+        target_.velocity.setZero();
+        target_.acceleration.setZero();
+      }
+    }
+    if (circle_) {
+      const TrajectorySample sample = circle_->sample(t - circle_start_);
+      if (sample.valid) target_ = sample;
+    }
+
+    PositionMeasurement meas;
+    meas.position = hexa_msgs::toEigen(x.position);
+    meas.velocity = hexa_msgs::toEigen(x.velocity);
+    meas.yaw = x.euler.z;
+    const Eigen::Matrix3d attitude = hexa_msgs::toEigen(x.orientation).normalized().toRotationMatrix();
+    const PositionReference ref = target_.reference();
+
+    const PositionStepOutput out = runStage(*stage_, active_, ref, meas, attitude, dt);
+    if (old_stage) fade_.addJump(runStage(*old_stage, old_settings, ref, meas, attitude, dt).y - out.y);
+    Eigen::Vector3d y = out.y + fade_.take(dt, active_.bumpless_time);
+    y(0) = std::clamp(y(0), -active_.limits.tilt, active_.limits.tilt);  // the fade never exceeds the tilt limit
+    y(1) = std::clamp(y(1), -active_.limits.tilt, active_.limits.tilt);
+    y(2) = std::clamp(y(2), active_.limits.thrust_min, active_.limits.thrust_max);
+    double yaw = out.yaw;
+    if (!y.allFinite() || !std::isfinite(yaw)) {
+      NODELET_ERROR_THROTTLE(1.0, "non-finite position command at step %lu replaced by level hover",
+                             static_cast<unsigned long>(x.step));
+      y << 0.0, 0.0, vehicle_.mass * vehicle_.gravity;
+      yaw = x.euler.z;
+    }
+    if (!out.valid) {
+      NODELET_WARN_THROTTLE(1.0, "position controller returned its safe command at step %lu",
+                            static_cast<unsigned long>(x.step));
+    }
+
+    auto cmd = boost::make_shared<hexa_msgs::AttitudeSetpoint>();
+    cmd->header.stamp = x.header.stamp;
+    cmd->header.frame_id = body_frame_;
+    cmd->step = x.step;
+    cmd->roll = y(0);
+    cmd->pitch = y(1);
+    cmd->yaw = wrapToPi(yaw);
+    cmd->thrust_mode = hexa_msgs::AttitudeSetpoint::THRUST_DIRECT;
+    cmd->thrust = y(2);
+    cmd->altitude = ref.position.z();  // informative only (THRUST_DIRECT)
+    attitude_pub_.publish(cmd);
+
+    auto status = boost::make_shared<hexa_msgs::ControllerStatus>();
+    status->header.stamp = x.header.stamp;
+    status->header.frame_id = world_frame_;
+    status->step = x.step;
+    status->controller = active_.controller;
+    status->stage = "position";
+    status->altitude_error = ref.position.z() - x.position.z;
+    status->thrust = y(2);
+    status->rejected_setpoints = rejected_setpoints_;
+    status->stale_states = stale_states_;
+    status_pub_.publish(status);
+  }
+
+  hexa_model::VehicleParams vehicle_;
+  PositionPlantConstants plant_;
+  double max_total_thrust_ = 0.0;
+  nc::SetpointLimits limits_;
+  double max_horizontal_ = 1000.0;
+  bool lockstep_ = true;
+  std::string world_frame_, body_frame_;
+
+  std::mutex mutex_;
+  std::unique_ptr<PositionStage> stage_;
+  PositionSettings active_;
+  std::optional<PositionSettings> pending_;
+  std::optional<PositionSettings> in_force_;
+  bool trajectory_change_ = false;
+  nc::BumplessFade<3> fade_;
+  nc::StateGuard guard_;
+  TrajectorySample target_;
+  bool have_target_ = false;
+  std::unique_ptr<CircleTrajectory> circle_;
+  double circle_start_ = 0.0;
+  std::uint64_t rejected_setpoints_ = 0;
+  std::uint64_t stale_states_ = 0;
+
+  ros::Publisher attitude_pub_, status_pub_;
+  ros::Subscriber state_sub_, setpoint_sub_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::shared_ptr<ReconfigureServer> reconfigure_;
+};
+
+}  // namespace hexa_control
+
+PLUGINLIB_EXPORT_CLASS(hexa_control::PositionNodelet, nodelet::Nodelet)

@@ -1,0 +1,523 @@
+// hexa_control/Rate: rate_setpoint + state (+ allocation_status of step k-1) -> torque_thrust +
+// rate_status. Thin wrapper of hexa_control::RateDi / RatePid / AltitudePid (docs/ARCHITECTURE.md
+// lockstep protocol, README "Nodelets").
+//
+// Triggering:
+//   ~setpoint_stream true and ~lockstep true: rate_setpoint k and state k are paired by step;
+//   otherwise every fresh state triggers a step with the last valid setpoint held (rate mode:
+//   the user's `rostopic pub`; until the first one: zero rates, altitude ~initial_altitude or the
+//   first state's height).
+//   ~lockstep && ~use_allocation_feedback: step k waits for allocation_status k-1 (the answer to
+//   this stage's own torque_thrust k-1), so the adaptation freeze does not depend on delivery
+//   order. If the plant republishes state k while we wait (its lockstep timeout), step k is
+//   computed without the feedback (warned) so the loop cannot dead-lock.
+#include <array>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include <boost/make_shared.hpp>
+#include <boost/thread/recursive_mutex.hpp>
+#include <dynamic_reconfigure/server.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+
+#include <hexa_msgs/AllocationStatus.h>
+#include <hexa_msgs/ControllerStatus.h>
+#include <hexa_msgs/PlantState.h>
+#include <hexa_msgs/RateSetpoint.h>
+#include <hexa_msgs/TorqueThrust.h>
+#include <hexa_msgs/conversions.h>
+#include <hexa_msgs/step_pairing.h>
+#include <hexa_msgs/topics.h>
+
+#include "hexa_control/RateConfig.h"
+#include "hexa_control/altitude_pid.h"
+#include "hexa_control/euler_pid.h"
+#include "hexa_control/rate_di.h"
+#include "hexa_control/vehicle_model.h"
+#include "nodelet_common.h"
+
+namespace hexa_control {
+
+namespace nc = nodelet_common;
+
+// Everything dynamic_reconfigure can change, as plain library structs.
+struct RateSettings {
+  std::string controller = "di";
+  double bumpless_time = 0.05;
+  RateDiGains di;
+  RatePidGains pid;
+  AltitudeGains altitude;
+  double thrust_max_fraction = 1.0;
+  bool reset_adaptation = false;  // one-shot, consumed by the step that applies it
+};
+
+// The controllers and the memory that goes with them (copyable: the bumpless transfer evaluates
+// a copy of the old stage on the step of a change).
+struct RateStage {
+  RateDi di;
+  RatePid pid;
+  AltitudePid altitude;
+  bool restart_di = false;   // first step after (re)activation: derivative memory restarts
+  bool restart_pid = false;
+  bool was_direct = true;    // previous step used a direct thrust (altitude PID idle)
+  double last_thrust = 0.0;  // N, thrust of the previous step
+};
+
+struct RateStepInput {
+  Eigen::Vector3d rate_cmd = Eigen::Vector3d::Zero();
+  hexa_msgs::RateSetpoint setpoint;  // thrust source
+  const hexa_msgs::PlantState* state = nullptr;
+  std::array<bool, 3> saturated{{false, false, false}};
+};
+
+struct RateStepOutput {
+  Eigen::Vector4d y = Eigen::Vector4d::Zero();  // torque (N m, FLU) and thrust (N)
+  RateOutput rate;
+  AltitudeOutput altitude;
+  bool altitude_loop = false;
+};
+
+// One step of the inner loop with the given stage and settings. dt: sim-time step (s).
+static RateStepOutput runStage(RateStage& st, const RateSettings& s, const RateStepInput& in, double dt) {
+  RateStepOutput out;
+  const hexa_msgs::PlantState& x = *in.state;
+  RateInput ri;
+  ri.rate_cmd = in.rate_cmd;
+  ri.rate = hexa_msgs::toEigen(x.angular_velocity);
+  ri.rotor_speeds = hexa_msgs::toEigen(x.rotor_speeds);
+  ri.axis_saturated = in.saturated;
+  if (s.controller == "pid") {
+    out.rate = st.pid.update(ri, st.restart_pid ? nc::kReactivationDt : dt);
+    st.restart_pid = false;
+  } else {
+    out.rate = st.di.update(ri, st.restart_di ? nc::kReactivationDt : dt);
+    st.restart_di = false;
+  }
+  double thrust = 0.0;
+  if (in.setpoint.thrust_mode == hexa_msgs::RateSetpoint::THRUST_DIRECT) {
+    thrust = in.setpoint.thrust;
+    st.was_direct = true;
+  } else {
+    if (st.was_direct) st.altitude.initializeFromThrust(st.last_thrust, x.euler.x, x.euler.y);  // bumpless
+    AltitudeInput ai;
+    ai.altitude_cmd = in.setpoint.altitude;
+    ai.altitude = x.position.z;
+    ai.vertical_velocity = x.velocity.z;
+    ai.roll = x.euler.x;
+    ai.pitch = x.euler.y;
+    out.altitude = st.altitude.update(ai, dt);
+    out.altitude_loop = true;
+    thrust = out.altitude.thrust;
+    st.was_direct = false;
+  }
+  st.last_thrust = thrust;
+  out.y << out.rate.torque, thrust;
+  return out;
+}
+
+class RateNodelet : public nodelet::Nodelet {
+ private:
+  using Config = hexa_control::RateConfig;
+  using ReconfigureServer = dynamic_reconfigure::Server<Config>;
+  using StatePtr = hexa_msgs::PlantState::ConstPtr;
+  using SetpointPtr = hexa_msgs::RateSetpoint::ConstPtr;
+
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    try {
+      vehicle_ = nc::loadVehicle(pnh);
+      max_total_thrust_ = maxTotalThrust(vehicle_);
+      limits_ = nc::readSetpointLimits(pnh, max_total_thrust_);
+      pnh.param("setpoint_stream", setpoint_stream_, false);
+      pnh.param("lockstep", lockstep_, true);
+      pnh.param("use_allocation_feedback", use_allocation_feedback_, true);
+      pnh.param("max_dt", max_dt_, kDefaultMaxDt);
+      if (!(std::isfinite(max_dt_) && max_dt_ > 0.0)) throw std::invalid_argument("~max_dt must be > 0 s");
+      if (pnh.hasParam("initial_altitude")) {
+        double z = 0.0;
+        pnh.getParam("initial_altitude", z);
+        if (!std::isfinite(z) || z < limits_.min_altitude || z > limits_.max_altitude)
+          throw std::invalid_argument(nc::outside("~initial_altitude (m)", z, limits_.min_altitude, limits_.max_altitude));
+        initial_altitude_ = z;
+      }
+      std::string tf_prefix;
+      pnh.param<std::string>("tf_prefix", tf_prefix, "");
+      body_frame_ = tf_prefix + hexa_msgs::topics::kBodyFrame;
+      const RateModel model = rateModelFromVehicle(vehicle_);
+      const AltitudeModel altitude_model = altitudeModelFromVehicle(vehicle_);
+      stage_ = std::make_unique<RateStage>(RateStage{RateDi(model), RatePid(), AltitudePid(altitude_model), false,
+                                                     false, true, vehicle_.mass * vehicle_.gravity});
+    } catch (const std::exception& e) {
+      NODELET_FATAL("hexa_control/Rate: %s", e.what());
+      throw;
+    }
+    wait_feedback_ = lockstep_ && use_allocation_feedback_;
+
+    torque_pub_ = nh.advertise<hexa_msgs::TorqueThrust>(hexa_msgs::topics::kTorqueThrust, 10);
+    status_pub_ = nh.advertise<hexa_msgs::ControllerStatus>(hexa_msgs::topics::kRateStatus, 10);
+
+    // The server reads every tunable from the parameter server (what launch files set), clamps
+    // it to the .cfg bounds and calls onReconfigure at once: the settings in force at the first
+    // step are those, and `dynparam get` shows them.
+    reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh);
+    reconfigure_->setCallback(boost::bind(&RateNodelet::onReconfigure, this, boost::placeholders::_1,
+                                          boost::placeholders::_2));
+    if (!in_force_) {
+      NODELET_FATAL("hexa_control/Rate: the initial parameters were refused (see the error above)");
+      throw std::invalid_argument("hexa_control/Rate: invalid initial parameters");
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      applySettings(*pending_);  // the start-up values: nothing to fade from
+      pending_.reset();
+    }
+
+    const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+    state_sub_ = nh.subscribe(hexa_msgs::topics::kState, 10, &RateNodelet::onState, this, hints);
+    setpoint_sub_ = nh.subscribe(hexa_msgs::topics::kRateSetpoint, 10, &RateNodelet::onSetpoint, this, hints);
+    if (use_allocation_feedback_) {
+      feedback_sub_ =
+          nh.subscribe(hexa_msgs::topics::kAllocationStatus, 10, &RateNodelet::onAllocationStatus, this, hints);
+    }
+    NODELET_INFO("hexa_control/Rate: %s, controller %s, %s setpoint, %s%s", vehicle_.name.c_str(),
+                 in_force_->controller.c_str(), setpoint_stream_ ? "streamed" : "user (held)",
+                 lockstep_ ? "lockstep" : "free-running",
+                 use_allocation_feedback_ ? (wait_feedback_ ? ", waits for allocation feedback" : ", allocation feedback")
+                                          : "");
+  }
+
+  // ---------------------------------------------------------------- dynamic_reconfigure
+  RateSettings settingsFromConfig(const Config& c) const {
+    RateSettings s;
+    s.controller = c.controller;
+    s.bumpless_time = c.bumpless_time;
+    s.di.kp = Eigen::Vector3d(c.K_p_roll, c.K_p_pitch, c.K_p_yaw);
+    s.di.kd = Eigen::Vector3d(c.K_d_roll, c.K_d_pitch, c.K_d_yaw);
+    s.di.derivative_filter_time_constant = c.derivative_filter;
+    s.di.gyro_compensation = c.gyro_compensation;
+    s.di.adaptive_enabled = c.adaptive;
+    s.di.adaptation_law = c.adaptation_law == "printed" ? AdaptationLaw::kPrinted : AdaptationLaw::kStable;
+    s.di.adaptation_error =
+        c.adaptation_error == "tracking_error" ? AdaptationError::kTrackingError : AdaptationError::kReferenceModel;
+    s.di.gamma = Eigen::Vector3d(c.gamma_roll, c.gamma_pitch, c.gamma_yaw);
+    s.di.v_ad_limit = Eigen::Vector3d(c.v_ad_limit_roll, c.v_ad_limit_pitch, c.v_ad_limit_yaw);
+    s.di.max_dt = max_dt_;
+    s.pid.kp = Eigen::Vector3d(c.pid_K_p_roll, c.pid_K_p_pitch, c.pid_K_p_yaw);
+    s.pid.ki = Eigen::Vector3d(c.pid_K_i_roll, c.pid_K_i_pitch, c.pid_K_i_yaw);
+    s.pid.kd = Eigen::Vector3d(c.pid_K_d_roll, c.pid_K_d_pitch, c.pid_K_d_yaw);
+    s.pid.derivative_filter_time_constant = c.pid_derivative_filter;
+    s.pid.integral_limit =
+        Eigen::Vector3d(c.pid_integral_limit_roll, c.pid_integral_limit_pitch, c.pid_integral_limit_yaw);
+    s.pid.max_dt = max_dt_;
+    s.altitude.kp = c.altitude_K_p;
+    s.altitude.ki = c.altitude_K_i;
+    s.altitude.kd = c.altitude_K_d;
+    s.altitude.integral_limit = c.altitude_integral_limit;
+    s.altitude.max_climb_acceleration = c.max_climb_acceleration;
+    s.altitude.max_descent_acceleration = c.max_descent_acceleration;
+    s.altitude.min_tilt_cosine = c.min_tilt_cosine;
+    s.altitude.thrust_min = c.thrust_min;
+    s.thrust_max_fraction = c.thrust_max_fraction;
+    s.altitude.thrust_max = c.thrust_max_fraction * max_total_thrust_;
+    s.altitude.max_dt = max_dt_;
+    s.reset_adaptation = c.reset_adaptive;
+    return s;
+  }
+
+  static void configFromSettings(const RateSettings& s, Config& c) {
+    c.controller = s.controller;
+    c.bumpless_time = s.bumpless_time;
+    c.K_p_roll = s.di.kp(0), c.K_p_pitch = s.di.kp(1), c.K_p_yaw = s.di.kp(2);
+    c.K_d_roll = s.di.kd(0), c.K_d_pitch = s.di.kd(1), c.K_d_yaw = s.di.kd(2);
+    c.derivative_filter = s.di.derivative_filter_time_constant;
+    c.gyro_compensation = s.di.gyro_compensation;
+    c.adaptive = s.di.adaptive_enabled;
+    c.adaptation_law = s.di.adaptation_law == AdaptationLaw::kPrinted ? "printed" : "stable";
+    c.adaptation_error = s.di.adaptation_error == AdaptationError::kTrackingError ? "tracking_error" : "reference_model";
+    c.gamma_roll = s.di.gamma(0), c.gamma_pitch = s.di.gamma(1), c.gamma_yaw = s.di.gamma(2);
+    c.v_ad_limit_roll = s.di.v_ad_limit(0), c.v_ad_limit_pitch = s.di.v_ad_limit(1);
+    c.v_ad_limit_yaw = s.di.v_ad_limit(2);
+    c.pid_K_p_roll = s.pid.kp(0), c.pid_K_p_pitch = s.pid.kp(1), c.pid_K_p_yaw = s.pid.kp(2);
+    c.pid_K_i_roll = s.pid.ki(0), c.pid_K_i_pitch = s.pid.ki(1), c.pid_K_i_yaw = s.pid.ki(2);
+    c.pid_K_d_roll = s.pid.kd(0), c.pid_K_d_pitch = s.pid.kd(1), c.pid_K_d_yaw = s.pid.kd(2);
+    c.pid_derivative_filter = s.pid.derivative_filter_time_constant;
+    c.pid_integral_limit_roll = s.pid.integral_limit(0), c.pid_integral_limit_pitch = s.pid.integral_limit(1);
+    c.pid_integral_limit_yaw = s.pid.integral_limit(2);
+    c.altitude_K_p = s.altitude.kp, c.altitude_K_i = s.altitude.ki, c.altitude_K_d = s.altitude.kd;
+    c.altitude_integral_limit = s.altitude.integral_limit;
+    c.max_climb_acceleration = s.altitude.max_climb_acceleration;
+    c.max_descent_acceleration = s.altitude.max_descent_acceleration;
+    c.min_tilt_cosine = s.altitude.min_tilt_cosine;
+    c.thrust_min = s.altitude.thrust_min;
+    c.thrust_max_fraction = s.thrust_max_fraction;
+    c.reset_adaptive = false;  // a button: always reads back false
+  }
+
+  // Validates the whole set on scratch controllers (the library throws on invalid values); only a
+  // valid set is handed to the compute path, which applies it at the start of the next step.
+  void onReconfigure(Config& config, uint32_t /*level*/) {
+    RateSettings s = settingsFromConfig(config);
+    try {
+      if (s.controller != "di" && s.controller != "pid")
+        throw std::invalid_argument("controller must be 'di' or 'pid', not '" + s.controller + "'");
+      if (config.adaptation_law != "stable" && config.adaptation_law != "printed")
+        throw std::invalid_argument("adaptation_law must be 'stable' or 'printed', not '" + config.adaptation_law + "'");
+      if (config.adaptation_error != "reference_model" && config.adaptation_error != "tracking_error")
+        throw std::invalid_argument("adaptation_error must be 'reference_model' or 'tracking_error', not '" +
+                                    config.adaptation_error + "'");
+      for (int i = 0; i < 3; ++i) {
+        if (s.di.kd(i) >= 1.0 && s.di.derivative_filter_time_constant <= 0.0)
+          throw std::invalid_argument("K_d >= 1 needs derivative_filter > 0 (the discrete loop is unstable, rate_di.h)");
+      }
+      RateDi(rateModelFromVehicle(vehicle_), s.di);
+      RatePid pid_check(s.pid);
+      AltitudePid(altitudeModelFromVehicle(vehicle_), s.altitude);
+      (void)pid_check;
+    } catch (const std::exception& e) {
+      NODELET_ERROR("hexa_control/Rate: reconfigure refused, previous values stay in force: %s", e.what());
+      if (in_force_) configFromSettings(*in_force_, config);
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (pending_ && pending_->reset_adaptation) s.reset_adaptation = true;  // not yet consumed
+      pending_ = s;
+    }
+    in_force_ = s;
+    in_force_->reset_adaptation = false;
+    configFromSettings(*in_force_, config);
+  }
+
+  // Applies pending settings (under mutex_) to the stage. Bumpless rules (README "Live tuning"):
+  // gains are swapped keeping v_ad, integrals and derivative memory; a controller that becomes
+  // active keeps its adaptive/integral state from when it was last active and restarts its
+  // derivative memory; the altitude integral is rescaled so that K_i * integral is unchanged.
+  void applySettings(const RateSettings& s) {
+    RateStage& st = *stage_;
+    st.di.setGains(s.di);
+    if (s.reset_adaptation) st.di.resetAdaptation();
+    st.pid.setGains(s.pid);
+    const double old_ki = st.altitude.gains().ki;
+    const double ki_integral = old_ki * st.altitude.integral();
+    st.altitude.setGains(s.altitude);
+    if (old_ki > 0.0 && s.altitude.ki > 0.0) {
+      // initializeFromThrust at zero tilt presets K_i * integral = thrust / m - g.
+      st.altitude.initializeFromThrust(vehicle_.mass * (vehicle_.gravity + ki_integral), 0.0, 0.0);
+    }
+    if (s.controller != active_.controller) {
+      if (s.controller == "pid") st.restart_pid = true;
+      else st.restart_di = true;
+    }
+    active_ = s;
+    active_.reset_adaptation = false;
+  }
+
+  // ---------------------------------------------------------------- inputs
+  void onSetpoint(const SetpointPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (setpoint_stream_ && lockstep_) {
+      if (auto pair = pairing_.addB(msg)) candidate(pair->first, pair->second);
+      return;
+    }
+    acceptSetpoint(*msg);
+  }
+
+  void onState(const StatePtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (pending_step_) {
+      if (msg->step == pending_step_->first->step) {
+        NODELET_WARN_THROTTLE(1.0,
+                              "allocation_status of step %lu did not arrive before the plant republished state "
+                              "%lu: computing without the saturation feedback",
+                              static_cast<unsigned long>(msg->step - 1), static_cast<unsigned long>(msg->step));
+        auto p = *pending_step_;
+        pending_step_.reset();
+        compute(p.first, p.second, false);
+        return;
+      }
+      if (msg->step > pending_step_->first->step) {  // the plant moved on: do not leave a step unanswered
+        auto p = *pending_step_;
+        pending_step_.reset();
+        compute(p.first, p.second, false);
+      }
+    }
+    const std::string bad = nc::checkState(*msg);
+    if (!bad.empty()) {
+      ++stale_states_;
+      NODELET_WARN_THROTTLE(1.0, "state step %lu not used (%s); %lu states not used so far",
+                            static_cast<unsigned long>(msg->step), bad.c_str(),
+                            static_cast<unsigned long>(stale_states_));
+      return;
+    }
+    const auto verdict = guard_.check(*msg);
+    if (verdict != nc::StateGuard::Verdict::kFresh) {
+      ++stale_states_;
+      NODELET_WARN_THROTTLE(1.0, "state step %lu not used: %s (last computed step %lu); %lu stale so far",
+                            static_cast<unsigned long>(msg->step), nc::verdictName(verdict),
+                            static_cast<unsigned long>(guard_.lastStep()),
+                            static_cast<unsigned long>(stale_states_));
+      return;
+    }
+    if (setpoint_stream_ && lockstep_) {
+      if (auto pair = pairing_.addA(msg)) candidate(pair->first, pair->second);
+      return;
+    }
+    candidate(msg, nullptr);
+  }
+
+  void onAllocationStatus(const hexa_msgs::AllocationStatus::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    feedback_step_ = msg->step;
+    have_feedback_ = true;
+    feedback_saturated_ = {{bool(msg->axis_saturated[hexa_msgs::AllocationStatus::AXIS_ROLL]),
+                            bool(msg->axis_saturated[hexa_msgs::AllocationStatus::AXIS_PITCH]),
+                            bool(msg->axis_saturated[hexa_msgs::AllocationStatus::AXIS_YAW])}};
+    if (pending_step_ && msg->step + 1 == pending_step_->first->step) {
+      auto p = *pending_step_;
+      pending_step_.reset();
+      compute(p.first, p.second, true);
+    }
+  }
+
+  bool feedbackReadyFor(std::uint64_t step) const { return have_feedback_ && feedback_step_ + 1 == step; }
+
+  // A step's inputs are complete except possibly the allocation feedback of step k-1.
+  void candidate(const StatePtr& state, const SetpointPtr& setpoint) {
+    const bool needs_feedback = wait_feedback_ && guard_.hasComputed() && guard_.lastStep() + 1 == state->step;
+    if (needs_feedback && !feedbackReadyFor(state->step)) {
+      pending_step_ = std::make_pair(state, setpoint);
+      return;
+    }
+    compute(state, setpoint, feedbackReadyFor(state->step));
+  }
+
+  void acceptSetpoint(const hexa_msgs::RateSetpoint& sp) {
+    const std::string bad = nc::checkRateSetpoint(sp, limits_);
+    if (bad.empty()) {
+      held_ = sp;
+      have_setpoint_ = true;
+      return;
+    }
+    ++rejected_setpoints_;
+    NODELET_WARN_THROTTLE(1.0, "rate_setpoint refused (%s): holding the last valid setpoint (%lu refused so far)",
+                          bad.c_str(), static_cast<unsigned long>(rejected_setpoints_));
+  }
+
+  // ---------------------------------------------------------------- one step (under mutex_)
+  void compute(const StatePtr& state, const SetpointPtr& setpoint, bool use_feedback) {
+    const hexa_msgs::PlantState& x = *state;
+    if (guard_.check(x) != nc::StateGuard::Verdict::kFresh) return;  // e.g. computed meanwhile
+    if (setpoint) acceptSetpoint(*setpoint);
+    if (!have_setpoint_) {
+      // Rate mode before the first setpoint: zero rates, hold the initial altitude.
+      held_ = hexa_msgs::RateSetpoint();
+      held_.thrust_mode = hexa_msgs::RateSetpoint::THRUST_FROM_ALTITUDE;
+      held_.altitude = initial_altitude_ ? *initial_altitude_ : x.position.z;
+      initial_altitude_ = held_.altitude;
+      have_setpoint_ = true;
+    }
+    const double dt = guard_.accept(x);
+
+    RateStepInput in;
+    in.rate_cmd = hexa_msgs::toEigen(held_.body_rate);
+    in.setpoint = held_;
+    in.state = &x;
+    if (use_feedback || (!lockstep_ && have_feedback_)) in.saturated = feedback_saturated_;
+
+    std::optional<RateStage> old_stage;
+    RateSettings old_settings;
+    if (pending_) {
+      old_stage = *stage_;
+      old_settings = active_;
+      try {
+        applySettings(*pending_);
+      } catch (const std::exception& e) {  // validated in the callback; kept as a last line of defence
+        NODELET_ERROR("hexa_control/Rate: settings not applied: %s", e.what());
+        *stage_ = *old_stage;
+        active_ = old_settings;
+        old_stage.reset();
+      }
+      pending_.reset();
+    }
+    const RateStepOutput out = runStage(*stage_, active_, in, dt);
+    if (old_stage) fade_.addJump(runStage(*old_stage, old_settings, in, dt).y - out.y);
+    Eigen::Vector4d y = out.y + fade_.take(dt, active_.bumpless_time);
+    y(3) = std::clamp(y(3), 0.0, max_total_thrust_);
+    if (!y.allFinite()) {  // cannot happen with finite inputs; never publish it
+      ++nonfinite_outputs_;
+      NODELET_ERROR_THROTTLE(1.0, "non-finite torque/thrust at step %lu replaced by zero torque and hover thrust",
+                             static_cast<unsigned long>(x.step));
+      stage_->di.reset();
+      stage_->pid.reset();
+      y << 0.0, 0.0, 0.0, vehicle_.mass * vehicle_.gravity;
+    }
+
+    auto cmd = boost::make_shared<hexa_msgs::TorqueThrust>();
+    cmd->header.stamp = x.header.stamp;
+    cmd->header.frame_id = body_frame_;
+    cmd->step = x.step;
+    cmd->torque = hexa_msgs::toVector3Msg(y.head<3>());
+    cmd->thrust = y(3);
+    torque_pub_.publish(cmd);
+
+    auto status = boost::make_shared<hexa_msgs::ControllerStatus>();
+    status->header = cmd->header;
+    status->step = x.step;
+    status->controller = active_.controller;
+    status->stage = "rate";
+    status->rate_command = hexa_msgs::toVector3Msg(in.rate_cmd);
+    status->rate_error = hexa_msgs::toVector3Msg(out.rate.rate_error);
+    status->v_pd = hexa_msgs::toVector3Msg(out.rate.v_pd);
+    status->v_ad = hexa_msgs::toVector3Msg(out.rate.v_ad);
+    for (int i = 0; i < 3; ++i) status->adaptation_frozen[i] = out.rate.adaptation_frozen[i];
+    status->altitude_error = out.altitude_loop ? out.altitude.error : 0.0;
+    status->thrust = y(3);
+    status->rejected_setpoints = rejected_setpoints_;
+    status->stale_states = stale_states_;
+    status_pub_.publish(status);
+  }
+
+  // Parameters and model.
+  hexa_model::VehicleParams vehicle_;
+  double max_total_thrust_ = 0.0;
+  nc::SetpointLimits limits_;
+  bool setpoint_stream_ = false;
+  bool lockstep_ = true;
+  bool use_allocation_feedback_ = true;
+  bool wait_feedback_ = true;
+  double max_dt_ = kDefaultMaxDt;
+  std::string body_frame_;
+
+  std::mutex mutex_;  // guards everything below except in_force_ (reconfigure thread only)
+  std::unique_ptr<RateStage> stage_;
+  RateSettings active_;                  // in force in the compute path
+  std::optional<RateSettings> pending_;  // accepted by the reconfigure callback, applied next step
+  std::optional<RateSettings> in_force_;  // what the reconfigure server reports (reconfigure thread)
+  nc::BumplessFade<4> fade_;
+  nc::StateGuard guard_;
+  hexa_msgs::StepPairing<StatePtr, SetpointPtr> pairing_;
+  std::optional<std::pair<StatePtr, SetpointPtr>> pending_step_;  // waiting for allocation feedback
+  hexa_msgs::RateSetpoint held_;
+  bool have_setpoint_ = false;
+  std::optional<double> initial_altitude_;
+  bool have_feedback_ = false;
+  std::uint64_t feedback_step_ = 0;
+  std::array<bool, 3> feedback_saturated_{{false, false, false}};
+  std::uint64_t rejected_setpoints_ = 0;
+  std::uint64_t stale_states_ = 0;
+  std::uint64_t nonfinite_outputs_ = 0;
+
+  ros::Publisher torque_pub_, status_pub_;
+  ros::Subscriber state_sub_, setpoint_sub_, feedback_sub_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::shared_ptr<ReconfigureServer> reconfigure_;
+};
+
+}  // namespace hexa_control
+
+PLUGINLIB_EXPORT_CLASS(hexa_control::RateNodelet, nodelet::Nodelet)

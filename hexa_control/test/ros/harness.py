@@ -1,0 +1,114 @@
+"""Synthetic-plant harness for the hexa_control nodelet rostests: publishes PlantState messages
+with chosen step/stamp/attitude/rates and collects the nodelet's answers by step. No plant needed.
+"""
+import math
+import threading
+import time
+
+import rospy
+from hexa_msgs.msg import AllocationStatus, ControllerStatus, PlantState
+
+HOVER_SPEED = 3795.0  # rad/s, hexa_x_paper hover (only used to fill rotor_speeds)
+
+
+def make_state(step, stamp, euler=(0.0, 0.0, 0.0), rates=(0.0, 0.0, 0.0), z=1.0, vz=0.0, rotors=6):
+    s = PlantState()
+    s.header.stamp = rospy.Time.from_sec(stamp)
+    s.header.frame_id = "world"
+    s.step = step
+    s.position.z = z
+    s.velocity.z = vz
+    s.euler.x, s.euler.y, s.euler.z = euler
+    cr, sr = math.cos(euler[0] / 2), math.sin(euler[0] / 2)
+    cp, sp = math.cos(euler[1] / 2), math.sin(euler[1] / 2)
+    cy, sy = math.cos(euler[2] / 2), math.sin(euler[2] / 2)
+    s.orientation.w = cr * cp * cy + sr * sp * sy
+    s.orientation.x = sr * cp * cy - cr * sp * sy
+    s.orientation.y = cr * sp * cy + sr * cp * sy
+    s.orientation.z = cr * cp * sy - sr * sp * cy
+    s.angular_velocity.x, s.angular_velocity.y, s.angular_velocity.z = rates
+    s.rotor_speeds = [HOVER_SPEED] * rotors
+    return s
+
+
+class Collector(object):
+    """Subscribes to a topic and keeps every message, indexed by its `step` field."""
+
+    def __init__(self, topic, msg_type):
+        self._lock = threading.Lock()
+        self._cond = threading.Condition(self._lock)
+        self.messages = []
+        self.sub = rospy.Subscriber(topic, msg_type, self._cb, queue_size=1000, tcp_nodelay=True)
+
+    def _cb(self, msg):
+        with self._cond:
+            self.messages.append(msg)
+            self._cond.notify_all()
+
+    def count(self, step):
+        with self._lock:
+            return sum(1 for m in self.messages if m.step == step)
+
+    def wait_for(self, step, timeout=3.0):
+        """The first message with this step, or None after `timeout` s (wall)."""
+        deadline = time.time() + timeout
+        with self._cond:
+            while True:
+                for m in self.messages:
+                    if m.step == step:
+                        return m
+                left = deadline - time.time()
+                if left <= 0:
+                    return None
+                self._cond.wait(left)
+
+    def last(self):
+        with self._lock:
+            return self.messages[-1] if self.messages else None
+
+
+def wait_connected(pub, sub_collectors, timeout=10.0):
+    """Waits until `pub` has a subscriber and every collector is connected to a publisher."""
+    deadline = time.time() + timeout
+    while time.time() < deadline and not rospy.is_shutdown():
+        if pub.get_num_connections() > 0 and all(c.sub.get_num_connections() > 0 for c in sub_collectors):
+            return True
+        time.sleep(0.05)
+    return False
+
+
+def allocation_status(step, saturated=(False, False, False)):
+    a = AllocationStatus()
+    a.step = step
+    a.axis_saturated = [False, saturated[0], saturated[1], saturated[2]]
+    a.axis_controllable = [True] * 4
+    return a
+
+
+def finite(*values):
+    return all(math.isfinite(v) for v in values)
+
+
+def dynparam_get(node, timeout=10.0):
+    """What `rosrun dynamic_reconfigure dynparam get <node>` prints: a fresh client reads the
+    latched parameter_updates of the server (a long-lived client's cache may lag an update)."""
+    import dynamic_reconfigure.client
+    client = dynamic_reconfigure.client.Client(node, timeout=timeout)
+    try:
+        return client.get_configuration(timeout=timeout)
+    finally:
+        client.close()
+
+
+def load_fails(manager, name, nodelet_type):
+    """Asks `manager` to load a nodelet; True when the load is refused (onInit threw)."""
+    from nodelet.srv import NodeletLoad, NodeletLoadRequest
+    rospy.wait_for_service(manager + "/load_nodelet", timeout=10)
+    load = rospy.ServiceProxy(manager + "/load_nodelet", NodeletLoad)
+    req = NodeletLoadRequest()
+    req.name = name
+    req.type = nodelet_type
+    try:
+        return not load(req).success
+    except rospy.ServiceException:
+        return True  # the manager's service reports the exception thrown from onInit
