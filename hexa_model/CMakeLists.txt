@@ -66,7 +66,8 @@ if(CATKIN_ENABLE_TESTING)
 
   # Nodelet tier: the plant loaded into a manager (rostest picks a free master port).
   find_package(rostest REQUIRED)
-  add_rostest(test/plant_hz.test)
+  add_rostest(test/plant_hz.test DEPENDENCIES hexa_model_nodelets)
+  add_rostest(test/plant_startup.test DEPENDENCIES hexa_model_nodelets)
   add_rostest_gtest(test_plant_lockstep test/plant_lockstep.test test/test_plant_lockstep.cpp)
   target_include_directories(test_plant_lockstep PRIVATE include ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_plant_lockstep hexa_model ${catkin_LIBRARIES} gtest)

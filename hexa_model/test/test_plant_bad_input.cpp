@@ -38,7 +38,7 @@ bool finite(const hexa_msgs::PlantState& s) {
   return ok;
 }
 
-// Drives one plant: answers each state once, with the scripted (possibly bad) command.
+// Drives one plant: answers each state with the scripted (possibly bad) command.
 template <class Cmd>
 class Driver {
  public:
@@ -55,7 +55,8 @@ class Driver {
 
  private:
   void stateCallback(const hexa_msgs::PlantState::ConstPtr& s) {
-    if (states_.count(s->step)) return;
+    // A republished state means our answer was lost (e.g. sent before the plant had connected
+    // to our new publisher): answer it again.
     states_[s->step] = s;
     if (s->step < kLastStep) script_(s->step, static_cast<int>(s->rotor_speeds.size()), pub_);
   }

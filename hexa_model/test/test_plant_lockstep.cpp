@@ -44,9 +44,12 @@ class Driver {
 
  private:
   void callback(const hexa_msgs::PlantState::ConstPtr& s) {
-    if (states_.count(s->step)) {
-      ++republished_;  // a lockstep timeout republish; answered already
-      return;
+    auto known = states_.find(s->step);
+    if (known != states_.end()) {
+      // Republished after a lockstep timeout: our answer was lost (sent before the plant had
+      // connected to our publisher). Same content expected; answer again.
+      ++republished_;
+      EXPECT_EQ(known->second->position.z, s->position.z);
     }
     states_[s->step] = s;
     if (s->step >= kSteps) return;
