@@ -448,6 +448,7 @@ def play(scenario, state, clock, publish, log=lambda text: None):
     Returns the list of (event, sim time published) and the sim time at which it ended, which is
     None for a scenario without end. Never reads wall time."""
     start = clock.now()
+    log("scenario start at sim t = %.3f s" % start)
     sent = []
     last_index = None
     for e in scenario.events:

@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """rostest: the scenario player publishes at the scenario's SIM times.
 
-This node is the fake plant: it publishes /clock and `state` in 1 ms sim steps at four times
-real time (so wall time and sim time disagree) and collects what the player publishes."""
+This node is the fake plant: it publishes `state` in 1 ms sim steps at four times real time (so
+wall time and sim time disagree), /clock 100 s ahead of the states (so a player following /clock
+instead of its vehicle's state stamps fails), and collects what the player publishes."""
 import math
 import sys
 import threading
@@ -44,7 +45,9 @@ class PlayerTest(unittest.TestCase):
         while self.sim_ns < end and not rospy.is_shutdown():
             stamp = rospy.Time(0, 0)
             stamp.secs, stamp.nsecs = divmod(self.sim_ns, 1000000000)
-            self.clock_pub.publish(Clock(clock=stamp))
+            # /clock runs 100 s ahead of the states: the player must follow its vehicle's own
+            # state stamps (with several vehicles only one plant publishes /clock).
+            self.clock_pub.publish(Clock(clock=stamp + rospy.Duration(100)))
             s = PlantState()
             s.header.stamp = stamp
             s.step = step
@@ -74,6 +77,7 @@ class PlayerTest(unittest.TestCase):
         stamps = [m.header.stamp.to_sec() for _, m, _ in got]
         start = stamps[0] - 0.5  # the scenario start, recovered from the first event
         self.assertGreaterEqual(start, START)
+        self.assertLess(start, START + 40.0)  # vehicle time, not the /clock 100 s ahead
         # Later events keep the scenario's spacing in sim time. The player wakes on /clock, so
         # an event goes out at the first clock >= its time; Python's wake-up latency at 4x real
         # time may cost a few steps, never an early publication.
