@@ -46,7 +46,11 @@
   <arg name="_motor_input" value="$(eval motor_input if motor_input in ('throttle', 'rotor_speed') else arg('motor_input must be throttle or rotor_speed, not ' + str(motor_input)))"/>
 
   <arg name="_cmd" value="$(eval 'load' if one_manager else 'standalone')"/>
-  <arg name="_manager" value="$(eval 'manager' if one_manager else '')"/>
+  <!-- No bond: on a loaded machine a manager busy with a free-running lockstep can miss the
+       bond heartbeats for seconds, and a broken bond unloads the nodelet mid-run. The manager is
+       required (its death ends the launch) and a failed load still exits the loader with an
+       error (required), so nothing is lost by it. -->
+  <arg name="_manager" value="$(eval 'manager --no-bond' if one_manager else '')"/>
 
   <group ns="$(arg ns)">
     <node if="$(arg one_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager"
