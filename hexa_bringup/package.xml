@@ -23,9 +23,9 @@
   <depend>rosgraph_msgs</depend>
 
   <!-- The stages sim.launch loads. -->
-  <exec_depend>hexa_model</exec_depend>
-  <exec_depend>hexa_allocation</exec_depend>
-  <exec_depend>hexa_control</exec_depend>
+  <depend>hexa_model</depend>
+  <depend>hexa_allocation</depend>
+  <depend>hexa_control</depend>
   <exec_depend>hexa_rviz</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>rospy</exec_depend>

@@ -209,6 +209,8 @@ class LatencyProbe : public nodelet::Nodelet {
     }
     const long i = slot(m->step);
     if (i >= 0 && state_time_[i] == Clock::time_point()) state_time_[i] = now;  // first arrival
+    // A state past the window: every answer inside it has had its chance (lockstep).
+    if (!done_ && m->step >= first_step_ + warmup_ + measure_) report();
   }
 
   void onCommand(const hexa_msgs::MotorCommand::ConstPtr& m) {
@@ -227,8 +229,17 @@ class LatencyProbe : public nodelet::Nodelet {
       if (state_time_[i] == Clock::time_point() || cmd_time_[i] == Clock::time_point()) continue;
       latency_us.push_back(std::chrono::duration<double, std::micro>(cmd_time_[i] - state_time_[i]).count());
     }
-    const double span = std::chrono::duration<double>(state_time_[measure_ - 1] - state_time_[0]).count();
-    const double steps_per_s = span > 0.0 ? static_cast<double>(measure_ - 1) / span : 0.0;
+    // Steps/s over the states received in the window (first to last arrival).
+    std::size_t first = measure_, last = 0, received = 0;
+    for (std::size_t i = 0; i < measure_; ++i) {
+      if (state_time_[i] == Clock::time_point()) continue;
+      first = std::min(first, i);
+      last = i;
+      ++received;
+    }
+    const double span = received > 1
+        ? std::chrono::duration<double>(state_time_[last] - state_time_[first]).count() : 0.0;
+    const double steps_per_s = span > 0.0 ? static_cast<double>(last - first) / span : 0.0;
     std::sort(latency_us.begin(), latency_us.end());
     auto pct = [&](double p) {
       if (latency_us.empty()) return 0.0;
@@ -239,9 +250,9 @@ class LatencyProbe : public nodelet::Nodelet {
     char json[512];
     std::snprintf(json, sizeof(json),
                   "{\"steps_per_s\": %.1f, \"latency_p50_us\": %.1f, \"latency_p99_us\": %.1f, "
-                  "\"latency_max_us\": %.1f, \"samples\": %zu, \"first_step\": %llu}\n",
+                  "\"latency_max_us\": %.1f, \"samples\": %zu, \"states\": %zu, \"first_step\": %llu}\n",
                   steps_per_s, pct(50.0), pct(99.0), latency_us.empty() ? 0.0 : latency_us.back(),
-                  latency_us.size(), static_cast<unsigned long long>(first_step_ + warmup_));
+                  latency_us.size(), received, static_cast<unsigned long long>(first_step_ + warmup_));
     NODELET_INFO("%s", json);
     if (!output_.empty()) {
       const std::string tmp = output_ + ".tmp";
