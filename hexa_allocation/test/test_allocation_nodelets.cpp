@@ -103,8 +103,7 @@ class Harness {
     while (ros::WallTime::now() < end) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        if (motor_.count(step) &&
-            (!allocation || (speeds_.count(step) && status_.count(step)))) {
+        if (motor_.count(step) && (!allocation || (speeds_.count(step) && status_.count(step)))) {
           return true;
         }
       }
@@ -221,8 +220,8 @@ TEST_F(AllocationNodelets, BadDemandsNeverReachTheMotors) {
   struct Bad {
     double thrust, tx, ty, tz;
   };
-  const std::vector<Bad> bad = {{nan, 0, 0, 0}, {kHover, inf, 0, 0}, {kHover, 0, -inf, 0},
-                                {kHover, 0, 0, nan}, {1e6, 0, 0, 0},   {kHover, 1e5, 0, 0},
+  const std::vector<Bad> bad = {{nan, 0, 0, 0},      {kHover, inf, 0, 0}, {kHover, 0, -inf, 0},
+                                {kHover, 0, 0, nan}, {1e6, 0, 0, 0},      {kHover, 1e5, 0, 0},
                                 {-1e6, 0, 0, 0}};
   for (const Bad& b : bad) {
     ++k;
@@ -250,9 +249,10 @@ TEST_F(AllocationNodelets, BadSpeedCommandsAreReplacedNotForwarded) {
   Harness& h = *harness_;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   // Steps answered by this test's own (bad) rotor_speed_cmd, no torque_thrust.
-  const std::vector<std::vector<double>> bad = {
-      std::vector<double>(5, 3000.0), std::vector<double>(7, 3000.0),
-      {3000, nan, 3000, 3000, 3000, 3000}, {}};
+  const std::vector<std::vector<double>> bad = {std::vector<double>(5, 3000.0),
+                                                std::vector<double>(7, 3000.0),
+                                                {3000, nan, 3000, 3000, 3000, 3000},
+                                                {}};
   std::uint64_t k = 400;
   for (const auto& speeds : bad) {
     ++k;

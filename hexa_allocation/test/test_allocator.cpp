@@ -107,9 +107,9 @@ TEST_P(Strategies, RotorOneFailedFiveRotorsDeliverThrustAndRollPitch) {
   EXPECT_FALSE(alloc->axisControllable()[kYaw]);
   int checked = 0;
   for (double thrust_factor : {0.8, 1.0, 1.3}) {
-    for (double tx : {-2.0, -0.5, 0.0, 0.5, 2.0}) {      // N m
-      for (double ty : {-2.0, -0.5, 0.0, 0.5, 2.0}) {    // N m
-        for (double tz : {-0.2, 0.0, 0.2}) {             // N m (yaw: cannot be met)
+    for (double tx : {-2.0, -0.5, 0.0, 0.5, 2.0}) {    // N m
+      for (double ty : {-2.0, -0.5, 0.0, 0.5, 2.0}) {  // N m
+        for (double tz : {-0.2, 0.0, 0.2}) {           // N m (yaw: cannot be met)
           const Eigen::Vector4d d(thrust_factor * hoverThrust(p), tx, ty, tz);
           const AllocationResult r = alloc->allocate(d);
           expectSpeedsInLimits(*alloc, r);
@@ -183,8 +183,10 @@ TEST_P(Strategies, AlmostDeadRotorIsNotInvertedIntoHugeGains) {
   alloc->setRotorEfficiency(3, 1e-4);
   EXPECT_FALSE(alloc->axisKept()[kYaw]);  // 4 x 4 inverse would need 1e4 x that rotor's range
   EXPECT_LT(alloc->conditionNumber(), 100.0);
-  EXPECT_LT(alloc->allocationMatrix().cwiseAbs().maxCoeff(),
-            100.0 * hexa_allocation::makeAllocator(GetParam(), p)->allocationMatrix().cwiseAbs().maxCoeff());
+  EXPECT_LT(
+      alloc->allocationMatrix().cwiseAbs().maxCoeff(),
+      100.0 *
+          hexa_allocation::makeAllocator(GetParam(), p)->allocationMatrix().cwiseAbs().maxCoeff());
 }
 
 TEST_P(Strategies, EveryCombinationOfFailedRotorsIsSafe) {
@@ -200,7 +202,8 @@ TEST_P(Strategies, EveryCombinationOfFailedRotorsIsSafe) {
     EXPECT_LE(alloc->conditionNumber(), 100.0) << "mask " << mask;
     EXPECT_TRUE(alloc->allocationMatrix().allFinite());
     for (int k = 0; k < 20; ++k) {
-      const Eigen::Vector4d d(auth(0) * u(rng), auth(1) * u(rng), auth(2) * u(rng), auth(3) * u(rng));
+      const Eigen::Vector4d d(auth(0) * u(rng), auth(1) * u(rng), auth(2) * u(rng),
+                              auth(3) * u(rng));
       const AllocationResult r = alloc->allocate(d);
       expectSpeedsInLimits(*alloc, r);
       EXPECT_TRUE(r.achieved.allFinite());
@@ -230,7 +233,8 @@ TEST(SequentialDesaturation, YawIsGivenUpFirst) {
   EXPECT_FALSE(r.axis_saturated[kRoll]);
   EXPECT_FALSE(r.axis_saturated[kPitch]);
   EXPECT_TRUE(r.axis_saturated[kYaw]);
-  EXPECT_TRUE(std::any_of(r.rotor_saturated.begin(), r.rotor_saturated.end(), [](bool b) { return b; }));
+  EXPECT_TRUE(
+      std::any_of(r.rotor_saturated.begin(), r.rotor_saturated.end(), [](bool b) { return b; }));
 
   // The plain pseudo-inverse clips and so corrupts roll/pitch with the same demand.
   hexa_allocation::PseudoInverseAllocator pinv(p);

@@ -1,8 +1,8 @@
 // Effectiveness matrix against the paper's eq. (5) and the lecture's M6 / M6^dagger.
 #include <cmath>
 
-#include <Eigen/QR>
 #include <gtest/gtest.h>
+#include <Eigen/QR>
 
 #include "hexa_allocation/control_allocator.h"
 #include "hexa_allocation/effectiveness.h"
@@ -28,7 +28,7 @@ TEST(Effectiveness, HexaXPaperReproducesEquation5) {
   // Eq. (5) as printed (rows tau_phi, tau_theta, tau_psi), rotors 1..6.
   Eigen::Matrix<double, 3, 6> printed;
   printed << -l * ct, l * ct, 0.5 * l * ct, -0.5 * l * ct, -0.5 * l * ct, 0.5 * l * ct,  //
-      0, 0, kS3 / 2 * l * ct, -kS3 / 2 * l * ct, kS3 / 2 * l * ct, -kS3 / 2 * l * ct,   //
+      0, 0, kS3 / 2 * l * ct, -kS3 / 2 * l * ct, kS3 / 2 * l * ct, -kS3 / 2 * l * ct,    //
       cq, -cq, cq, -cq, -cq, cq;
   const EffectivenessMatrix b = hexa_allocation::effectivenessMatrix(p);
   ASSERT_EQ(b.cols(), 6);
@@ -51,16 +51,17 @@ TEST(Effectiveness, FrdSwapIsAnInvolution) {
   EXPECT_EQ(s(3, 3), -1.0);
 }
 
-// Lecture 11, section 4: M6(c_T, c_M, d) of the '+' hexacopter in FRD and its printed M6^dagger(1,1,1).
+// Lecture 11, section 4: M6(c_T, c_M, d) of the '+' hexacopter in FRD and its printed
+// M6^dagger(1,1,1).
 TEST(Effectiveness, HexaPlusLecturePseudoInverseMatchesPrintedM6Dagger) {
   auto p = airframe("hexa_plus_lecture");
   // The YAML's angles are the lecture's clockwise azimuths converted to FLU.
   for (int i = 0; i < 6; ++i) {
     const double azimuth = i * kPi / 3.0;  // rotor 1 at the nose, then every 60 deg clockwise
-    EXPECT_NEAR(std::remainder(p.rotors[i].angle -
-                                   hexa_allocation::fluAngleFromClockwiseAzimuth(azimuth),
-                               2 * kPi),
-                0.0, 1e-12)
+    EXPECT_NEAR(
+        std::remainder(p.rotors[i].angle - hexa_allocation::fluAngleFromClockwiseAzimuth(azimuth),
+                       2 * kPi),
+        0.0, 1e-12)
         << "rotor " << i + 1;
   }
   // M6(1, 1, 1): c_T = c_M = d = 1.
@@ -68,17 +69,17 @@ TEST(Effectiveness, HexaPlusLecturePseudoInverseMatchesPrintedM6Dagger) {
   p.torque_coefficient = 1.0;
   for (auto& r : p.rotors) r.arm = 1.0;
 
-  Eigen::Matrix<double, 4, 6> m6;  // as printed in the lecture (FRD)
-  m6 << 1, 1, 1, 1, 1, 1,                              //
-      0, -kS3 / 2, -kS3 / 2, 0, kS3 / 2, kS3 / 2,      //
-      1, 0.5, -0.5, -1, -0.5, 0.5,                     //
+  Eigen::Matrix<double, 4, 6> m6;                  // as printed in the lecture (FRD)
+  m6 << 1, 1, 1, 1, 1, 1,                          //
+      0, -kS3 / 2, -kS3 / 2, 0, kS3 / 2, kS3 / 2,  //
+      1, 0.5, -0.5, -1, -0.5, 0.5,                 //
       1, -1, 1, -1, 1, -1;
   Eigen::Matrix<double, 6, 4> m6_dagger;  // as printed
-  m6_dagger << 1, 0, 2, 1,        //
-      1, -kS3, 1, -1,             //
-      1, -kS3, -1, 1,             //
-      1, 0, -2, -1,               //
-      1, kS3, -1, 1,              //
+  m6_dagger << 1, 0, 2, 1,                //
+      1, -kS3, 1, -1,                     //
+      1, -kS3, -1, 1,                     //
+      1, 0, -2, -1,                       //
+      1, kS3, -1, 1,                      //
       1, kS3, 1, -1;
   m6_dagger /= 6.0;
 
@@ -102,7 +103,8 @@ TEST_P(EveryAirframe, BTimesPseudoInverseIsIdentity) {
     const auto alloc = hexa_allocation::makeAllocator(strategy, p);
     const Eigen::Matrix4d bb = alloc->effectiveness() * alloc->allocationMatrix();
     EXPECT_LT((bb - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff(), 1e-12)
-        << GetParam() << " " << strategy << "\n" << bb;
+        << GetParam() << " " << strategy << "\n"
+        << bb;
     for (int a = 0; a < 4; ++a) {
       EXPECT_TRUE(alloc->axisKept()[a]);
       EXPECT_TRUE(alloc->axisControllable()[a]);

@@ -20,8 +20,9 @@ struct LoopRun {
 };
 
 // Closed loop: controller -> throttle (zero-order hold over dt) -> exact motor model.
-LoopRun simulate(const hexa_model::MotorParams& m, MotorSpeedController& ctrl, const Eigen::VectorXd& start,
-             const Eigen::VectorXd& cmd, double dt, double duration) {
+LoopRun simulate(const hexa_model::MotorParams& m, MotorSpeedController& ctrl,
+                 const Eigen::VectorXd& start, const Eigen::VectorXd& cmd, double dt,
+                 double duration) {
   hexa_model::MotorModel motor(m, static_cast<int>(cmd.size()));
   motor.resetSpeeds(start);
   LoopRun run;
@@ -102,7 +103,8 @@ DropResponse dropTo4000(const hexa_model::MotorParams& m, MotorSpeedController& 
   motor.resetSpeeds(Eigen::VectorXd::Constant(1, m.gain + m.bias));
   DropResponse r;
   for (int k = 0; k < 2000; ++k) {
-    const Eigen::VectorXd u = ctrl.throttle(Eigen::VectorXd::Constant(1, 4000.0), motor.speeds(), 1e-3);
+    const Eigen::VectorXd u =
+        ctrl.throttle(Eigen::VectorXd::Constant(1, 4000.0), motor.speeds(), 1e-3);
     r.full_throttle_steps += u(0) >= 1.0 ? 1 : 0;
     motor.setThrottle(u);
     motor.advance(1e-3);
@@ -178,6 +180,7 @@ TEST(MotorController, ModesAndErrors) {
   EXPECT_THROW(ctrl.setGains(bad), std::invalid_argument);
   // Quad: open loop works for any rotor count.
   ctrl.setMode(MotorControlMode::kOpenLoop);
-  const Eigen::VectorXd u = ctrl.throttle(Eigen::VectorXd::Constant(4, 560.0), Eigen::VectorXd(), 0.0);
+  const Eigen::VectorXd u =
+      ctrl.throttle(Eigen::VectorXd::Constant(4, 560.0), Eigen::VectorXd(), 0.0);
   EXPECT_NEAR(u(0), 560.0 / 1148.0, 1e-12);
 }

@@ -20,13 +20,17 @@
 namespace hexa_allocation {
 
 struct AllocationResult {
-  Eigen::VectorXd rotor_speeds;             // rad/s, healthy rotors within [speed_min, speed_max]; failed rotors 0
+  Eigen::VectorXd
+      rotor_speeds;  // rad/s, healthy rotors within [speed_min, speed_max]; failed rotors 0
   Eigen::Vector4d demanded = Eigen::Vector4d::Zero();  // N, N m (FLU), as passed to allocate()
-  Eigen::Vector4d achieved = Eigen::Vector4d::Zero();  // N, N m (FLU), B(efficiency) * rotor_speeds^2
-  std::array<bool, kNumAxes> axis_saturated{};     // demand on this axis not met (|achieved - demanded| > tolerance)
-  std::array<bool, kNumAxes> axis_controllable{};  // axis can still be driven both ways around hover
-  std::vector<bool> rotor_saturated;        // rotor at speed_min or speed_max (failed rotors: false)
-  double condition_number = 0.0;            // of the axis-normalised B restricted to the kept axes
+  Eigen::Vector4d achieved =
+      Eigen::Vector4d::Zero();  // N, N m (FLU), B(efficiency) * rotor_speeds^2
+  std::array<bool, kNumAxes>
+      axis_saturated{};  // demand on this axis not met (|achieved - demanded| > tolerance)
+  std::array<bool, kNumAxes>
+      axis_controllable{};            // axis can still be driven both ways around hover
+  std::vector<bool> rotor_saturated;  // rotor at speed_min or speed_max (failed rotors: false)
+  double condition_number = 0.0;      // of the axis-normalised B restricted to the kept axes
 };
 
 class ControlAllocator {
@@ -70,17 +74,18 @@ class ControlAllocator {
   void recompute();
 
   hexa_model::VehicleParams params_;
-  EffectivenessMatrix b_nominal_;       // physical units
+  EffectivenessMatrix b_nominal_;  // physical units
   Eigen::VectorXd efficiency_;
   double yaw_margin_ = 0.0;
 
   // Internal, well-scaled problem over the healthy rotors only.
-  std::vector<int> healthy_;            // rotor indices with efficiency > 0
-  Eigen::Vector4d axis_scale_;          // wrench authority per axis (N, N m)
-  Eigen::Matrix<double, kNumAxes, Eigen::Dynamic> m_;   // normalised B over healthy rotors
-  Eigen::Matrix<double, Eigen::Dynamic, kNumAxes> p_;   // pseudo-inverse over kept axes (0 columns otherwise)
+  std::vector<int> healthy_;                           // rotor indices with efficiency > 0
+  Eigen::Vector4d axis_scale_;                         // wrench authority per axis (N, N m)
+  Eigen::Matrix<double, kNumAxes, Eigen::Dynamic> m_;  // normalised B over healthy rotors
+  Eigen::Matrix<double, Eigen::Dynamic, kNumAxes>
+      p_;  // pseudo-inverse over kept axes (0 columns otherwise)
   Eigen::Matrix<double, Eigen::Dynamic, kNumAxes> p_controllable_;  // over controllable axes only
-  Eigen::VectorXd x_min_, x_max_;       // (speed_min / speed_max)^2, 1
+  Eigen::VectorXd x_min_, x_max_;                                   // (speed_min / speed_max)^2, 1
   std::array<bool, kNumAxes> axis_kept_{};          // survived the rank / conditioning guard
   std::array<bool, kNumAxes> axis_controllable_{};  // kept and reachable both ways around hover
   double condition_number_ = 0.0;

@@ -60,9 +60,9 @@ class MotorSpeedController {
   hexa_model::MotorParams motor_;
   MotorControlMode mode_;
   MotorPidGains gains_;
-  Eigen::VectorXd integral_;          // throttle units (ki * integral of e)
-  Eigen::VectorXd derivative_;        // filtered d(measured/C_R)/dt, 1/s
-  Eigen::VectorXd last_measured_;     // throttle-equivalent measured speed
+  Eigen::VectorXd integral_;       // throttle units (ki * integral of e)
+  Eigen::VectorXd derivative_;     // filtered d(measured/C_R)/dt, 1/s
+  Eigen::VectorXd last_measured_;  // throttle-equivalent measured speed
   bool has_last_ = false;
 };
 

@@ -47,7 +47,8 @@ std::vector<int> axisList(const std::array<bool, kNumAxes>& use) {
 
 Eigen::MatrixXd selectRows(const Eigen::MatrixXd& m, const std::vector<int>& rows) {
   Eigen::MatrixXd r(static_cast<Eigen::Index>(rows.size()), m.cols());
-  for (std::size_t i = 0; i < rows.size(); ++i) r.row(static_cast<Eigen::Index>(i)) = m.row(rows[i]);
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    r.row(static_cast<Eigen::Index>(i)) = m.row(rows[i]);
   return r;
 }
 
@@ -60,7 +61,8 @@ Eigen::Matrix<double, Eigen::Dynamic, kNumAxes> pseudoInverseOnAxes(
   if (rows.empty() || m.cols() == 0) return p;
   const Eigen::MatrixXd pinv =
       Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(selectRows(m, rows)).pseudoInverse();
-  for (std::size_t i = 0; i < rows.size(); ++i) p.col(rows[i]) = pinv.col(static_cast<Eigen::Index>(i));
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    p.col(rows[i]) = pinv.col(static_cast<Eigen::Index>(i));
   return p;
 }
 
@@ -104,8 +106,8 @@ Eigen::MatrixXd ControlAllocator::allocationMatrix() const {
   const double w2 = params_.motor.speed_max * params_.motor.speed_max;
   Eigen::MatrixXd full = Eigen::MatrixXd::Zero(numRotors(), kNumAxes);
   for (std::size_t j = 0; j < healthy_.size(); ++j) {
-    full.row(healthy_[j]) = w2 * p_.row(static_cast<Eigen::Index>(j)).array() /
-                            axis_scale_.transpose().array();
+    full.row(healthy_[j]) =
+        w2 * p_.row(static_cast<Eigen::Index>(j)).array() / axis_scale_.transpose().array();
   }
   return full;
 }
@@ -260,8 +262,8 @@ Eigen::VectorXd SequentialDesaturationAllocator::solve(const Eigen::Vector4d& wn
                             (yaw_kept ? Eigen::VectorXd(p_.col(kYaw) * margin * wn(kYaw))
                                       : Eigen::VectorXd::Zero(x_full.size()));
   const Eigen::VectorXd p_t = p_.col(kThrust);
-  const Eigen::VectorXd p_y = yaw_kept ? Eigen::VectorXd(p_.col(kYaw))
-                                       : Eigen::VectorXd::Zero(x_full.size());
+  const Eigen::VectorXd p_y =
+      yaw_kept ? Eigen::VectorXd(p_.col(kYaw)) : Eigen::VectorXd::Zero(x_full.size());
   double k_lo = 0.0, k_hi = 0.0, k_target = 0.0;
   if (yaw_kept && yaw_controllable) {
     k_target = (1.0 - margin) * wn(kYaw);

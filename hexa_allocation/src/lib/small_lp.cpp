@@ -153,10 +153,14 @@ std::optional<Eigen::VectorXd> maximiseOverVertices(const Eigen::VectorXd& c,
   }
   if (m < d || binomial(m, d) > max_subsets) return std::nullopt;
   switch (d) {
-    case 1: return enumerate<1>(c, g, h, tolerance);
-    case 2: return enumerate2(c, g, h, tolerance);
-    case 3: return enumerate3(c, g, h, tolerance);
-    default: return enumerate<Eigen::Dynamic>(c, g, h, tolerance);
+    case 1:
+      return enumerate<1>(c, g, h, tolerance);
+    case 2:
+      return enumerate2(c, g, h, tolerance);
+    case 3:
+      return enumerate3(c, g, h, tolerance);
+    default:
+      return enumerate<Eigen::Dynamic>(c, g, h, tolerance);
   }
 }
 

@@ -6,12 +6,12 @@
 #include <sstream>
 #include <string>
 
-#include <boost/make_shared.hpp>
-#include <boost/thread/recursive_mutex.hpp>
 #include <dynamic_reconfigure/server.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <boost/make_shared.hpp>
+#include <boost/thread/recursive_mutex.hpp>
+#include <pluginlib/class_list_macros.hpp>
 
 #include "hexa_allocation/AllocationConfig.h"
 #include "hexa_allocation/control_allocator.h"
@@ -43,8 +43,9 @@ class AllocationNodelet : public nodelet::Nodelet {
 
     std::string vehicle_file;
     if (!pnh.getParam("vehicle_file", vehicle_file) || vehicle_file.empty()) {
-      NODELET_FATAL("~vehicle_file is not set: the allocation needs the airframe YAML "
-                    "(hexa_bringup/config/<airframe>.yaml); there is no default");
+      NODELET_FATAL(
+          "~vehicle_file is not set: the allocation needs the airframe YAML "
+          "(hexa_bringup/config/<airframe>.yaml); there is no default");
       throw std::runtime_error("hexa_allocation/Allocation: ~vehicle_file not set");
     }
     AllocationSettings settings;
@@ -69,9 +70,8 @@ class AllocationNodelet : public nodelet::Nodelet {
 
     // The server reads ~strategy / ~yaw_margin itself; the callback validates and applies.
     reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh);
-    reconfigure_->setCallback(
-        boost::bind(&AllocationNodelet::onReconfigure, this, boost::placeholders::_1,
-                    boost::placeholders::_2));
+    reconfigure_->setCallback(boost::bind(&AllocationNodelet::onReconfigure, this,
+                                          boost::placeholders::_1, boost::placeholders::_2));
     NODELET_INFO("hexa_allocation/Allocation: %s, %d rotors, strategy %s, yaw_margin %.2f",
                  params_.name.c_str(), params_.numRotors(), allocator_->strategy().c_str(),
                  allocator_->yawMargin());
@@ -187,11 +187,11 @@ class AllocationNodelet : public nodelet::Nodelet {
     for (int a = 0; a < kNumAxes; ++a) {
       if (!allocator_->axisControllable()[a]) lost += std::string(" ") + kAxisNames[a];
     }
-    NODELET_WARN("rotor %u efficiency set to %.3f; allocation recomputed from the remaining "
-                 "rotors (condition number %.2f)%s%s",
-                 static_cast<unsigned>(msg->rotor), msg->efficiency,
-                 allocator_->conditionNumber(), lost.empty() ? "" : "; no longer controllable:",
-                 lost.c_str());
+    NODELET_WARN(
+        "rotor %u efficiency set to %.3f; allocation recomputed from the remaining "
+        "rotors (condition number %.2f)%s%s",
+        static_cast<unsigned>(msg->rotor), msg->efficiency, allocator_->conditionNumber(),
+        lost.empty() ? "" : "; no longer controllable:", lost.c_str());
   }
 
   using ReconfigureServer = dynamic_reconfigure::Server<AllocationConfig>;

@@ -5,14 +5,14 @@
 #include <mutex>
 #include <string>
 
-#include <boost/make_shared.hpp>
-#include <boost/thread/recursive_mutex.hpp>
 #include <diagnostic_msgs/DiagnosticStatus.h>
 #include <diagnostic_msgs/KeyValue.h>
 #include <dynamic_reconfigure/server.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <boost/make_shared.hpp>
+#include <boost/thread/recursive_mutex.hpp>
+#include <pluginlib/class_list_macros.hpp>
 
 #include "hexa_allocation/MotorControllerConfig.h"
 #include "hexa_allocation/motor_controller.h"
@@ -35,16 +35,17 @@ struct MotorSettings {
 
 class MotorControllerNodelet : public nodelet::Nodelet {
  private:
-  using Pairing = hexa_msgs::StepPairing<hexa_msgs::PlantState::ConstPtr,
-                                         hexa_msgs::RotorSpeeds::ConstPtr>;
+  using Pairing =
+      hexa_msgs::StepPairing<hexa_msgs::PlantState::ConstPtr, hexa_msgs::RotorSpeeds::ConstPtr>;
 
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     std::string vehicle_file;
     if (!pnh.getParam("vehicle_file", vehicle_file) || vehicle_file.empty()) {
-      NODELET_FATAL("~vehicle_file is not set: the motor controller needs the airframe YAML "
-                    "(hexa_bringup/config/<airframe>.yaml); there is no default");
+      NODELET_FATAL(
+          "~vehicle_file is not set: the motor controller needs the airframe YAML "
+          "(hexa_bringup/config/<airframe>.yaml); there is no default");
       throw std::runtime_error("hexa_allocation/MotorController: ~vehicle_file not set");
     }
     std::string mode;
@@ -57,8 +58,8 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     pnh.param("feedforward", g.feedforward, g.feedforward);
     try {
       params_ = hexa_model::loadVehicleParams(vehicle_file);
-      controller_ = std::make_unique<MotorSpeedController>(
-          params_.motor, params_.numRotors(), motorControlModeFromString(mode), g);
+      controller_ = std::make_unique<MotorSpeedController>(params_.motor, params_.numRotors(),
+                                                           motorControlModeFromString(mode), g);
     } catch (const std::exception& e) {
       NODELET_FATAL("hexa_allocation/MotorController: %s", e.what());
       throw;
@@ -78,9 +79,8 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh);
     reconfigure_->setCallback(boost::bind(&MotorControllerNodelet::onReconfigure, this,
                                           boost::placeholders::_1, boost::placeholders::_2));
-    NODELET_INFO("hexa_allocation/MotorController: %s, %d motors, mode %s",
-                 params_.name.c_str(), params_.numRotors(),
-                 toString(controller_->mode()).c_str());
+    NODELET_INFO("hexa_allocation/MotorController: %s, %d motors, mode %s", params_.name.c_str(),
+                 params_.numRotors(), toString(controller_->mode()).c_str());
   }
 
   void onReconfigure(MotorControllerConfig& config, uint32_t /*level*/) {
@@ -161,8 +161,8 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     has_last_stamp_ = true;
 
     Eigen::VectorXd throttle;
-    const bool measured_ok =
-        static_cast<int>(state.rotor_speeds.size()) == n && hexa_msgs::allFinite(state.rotor_speeds);
+    const bool measured_ok = static_cast<int>(state.rotor_speeds.size()) == n &&
+                             hexa_msgs::allFinite(state.rotor_speeds);
     if (controller_->mode() == MotorControlMode::kClosedLoopPid && !measured_ok) {
       ++open_loop_fallbacks_;
       NODELET_WARN_THROTTLE(1.0,
@@ -196,7 +196,8 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     s->name = getName();
     s->hardware_id = params_.name;
     const bool trouble = rejected_commands_ + open_loop_fallbacks_ + clamped_commands_ > 0;
-    s->level = trouble ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
+    s->level =
+        trouble ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
     s->message = trouble ? "inputs refused or replaced (see counters)" : "ok";
     auto kv = [&](const std::string& k, const std::string& v) {
       diagnostic_msgs::KeyValue e;
@@ -223,8 +224,7 @@ class MotorControllerNodelet : public nodelet::Nodelet {
   Eigen::VectorXd last_valid_speeds_;
   ros::Time last_stamp_;
   bool has_last_stamp_ = false;
-  std::uint64_t steps_ = 0, rejected_commands_ = 0, clamped_commands_ = 0,
-                open_loop_fallbacks_ = 0;
+  std::uint64_t steps_ = 0, rejected_commands_ = 0, clamped_commands_ = 0, open_loop_fallbacks_ = 0;
 
   ros::Publisher motor_pub_, status_pub_;
   ros::Subscriber state_sub_, cmd_sub_;

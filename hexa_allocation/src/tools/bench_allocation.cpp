@@ -48,10 +48,9 @@ int main(int argc, char** argv) {
         std::uniform_real_distribution<double> u(-1.0, 1.0);
         std::vector<Eigen::Vector4d> demands;
         for (int i = 0; i < 200; ++i) {
-          demands.emplace_back(p.mass * p.gravity * (1 + 0.2 * u(rng)),
-                               r.torque_fraction * auth(1) * u(rng),
-                               r.torque_fraction * auth(2) * u(rng),
-                               r.torque_fraction * auth(3) * u(rng));
+          demands.emplace_back(
+              p.mass * p.gravity * (1 + 0.2 * u(rng)), r.torque_fraction * auth(1) * u(rng),
+              r.torque_fraction * auth(2) * u(rng), r.torque_fraction * auth(3) * u(rng));
         }
         std::vector<double> per_call_us;
         double sink = 0.0;
