@@ -11,3 +11,5 @@ uint64 commands_clamped                  # motor commands with entries clamped i
 uint64 commands_stale                    # commands whose step did not match the awaited one (dropped)
 uint64 deadlines_missed                  # free-running: steps taken with the previous command held (zero-order hold)
 uint64 lockstep_timeouts                 # lockstep: warnings issued while waiting for a command
+uint64 disturbances_rejected             # disturbance wrenches refused (non-finite or beyond the plant's bounds)
+uint64 faults_rejected                   # rotor_fault messages refused (rotor out of range, efficiency outside [0, 1])

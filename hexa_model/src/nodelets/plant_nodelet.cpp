@@ -100,8 +100,6 @@ class PlantNodelet : public nodelet::Nodelet {
 
   // Counters reported in plant_status.
   hexa_msgs::PlantStatus counters_;
-  std::uint64_t disturbances_rejected_ = 0;
-  std::uint64_t faults_rejected_ = 0;
   double status_last_sim_ = 0.0;
   ros::WallTime status_last_wall_;
 };
@@ -484,9 +482,9 @@ void PlantNodelet::disturbanceCallback(const geometry_msgs::WrenchStamped::Const
              " N or ~max_disturbance_torque " + std::to_string(max_disturbance_torque_) + " N m";
   }
   if (!reason.empty()) {
-    ++disturbances_rejected_;
+    ++counters_.disturbances_rejected;
     NODELET_WARN_THROTTLE(1.0, "disturbance rejected (%s); the previous one stays applied (%lu rejected so far)",
-                          reason.c_str(), static_cast<unsigned long>(disturbances_rejected_));
+                          reason.c_str(), static_cast<unsigned long>(counters_.disturbances_rejected));
     return;
   }
   plant_->setExternalWrench(force, torque);
@@ -497,7 +495,7 @@ void PlantNodelet::rotorFaultCallback(const hexa_msgs::RotorFault::ConstPtr& msg
   const int n = plant_->params().numRotors();
   if (msg->rotor < 1 || msg->rotor > n || !std::isfinite(msg->efficiency) || msg->efficiency < 0.0 ||
       msg->efficiency > 1.0) {
-    ++faults_rejected_;
+    ++counters_.faults_rejected;
     NODELET_WARN_THROTTLE(1.0, "rotor_fault rejected: rotor %d must be in 1..%d and efficiency %g in [0, 1]",
                           static_cast<int>(msg->rotor), n, msg->efficiency);
     return;
