@@ -134,10 +134,13 @@
       <param name="vehicle_file" value="$(arg vehicle_file)"/>
       <param name="tf_prefix" value="$(arg tf_prefix)"/>
       <param name="shutdown_after" value="$(arg shutdown_after)"/>
+      <!-- It times events by its vehicle's state stamps: /clock would only cost CPU. -->
+      <remap from="/clock" to="clock_not_used"/>
     </node>
 
     <node if="$(arg status)" pkg="hexa_bringup" type="status" name="status" output="screen">
       <param name="period" value="$(arg status_period)"/>
+      <remap from="/clock" to="clock_not_used"/>
     </node>
   </group>
 </launch>
