@@ -251,10 +251,17 @@ def run(args):
             result["screenshot_png"] = out
         if args.baseline:
             shutil.copyfile(baseline, os.path.abspath(args.baseline))
+            result["baseline_png"] = os.path.abspath(args.baseline)
     except (RuntimeError, subprocess.SubprocessError, OSError) as e:
         result["error"] = str(e)
     finally:
         procs.stop_all()
+    # Logs and screenshots stay for inspection only when something went wrong.
+    if result["ok"] and args.output and not args.keep:
+        shutil.rmtree(work, ignore_errors=True)
+        result.pop("logs")
+        if result.get("baseline_png", "").startswith(work):
+            result.pop("baseline_png")
     print(json.dumps(result, sort_keys=True))
     return 0 if result["ok"] else 1
 
@@ -273,6 +280,8 @@ def main():
     ap.add_argument("--min-pixels", type=int, default=300)
     ap.add_argument("--use-running-master", action="store_true",
                     help="use $ROS_MASTER_URI (rostest) instead of starting a roscore")
+    ap.add_argument("--keep", action="store_true",
+                    help="keep the work folder (logs, screenshots) after a successful run")
     ap.add_argument("--compare", nargs=2, metavar=("BASELINE", "IMAGE"),
                     help="only analyse two existing screenshots")
     args = ap.parse_args()
