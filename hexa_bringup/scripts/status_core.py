@@ -65,6 +65,12 @@ class StatusLine(object):
                 plant.commands_rejected, plant.commands_clamped, plant.commands_stale))
             drops.append("missed %d timeouts %d" % (plant.deadlines_missed,
                                                     plant.lockstep_timeouts))
+            # Fields added to PlantStatus later; a bag of an older run lacks them.
+            refused = [(name, getattr(plant, field)) for name, field in
+                       (("disturbances", "disturbances_rejected"), ("faults", "faults_rejected"))
+                       if getattr(plant, field, 0)]
+            if refused:
+                drops.append("plant refused " + " ".join("%s %d" % r for r in refused))
         if alloc is not None:
             drops.append("alloc rejected %d" % alloc.rejected_inputs)
         for c in controllers:

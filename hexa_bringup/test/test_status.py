@@ -69,6 +69,10 @@ class StatusLineTest(unittest.TestCase):
         self.assertIn("stale 4", text)
         self.assertIn("timeouts 2", text)
         self.assertIn("alloc rejected 3", text)
+        self.assertNotIn("plant refused", text)  # shown only when something was refused
+        p = plant()
+        p.faults_rejected = 2
+        self.assertIn("plant refused faults 2", line.format(1.0, state_at(13.0), p))
         self.assertNotIn("\n", text)
 
     def test_healthy_and_on_ground(self):
