@@ -60,6 +60,7 @@
           output="screen" required="true" args="$(arg _cmd) hexa_control/Position $(arg _manager)">
       <param name="vehicle_file" value="$(arg vehicle_file)"/>
       <param name="lockstep" value="$(arg lockstep)"/>
+      <param name="tf_prefix" value="$(arg tf_prefix)"/>
     </node>
 
     <node if="$(eval mode != 'rate')" pkg="nodelet" type="nodelet" name="attitude"
