@@ -28,7 +28,10 @@
 //  - the derivative of the velocity error is a finite difference through a first-order low-pass;
 //  - tilt_compensation divides the Euler controllers' thrust by cos(phi_d) cos(theta_d) so the
 //    vertical force stays m (g + a_z) while tilted (off = lecture form);
-//  - the thrust is always clamped to [f_min, f_max] by the lecture's sat_gd-shifted form.
+//  - the thrust is always clamped to [f_min, f_max] by the lecture's sat_gd-shifted form;
+//  - the R_d controller adds a hard tilt bound: after the lecture's a_d saturation, the
+//    horizontal part of a_d is scaled (direction kept) until angle(a_d + g e3, e3) <= tilt, so
+//    r3_d stays parallel to the demanded specific force and the vertical demand is kept.
 //
 // Time: dt follows the library-wide rule of controller.h (usableDt): a dt <= 0, non-finite or
 // > kDefaultMaxDt computes the output from the current errors but advances no integral or

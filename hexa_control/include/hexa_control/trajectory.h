@@ -108,6 +108,10 @@ class Polyline {
   Eigen::Vector3d tangent(double gamma) const;  // unit, of the segment containing gamma
   // Arc length of the point of the path closest to p, searched in [gamma_min, gamma_max].
   double project(const Eigen::Vector3d& p, double gamma_min, double gamma_max) const;
+  // Arc length from gamma to the end of its segment (the next waypoint), >= 0.
+  double distanceToNextWaypoint(double gamma) const;
+  // True if the waypoint ending gamma's segment is the last one.
+  bool lastSegment(double gamma) const;
   const std::vector<Eigen::Vector3d>& waypoints() const { return points_; }
 
  private:
@@ -121,13 +125,15 @@ struct PathFollowerOptions {
   double lookahead = 0.5;      // m, the reference leads the vehicle's projection by this (>= 0)
   double search_window = 2.0;  // m, the projection is searched in [gamma, gamma + window]
   double deceleration = 1.0;   // m/s^2 (> 0): speed feed-forward tapers as sqrt(2 a d) at the end
+  double corner_speed = 0.25;  // m/s (>= 0): speed feed-forward at interior waypoints
   double yaw = 0.0;            // rad, held
 };
 
 // Path following: gamma (the vehicle's progress) only moves forward, to the projection of the
 // measured position onto the path within the search window. The reference is the path point
 // at gamma + lookahead with feed-forward velocity along the local tangent,
-// |v| = min(speed, sqrt(2 deceleration (length - gamma_ref))), and zero acceleration.
+// |v| = min(speed, sqrt(v_next^2 + 2 deceleration d_next)), d_next the distance to the next
+// waypoint and v_next = corner_speed there (0 at the last one), and zero acceleration.
 class PathFollower {
  public:
   PathFollower(const Polyline& path, const PathFollowerOptions& options);

@@ -284,17 +284,19 @@ RotationCommand RotationMatrixPositionController::fromAcceleration(
   accel.z() = sat(accel_raw.z(), limits.vertical_acceleration);
   out.acceleration_saturated = (accel - accel_raw).norm() > 1e-12;
 
-  bool degenerate = false;
-  Eigen::Vector3d r3 = thrustDirectionEnu(accel, plant.gravity, &degenerate);
-  // Tilt cone (our addition, a hard attitude limit): rotate r3 towards e3 in its vertical plane.
-  const double tilt = std::acos(std::min(1.0, std::max(-1.0, r3.z())));
-  if (tilt > limits.tilt) {
-    const Eigen::Vector2d h = r3.head<2>();
-    const double hn = h.norm();
-    const Eigen::Vector2d dir = hn > 1e-12 ? Eigen::Vector2d(h / hn) : Eigen::Vector2d(1.0, 0.0);
-    r3 << std::sin(limits.tilt) * dir, std::cos(limits.tilt);
+  // Tilt limit (our addition, a hard attitude bound): the horizontal part of a_d is scaled
+  // (direction kept) until angle(a_d + g e3, e3) <= tilt, so that r3_d stays parallel to the
+  // demanded specific force and f_d = m r3^T (a_d + g e3) keeps the vertical demand. With no
+  // upward specific force demanded (a_z + g <= 0) no tilt is useful: a_h = 0.
+  const double vertical = accel.z() + plant.gravity;
+  const double max_horizontal = vertical > 0.0 ? vertical * std::tan(limits.tilt) : 0.0;
+  const double horizontal = accel.head<2>().norm();
+  if (horizontal > max_horizontal) {
+    accel.head<2>() *= horizontal > 0.0 ? max_horizontal / horizontal : 0.0;
     out.tilt_saturated = true;
   }
+  bool degenerate = false;
+  const Eigen::Vector3d r3 = thrustDirectionEnu(accel, plant.gravity, &degenerate);
   out.thrust_direction = r3;
 
   const double yaw = wrapToPi(yaw_d);

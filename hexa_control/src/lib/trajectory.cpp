@@ -191,6 +191,15 @@ double Polyline::project(const Eigen::Vector3d& p, double gamma_min, double gamm
   return best_gamma;
 }
 
+double Polyline::distanceToNextWaypoint(double gamma) const {
+  const double g = std::clamp(gamma, 0.0, length());
+  return cumulative_[segmentAt(g) + 1] - g;
+}
+
+bool Polyline::lastSegment(double gamma) const {
+  return segmentAt(std::clamp(gamma, 0.0, length())) == static_cast<int>(points_.size()) - 2;
+}
+
 // ---------------------------------------------------------------------------------------------
 
 PathFollower::PathFollower(const Polyline& path, const PathFollowerOptions& options)
@@ -202,6 +211,8 @@ PathFollower::PathFollower(const Polyline& path, const PathFollowerOptions& opti
           "path search_window must be > 0");
   require(std::isfinite(options.deceleration) && options.deceleration > 0.0,
           "path deceleration must be > 0");
+  require(std::isfinite(options.corner_speed) && options.corner_speed >= 0.0,
+          "path corner_speed must be >= 0");
   require(std::isfinite(options.yaw), "path yaw must be finite");
   last_ = atRest(path_.point(0.0), options.yaw, true);
 }
@@ -214,8 +225,10 @@ TrajectorySample PathFollower::update(const Eigen::Vector3d& position) {
   // Progress only forward: the parameter follows the vehicle, never the clock.
   gamma_ = std::max(gamma_, path_.project(position, gamma_, gamma_ + options_.search_window));
   const double gamma_ref = std::min(gamma_ + options_.lookahead, path_.length());
-  const double remaining = path_.length() - gamma_ref;
-  const double speed = std::min(options_.speed, std::sqrt(2.0 * options_.deceleration * remaining));
+  const double v_next = path_.lastSegment(gamma_ref) ? 0.0 : options_.corner_speed;
+  const double speed =
+      std::min(options_.speed, std::sqrt(v_next * v_next + 2.0 * options_.deceleration *
+                                                               path_.distanceToNextWaypoint(gamma_ref)));
   TrajectorySample s;
   s.position = path_.point(gamma_ref);
   s.velocity = speed * path_.tangent(gamma_ref);

@@ -266,19 +266,27 @@ TEST(PositionControl, RotationMatrixFromAccelerationMatchesLectureNed) {
 TEST(PositionControl, RotationMatrixSaturations) {
   PositionLimits l = limits(SaturationMode::kDirectionPreserving);
   l.horizontal_acceleration = 3.0;
-  l.tilt = 0.3;
+  l.tilt = 0.5;
   const Eigen::Vector3d a(12.0, 4.0, 0.0);
   const RotationCommand gd = RotationMatrixPositionController::fromAcceleration(
       a, 0.0, plant(), l, RotationConstruction::kLargeAngleEuler, BranchSelection::kHeading,
       Eigen::Matrix3d::Identity());
   EXPECT_TRUE(gd.acceleration_saturated);
+  EXPECT_FALSE(gd.tilt_saturated);
   EXPECT_NEAR(gd.acceleration_d.x(), 3.0, 1e-12);
   EXPECT_NEAR(gd.acceleration_d.y(), 1.0, 1e-12);
-  // atan(sqrt(10)/9.81) = 0.312 > 0.3: the tilt cone applies, direction kept.
-  EXPECT_TRUE(gd.tilt_saturated);
-  EXPECT_NEAR(std::acos(gd.thrust_direction.z()), 0.3, 1e-12);
-  EXPECT_NEAR(std::atan2(gd.thrust_direction.y(), gd.thrust_direction.x()), std::atan2(1.0, 3.0),
+  // atan(sqrt(10)/9.81) = 0.312 > 0.3: the tilt bound scales a_h, direction and a_z kept.
+  l.tilt = 0.3;
+  const RotationCommand cone = RotationMatrixPositionController::fromAcceleration(
+      a, 0.0, plant(), l, RotationConstruction::kLargeAngleEuler, BranchSelection::kHeading,
+      Eigen::Matrix3d::Identity());
+  EXPECT_TRUE(cone.tilt_saturated);
+  EXPECT_NEAR(std::acos(cone.thrust_direction.z()), 0.3, 1e-12);
+  EXPECT_NEAR(std::atan2(cone.thrust_direction.y(), cone.thrust_direction.x()), std::atan2(1.0, 3.0),
               1e-12);
+  EXPECT_NEAR(cone.acceleration_d.head<2>().norm(), kG * std::tan(0.3), 1e-12);
+  EXPECT_NEAR(cone.thrust * cone.thrust_direction.z(), kMass * kG, 1e-9);  // vertical kept
+  l.tilt = 0.5;
   l.mode = SaturationMode::kPerAxis;
   const RotationCommand pa = RotationMatrixPositionController::fromAcceleration(
       a, 0.0, plant(), l, RotationConstruction::kLargeAngleEuler, BranchSelection::kHeading,
