@@ -25,6 +25,11 @@
 // Discrete time: the derivative of step k uses omega_k - omega_{k-1}, i.e. the acceleration
 // produced by the previous step's torque, which adds a root near z = -K_d (alternating mode) to
 // the loop: K_d < 1 is required with T_f = 0; the filter damps it (README.md, "Derivative").
+// Departure 4 (pole matching): sampled at dt with a zero-order hold, the loop's error obeys
+// z^2 + (K_d - 1 + dt K) z - K_d = 0 for a proportional gain K. Using K = K_p would put the
+// dominant root at ~ 1 - dt K_p/(1 + K_d), i.e. tau off by ~ dt/(2 tau) (1 % at tau = 0.05 s and
+// 1 kHz). The implemented gain is K = (1 - a)(K_d + a)/(a dt), a = exp(-dt K_p/(1 + K_d)), which
+// puts that root exactly at the designed pole; K -> K_p as dt -> 0.
 //
 // Adaptive vector (eqs. 21-23): with a model error eps (rad/s^2) the error dynamics are
 //     e2_dot = -v_pd + (v_ad - eps).
@@ -38,12 +43,13 @@
 // gamma fast enough to reject a disturbance in about a second also winds v_ad up during the step
 // and overshoots it (10 % at gamma = 100 on the Fig. 8 steps). kReferenceModel (default)
 // integrates instead the part of e2 that the designed dynamics do not explain:
-//     e_ad = e2 - e2_ref,   e2_ref = omega_c - omega_ref,
-//     T_a omega_ref'' + (1 + K_d) omega_ref' + K_p omega_ref = K_p omega_c
-// (the designed first-order loop of eq. 19, with the actuator lag T_a = RateModel::
-// actuator_time_constant when it is known, e.g. the motor time constant). With an exact model
+//     e_ad = e2 - e2_ref = omega_ref - omega,
+// where omega_ref is the nominal closed loop: the same pseudo-control law (eq. 19, sampled as
+// implemented) applied to the exact model omega' = v through the actuator lag T_a =
+// RateModel::actuator_time_constant (the motor time constant when known; continuous form
+// T_a omega_ref'' + (1 + K_d) omega_ref' + K_p omega_ref = K_p omega_c). With an exact model
 // e_ad = 0 and v_ad stays 0 through steps; with a constant model error eps the error dynamics
-// are the same as above, (1 + K_d) s^2 + K_p s + gamma (exact for T_a = 0), and still v_ad -> eps.
+// are the same as above, (1 + K_d) s^2 + K_p s + gamma (for T_a = 0), and still v_ad -> eps.
 // omega_ref restarts from the measured rate at reset(), at a gap and when adaptation is off.
 // v_ad is bounded per axis to [-v_ad_limit, v_ad_limit] (projection onto the box: an axis at
 // its bound stops integrating outwards). Adaptation is frozen on an axis whose torque the
@@ -83,9 +89,9 @@ enum class AdaptationLaw {
 
 struct RateDiGains {
   // 1/s, proportional gain K_p per axis (eq. 19). Closed-loop tuned, see README.md "Gains".
-  Eigen::Vector3d kp{37.5, 37.5, 20.0};
+  Eigen::Vector3d kp{37.5, 37.5, 25.0};
   // dimensionless, derivative gain K_d per axis (eq. 19). Designed time constant
-  // (1 + K_d)/K_p = 0.04 s (roll, pitch) and 0.05 s (yaw) with the defaults. Yaw has no
+  // (1 + K_d)/K_p = 0.04 s on every axis with the defaults. Yaw has no
   // derivative: the reaction torque of accelerating rotors (plant option, on by default) makes
   // the yaw torque respond ~37x faster than c_Q w^2 alone (a lead with its zero near 1.3 rad/s),
   // and K_d > 0 on yaw then destabilises the loop (README.md "Yaw and the rotor reaction torque").
@@ -131,6 +137,7 @@ class RateDi : public RateController {
 
  private:
   void advanceReference(const Eigen::Vector3d& rate_cmd, double dt);
+  Eigen::Vector3d proportionalGain(double dt) const;
 
   RateModel model_;
   RateDiGains gains_;
@@ -138,7 +145,9 @@ class RateDi : public RateController {
   Eigen::Vector3d previous_rate_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d rate_derivative_ = Eigen::Vector3d::Zero();  // filtered d(omega)/dt
   Eigen::Vector3d reference_rate_ = Eigen::Vector3d::Zero();       // omega_ref
+  Eigen::Vector3d reference_previous_rate_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d reference_acceleration_ = Eigen::Vector3d::Zero();  // omega_ref'
+  Eigen::Vector3d previous_rate_cmd_ = Eigen::Vector3d::Zero();
   bool has_previous_ = false;
 };
 

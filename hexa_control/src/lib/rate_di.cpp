@@ -61,6 +61,7 @@ void RateDi::setGains(const RateDiGains& g) {
 void RateDi::reset() {
   v_ad_.setZero();
   reference_rate_.setZero();
+  reference_previous_rate_.setZero();
   reference_acceleration_.setZero();
   previous_rate_.setZero();
   rate_derivative_.setZero();
@@ -69,23 +70,31 @@ void RateDi::reset() {
 
 void RateDi::resetAdaptation() { v_ad_.setZero(); }
 
-void RateDi::advanceReference(const Eigen::Vector3d& rate_cmd, double dt) {
-  // T_a w'' + (1 + K_d) w' + K_p w = K_p w_c, semi-implicit Euler (exact enough at dt << T_a;
-  // T_a = 0: the first-order model, integrated exactly).
-  const double ta = model_.actuator_time_constant;
+Eigen::Vector3d RateDi::proportionalGain(double dt) const {
+  if (dt <= 0.0) return gains_.kp;
+  // Pole matching (rate_di.h): with the backward-difference derivative and a zero-order hold the
+  // sampled error obeys z^2 + (K_d - 1 + dt K) z - K_d = 0; K is chosen so that its dominant root
+  // is a = exp(-dt K_p / (1 + K_d)), the designed continuous pole.
+  Eigen::Vector3d k;
   for (int i = 0; i < 3; ++i) {
-    const double kp = gains_.kp(i), damping = 1.0 + gains_.kd(i);
-    if (ta <= 0.0) {
-      const double decay = std::exp(-kp / damping * dt);
-      reference_rate_(i) = rate_cmd(i) + (reference_rate_(i) - rate_cmd(i)) * decay;
-      reference_acceleration_(i) = kp / damping * (rate_cmd(i) - reference_rate_(i));
-    } else {
-      // Implicit in the acceleration: stable for any dt.
-      const double force = kp * (rate_cmd(i) - reference_rate_(i));
-      reference_acceleration_(i) = (ta * reference_acceleration_(i) + dt * force) / (ta + dt * damping + dt * dt * kp);
-      reference_rate_(i) += dt * reference_acceleration_(i);
-    }
+    const double a = std::exp(-dt * gains_.kp(i) / (1.0 + gains_.kd(i)));
+    k(i) = (1.0 - a) * (gains_.kd(i) + a) / (a * dt);
   }
+  return k;
+}
+
+void RateDi::advanceReference(const Eigen::Vector3d& rate_cmd, double dt) {
+  // The nominal closed loop, sampled exactly like the real one: the same pseudo-control law
+  // (pole-matched K, backward-difference derivative) drives a pure integrator through a
+  // first-order actuator lag T_a. With an exact model and T_a = the real actuator lag, the
+  // plant reproduces omega_ref and e_ad = 0.
+  const Eigen::Vector3d k = proportionalGain(dt);
+  const double ta = model_.actuator_time_constant;
+  const Eigen::Vector3d v = k.cwiseProduct(rate_cmd - reference_rate_) -
+                            gains_.kd.cwiseProduct(reference_rate_ - reference_previous_rate_) / dt;
+  reference_acceleration_ += (dt / (ta + dt)) * (v - reference_acceleration_);  // ta = 0: = v
+  reference_previous_rate_ = reference_rate_;
+  reference_rate_ += dt * reference_acceleration_;
 }
 
 RateOutput RateDi::update(const RateInput& in, double dt) {
@@ -99,9 +108,15 @@ RateOutput RateDi::update(const RateInput& in, double dt) {
     previous_rate_ = in.rate;
     rate_derivative_.setZero();
     reference_rate_ = in.rate;
+    reference_previous_rate_ = in.rate;
     reference_acceleration_.setZero();
+    previous_rate_cmd_ = in.rate_cmd;
     has_previous_ = true;
   } else if (advance) {
+    // The reference moves over the interval the previous output was applied, with the
+    // command of that step.
+    advanceReference(previous_rate_cmd_, dt);
+    previous_rate_cmd_ = in.rate_cmd;
     const Eigen::Vector3d raw = (in.rate - previous_rate_) / dt;
     const double tf = gains_.derivative_filter_time_constant;
     rate_derivative_ += (dt / (tf + dt)) * (raw - rate_derivative_);  // tf = 0: raw
@@ -110,7 +125,8 @@ RateOutput RateDi::update(const RateInput& in, double dt) {
 
   out.rate_error = in.rate_cmd - in.rate;
   out.rate_error_derivative = -rate_derivative_;
-  out.v_pd = gains_.kp.cwiseProduct(out.rate_error) + gains_.kd.cwiseProduct(out.rate_error_derivative);
+  out.v_pd = proportionalGain(advance ? dt : 0.0).cwiseProduct(out.rate_error) +
+             gains_.kd.cwiseProduct(out.rate_error_derivative);
 
   // Adaptive vector (eqs. 21-23, sign and error discussed in rate_di.h).
   if (gains_.adaptive_enabled) {
@@ -123,10 +139,10 @@ RateOutput RateDi::update(const RateInput& in, double dt) {
       const double next = v_ad_(i) + sign * gains_.gamma(i) * e_ad * dt;
       v_ad_(i) = std::clamp(next, -gains_.v_ad_limit(i), gains_.v_ad_limit(i));
     }
-    if (advance) advanceReference(in.rate_cmd, dt);
   } else {
     v_ad_.setZero();
     reference_rate_ = in.rate;
+    reference_previous_rate_ = in.rate;
     reference_acceleration_.setZero();
   }
   out.v_ad = v_ad_;
