@@ -263,6 +263,10 @@ class AttitudeNodelet : public nodelet::Nodelet {
     const auto verdict = guard_.check(*msg);
     if (verdict != nc::StateGuard::Verdict::kFresh) {
       ++stale_states_;
+      if (guard_.isRepeatOfLast(*msg) && last_output_) {
+        rate_pub_.publish(last_output_);  // the cached answer of this step, not recomputed
+        return;
+      }
       NODELET_WARN_THROTTLE(1.0, "state step %lu not used: %s (last computed step %lu); %lu stale so far",
                             static_cast<unsigned long>(msg->step), nc::verdictName(verdict),
                             static_cast<unsigned long>(guard_.lastStep()),
@@ -342,6 +346,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
     // Informative only (THRUST_DIRECT): the altitude command in force, else the measured height.
     cmd->altitude = out.altitude_loop ? held_.altitude : x.position.z;
     rate_pub_.publish(cmd);
+    last_output_ = cmd;
 
     auto status = boost::make_shared<hexa_msgs::ControllerStatus>();
     status->header = cmd->header;
@@ -373,6 +378,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
   std::optional<AttitudeSettings> in_force_;
   nc::BumplessFade<4> fade_;
   nc::StateGuard guard_;
+  hexa_msgs::RateSetpoint::ConstPtr last_output_;  // answer of the last computed step (re-sent on a republish)
   hexa_msgs::StepPairing<StatePtr, SetpointPtr> pairing_;
   hexa_msgs::AttitudeSetpoint held_;
   bool have_setpoint_ = false;

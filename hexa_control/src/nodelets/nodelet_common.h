@@ -160,6 +160,14 @@ class StateGuard {
     return dt;
   }
 
+  // The plant republishes state k (same step, same stamp) when no answer reached it in time, e.g.
+  // because the stage below this one was not connected yet when we answered. Such a state is not
+  // computed again (nothing integrates); the stage re-sends its cached answer of step k instead,
+  // so the loop starts whatever the load order (docs/ARCHITECTURE.md, lockstep protocol).
+  bool isRepeatOfLast(const hexa_msgs::PlantState& s) const {
+    return has_last_ && s.step == last_step_ && s.header.stamp == last_stamp_;
+  }
+
   bool hasComputed() const { return has_last_; }
   std::uint64_t lastStep() const { return last_step_; }
 

@@ -307,6 +307,10 @@ class PositionNodelet : public nodelet::Nodelet {
     const auto verdict = guard_.check(*msg);
     if (verdict != nc::StateGuard::Verdict::kFresh) {
       ++stale_states_;
+      if (guard_.isRepeatOfLast(*msg) && last_output_) {
+        attitude_pub_.publish(last_output_);  // the cached answer of this step, not recomputed
+        return;
+      }
       NODELET_WARN_THROTTLE(1.0, "state step %lu not used: %s; %lu stale so far",
                             static_cast<unsigned long>(msg->step), nc::verdictName(verdict),
                             static_cast<unsigned long>(stale_states_));
@@ -393,6 +397,7 @@ class PositionNodelet : public nodelet::Nodelet {
     cmd->thrust = y(2);
     cmd->altitude = ref.position.z();  // informative only (THRUST_DIRECT)
     attitude_pub_.publish(cmd);
+    last_output_ = cmd;
 
     auto status = boost::make_shared<hexa_msgs::ControllerStatus>();
     status->header.stamp = x.header.stamp;
@@ -423,6 +428,7 @@ class PositionNodelet : public nodelet::Nodelet {
   bool trajectory_change_ = false;
   nc::BumplessFade<3> fade_;
   nc::StateGuard guard_;
+  hexa_msgs::AttitudeSetpoint::ConstPtr last_output_;  // answer of the last computed step (re-sent on a republish)
   TrajectorySample target_;
   bool have_target_ = false;
   std::unique_ptr<CircleTrajectory> circle_;

@@ -357,6 +357,10 @@ class RateNodelet : public nodelet::Nodelet {
     const auto verdict = guard_.check(*msg);
     if (verdict != nc::StateGuard::Verdict::kFresh) {
       ++stale_states_;
+      if (guard_.isRepeatOfLast(*msg) && last_output_) {
+        torque_pub_.publish(last_output_);  // the cached answer of this step, not recomputed
+        return;
+      }
       NODELET_WARN_THROTTLE(1.0, "state step %lu not used: %s (last computed step %lu); %lu stale so far",
                             static_cast<unsigned long>(msg->step), nc::verdictName(verdict),
                             static_cast<unsigned long>(guard_.lastStep()),
@@ -464,6 +468,7 @@ class RateNodelet : public nodelet::Nodelet {
     cmd->torque = hexa_msgs::toVector3Msg(y.head<3>());
     cmd->thrust = y(3);
     torque_pub_.publish(cmd);
+    last_output_ = cmd;
 
     auto status = boost::make_shared<hexa_msgs::ControllerStatus>();
     status->header = cmd->header;
@@ -500,6 +505,7 @@ class RateNodelet : public nodelet::Nodelet {
   std::optional<RateSettings> in_force_;  // what the reconfigure server reports (reconfigure thread)
   nc::BumplessFade<4> fade_;
   nc::StateGuard guard_;
+  hexa_msgs::TorqueThrust::ConstPtr last_output_;  // answer of the last computed step (re-sent on a republish)
   hexa_msgs::StepPairing<StatePtr, SetpointPtr> pairing_;
   std::optional<std::pair<StatePtr, SetpointPtr>> pending_step_;  // waiting for allocation feedback
   hexa_msgs::RateSetpoint held_;

@@ -69,8 +69,22 @@ class AttitudeNodeletTest(unittest.TestCase):
                                          "altitude_K_p": 4.0, "altitude_K_i": 0.5, "altitude_integral_limit": 2.0})
 
     def send(self, **kwargs):
-        self.loop.setpoint_pub.publish(setpoint(**kwargs))
-        time.sleep(0.15)  # the setpoint callback runs before the next state is sent
+        m = setpoint(**kwargs)
+        before = self.loop.status.last()
+        rejected0 = before.rejected_setpoints if before else 0
+        self.loop.setpoint_pub.publish(m)
+        time.sleep(0.1)
+        # Two topics are not ordered: step the loop (level, yaw YAW0) until the nodelet shows it has
+        # taken the setpoint (its attitude error) or refused it (the counter).
+        for _ in range(100):
+            _, _, st = self.loop.cycle()
+            if st.rejected_setpoints > rejected0:
+                return
+            e = st.attitude_error
+            if abs(e.x - m.roll) < 1e-12 and abs(e.y - m.pitch) < 1e-12 and abs(e.z - (m.yaw - YAW0)) < 1e-9:
+                return
+            time.sleep(0.02)
+        self.fail("the nodelet neither took nor refused the setpoint %s" % m)
 
     def test_01_every_state_answered_once_with_initial_hold(self):
         loop = self.loop
@@ -145,10 +159,14 @@ class AttitudeNodeletTest(unittest.TestCase):
         loop = self.loop
         s, _, status = loop.cycle()
         stale = status.stale_states
-        loop.state_pub.publish(s)  # repeated step
+        loop.state_pub.publish(s)  # repeated step: the cached answer is re-sent, not recomputed
         loop.state_pub.publish(harness.make_state(loop.step + 1, loop.stamp - 0.01, euler=(0.0, 0.0, YAW0), z=2.0))
         time.sleep(0.3)
-        self.assertEqual(loop.out.count(s.step), 1)
+        self.assertEqual(loop.out.count(s.step), 2)
+        answers = [m for m in loop.out.messages if m.step == s.step]
+        answers[1].header.seq = answers[0].header.seq  # roscpp numbers every publish
+        self.assertEqual(answers[0], answers[1])
+        self.assertEqual(loop.status.count(s.step), 1)
         self.assertEqual(loop.out.count(loop.step + 1), 0)
         loop.step += 1
         _, out, status = loop.cycle()

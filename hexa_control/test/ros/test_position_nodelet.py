@@ -60,7 +60,7 @@ class PositionNodeletTest(unittest.TestCase):
 
     def send(self, m):
         self.sp_pub.publish(m)
-        time.sleep(0.15)
+        time.sleep(0.3)  # the setpoint callback runs before the next state is sent
 
     def test_01_every_state_answered_once_with_initial_hold(self):
         steps = []
@@ -118,9 +118,13 @@ class PositionNodeletTest(unittest.TestCase):
     def test_04_stale_states_not_used(self):
         s, _, status = self.cycle()
         stale = status.stale_states
-        self.state_pub.publish(s)
+        self.state_pub.publish(s)  # repeated step: the cached answer is re-sent, not recomputed
         time.sleep(0.3)
-        self.assertEqual(self.out.count(s.step), 1)
+        self.assertEqual(self.out.count(s.step), 2)
+        answers = [m for m in self.out.messages if m.step == s.step]
+        answers[1].header.seq = answers[0].header.seq  # roscpp numbers every publish
+        self.assertEqual(answers[0], answers[1])
+        self.assertEqual(self.status.count(s.step), 1)
         _, out, status = self.cycle()
         self.assertEqual(status.stale_states, stale + 1)
 

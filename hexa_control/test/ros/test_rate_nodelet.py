@@ -76,8 +76,21 @@ class RateNodeletTest(unittest.TestCase):
         m.thrust_mode = mode
         m.altitude = altitude
         m.thrust = thrust
+        before = self.loop.status.last()
+        rejected0 = before.rejected_setpoints if before else 0
         self.loop.setpoint_pub.publish(m)
-        time.sleep(0.15)  # the setpoint callback runs before the next state is sent
+        time.sleep(0.1)
+        # Two topics are not ordered: step the loop until the nodelet shows it has taken the
+        # setpoint (the command in force) or refused it (the counter); the test then continues.
+        for _ in range(100):
+            _, _, st = self.loop.cycle()
+            if st.rejected_setpoints > rejected0:
+                return
+            if (st.rate_command.x, st.rate_command.y, st.rate_command.z) == (p, q, r) and not any(
+                    math.isnan(v) for v in (p, q, r)):
+                return
+            time.sleep(0.02)
+        self.fail("the nodelet neither took nor refused the setpoint %s" % m)
 
     def test_01_every_state_answered_once_same_step_and_stamp(self):
         loop = self.loop
@@ -127,9 +140,14 @@ class RateNodeletTest(unittest.TestCase):
         stale_before = loop.status.last().stale_states
         loop.state_pub.publish(nxt)  # the plant's lockstep timeout republishes state k
         self.assertIsNotNone(loop.out.wait_for(nxt.step), "republished state not answered")
-        loop.state_pub.publish(nxt)  # a second republish: already computed -> stale, no answer
+        first = loop.out.wait_for(nxt.step)
+        loop.state_pub.publish(nxt)  # a second republish: already computed -> the cached answer again
         time.sleep(0.3)
-        self.assertEqual(loop.out.count(nxt.step), 1)
+        self.assertEqual(loop.out.count(nxt.step), 2)
+        again = [m for m in loop.out.messages if m.step == nxt.step][1]
+        again.header.seq = first.header.seq  # roscpp numbers every publish
+        self.assertEqual(again, first)  # identical message: not recomputed
+        self.assertEqual(loop.status.count(nxt.step), 1)
         loop.feedback_pub.publish(harness.allocation_status(nxt.step))
         _, out, status = loop.cycle()
         self.assertIsNotNone(out)
@@ -170,7 +188,8 @@ class RateNodeletTest(unittest.TestCase):
         one_step = -GAMMA * 0.1 * DT  # stable law: d(v_ad)/dt = -gamma e2, e2 = 0.1 rad/s
         self.assertAlmostEqual(b.v_ad.x - a.v_ad.x, one_step, delta=1e-7)
         stale = b.stale_states
-        # repeated step (already computed) and a newer step whose stamp goes backwards
+        # repeated step (already computed: the cached answer is re-sent, nothing integrates) and
+        # a newer step whose stamp goes backwards (dropped)
         loop.state_pub.publish(b_state)
         back = harness.make_state(loop.step + 1, loop.stamp - 0.005)
         loop.state_pub.publish(back)
