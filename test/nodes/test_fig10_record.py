@@ -1,0 +1,233 @@
+#!/usr/bin/python3
+"""System test (rostest fig10_record_analyze.test): Fig. 10 through the whole ROS graph,
+record -> analyze end to end, replay, and the same metrics as the library-level loop.
+
+sim.launch scenario:=paper_fig10 (attitude mode, DI, one manager, real_time_factor 0,
+record:=true). The player steps roll = pitch = 5 deg at 0.5 s, yaw = 5 deg at 1.0 s and the
+altitude to 4 m (absolute) at 2.0 s of its scenario clock. The test waits for the three events
+and 4 s more (scenario duration 6 s), closes the recorder, stops the plant, then:
+
+1. analyze (hexa_bringup/scripts/analyze) on the bag: exit 0, a metrics table on stdout, a CSV
+   with rows for roll, pitch, yaw and altitude, and the two PNGs (attitude figure, rotor speeds)
+   written and non-empty; analyze --check-steps: every per-step topic has exactly one message per
+   plant step, re-checked here (message count of each per-step topic = step count).
+2. ROS vs library: fig10_library (this package: hexa_control's closed-loop harness flown with
+   the same scenario: 1 m hover, same events, MotorController PID motors) gives a trace; the
+   same metric code (analyze.step_metrics, = hexa_control::computeStepMetrics) is applied to both
+   with each step at its onset (ROS: the step where the attitude stage first used the command,
+   from attitude_status) and the window end at scenario time 6 s. Asserted equal within: rise
+   time 2 ms, overshoot 0.5 percentage points, steady-state error 0.01 deg (attitude) / 2 mm
+   (altitude), altitude settling 0.05 s.
+3. replay (hexa_bringup/scripts/replay): fresh Rate, Allocation and MotorController nodelets in
+   /replay fed the recorded state + rate_setpoint reproduce torque_thrust, rotor_speed_cmd,
+   motor_cmd and allocation_status bit for bit (exit 0).
+"""
+import csv
+import importlib.machinery
+import importlib.util
+import math
+import os
+import shutil
+import sys
+import tempfile
+import threading
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+from hexa_msgs.msg import AttitudeSetpoint
+
+import systest_common as sc
+
+DEG = sc.DEG
+PER_STEP = ["state", "rate_setpoint", "torque_thrust", "rotor_speed_cmd", "motor_cmd",
+            "allocation_status", "rate_status", "attitude_status"]
+
+
+def load_analyze():
+    path = sc.bringup_script("analyze")
+    loader = importlib.machinery.SourceFileLoader("hexa_analyze", path)
+    spec = importlib.util.spec_from_loader("hexa_analyze", loader)
+    mod = importlib.util.module_from_spec(spec)
+    loader.exec_module(mod)
+    return mod
+
+
+def fig10_metrics(analyze, t, roll, pitch, yaw, z, cmd_idx, t_end, z_init):
+    """Fig. 10 metrics of one trace; cmd_idx: onset indices {axis: i}."""
+    out = {}
+    for axis, y in (("roll", roll), ("pitch", pitch), ("yaw", yaw)):
+        i = cmd_idx[axis]
+        m = analyze.step_metrics(t, y, t[i], t_end, 5.0 * DEG, initial=0.0)
+        out[axis + " rise [s]"] = m["rise_time"]
+        out[axis + " overshoot [%]"] = m["overshoot_percent"]
+        out[axis + " ss error [deg]"] = abs(m["steady_state_error"]) / DEG
+    i = cmd_idx["z"]
+    m = analyze.step_metrics(t, z, t[i], t_end, 4.0, initial=z_init)
+    out["z rise [s]"] = m["rise_time"]
+    out["z overshoot [%]"] = m["overshoot_percent"]
+    out["z settling (2 %) [s]"] = m["settling_time"]
+    out["z ss error [m]"] = abs(m["steady_state_error"])
+    i0 = cmd_idx["roll"]
+    out["z hold during attitude steps [m]"] = float(np.max(np.abs(z[i0:i] - z_init)))
+    return out
+
+
+TOLERANCE = {"rise": 0.002, "overshoot": 0.5, "ss error [deg]": 0.01, "ss error [m]": 0.002,
+             "settling": 0.05, "hold": 0.002}
+
+
+def tolerance(name):
+    for key, tol in TOLERANCE.items():
+        if key in name:
+            return tol
+    raise KeyError(name)
+
+
+class Fig10RecordAnalyze(unittest.TestCase):
+    def test_fig10_graph(self):
+        bag = rospy.get_param("~bag")
+        if os.path.exists(bag):
+            os.remove(bag)
+        v = sc.Vehicle("/hexa")
+        events = []
+        lock = threading.Lock()
+
+        def on_sp(m):
+            with lock:
+                events.append(m)
+
+        rospy.Subscriber("/hexa/attitude_setpoint", AttitudeSetpoint, on_sp, queue_size=10)
+        self.assertTrue(v.wait_first_state(120), "no state")
+        end_wall = rospy.get_param("~wall_timeout", 500.0)
+        import time
+        deadline = time.monotonic() + end_wall
+        while len(events) < 3 and time.monotonic() < deadline and not rospy.is_shutdown():
+            time.sleep(0.05)
+        self.assertEqual(len(events), 3, "the scenario player published %d of 3 events" % len(events))
+        self.assertTrue(v.wait_sim_time(events[2].header.stamp.to_sec() + 4.2, 300), "sim time stalled")
+        self.assertTrue(sc.close_recorder(bag), "recorder did not close")
+        # Stop the live graph: replay and analysis need the CPU.
+        from nodelet.srv import NodeletUnload
+        rospy.ServiceProxy("/hexa/manager/unload_nodelet", NodeletUnload)(name="/hexa/plant")
+
+        analyze = load_analyze()
+        self.check_analyze(bag)
+        self.check_step_counts(bag)
+        self.compare_with_library(analyze, bag)
+        self.check_replay(bag)
+
+    def check_analyze(self, bag):
+        out = tempfile.mkdtemp(prefix="hexa_test_fig10_")
+        try:
+            table = os.path.join(out, "metrics.csv")
+            rc, text = sc.run(["/usr/bin/python3", sc.bringup_script("analyze"), bag, "--out", out,
+                               "--csv", table], timeout=600)
+            rospy.loginfo("analyze output:\n%s", text)
+            self.assertEqual(rc, 0, text)
+            with open(table) as f:
+                rows = list(csv.DictReader(f))
+            axes = {r["axis"] for r in rows}
+            self.assertTrue({"roll", "pitch", "yaw", "altitude"} <= axes, "table axes %s" % sorted(axes))
+            for r in rows:
+                if r["axis"] in ("roll", "pitch", "yaw"):
+                    self.assertTrue(math.isfinite(float(r["rise_time"])), r)
+            pngs = sorted(f for f in os.listdir(out) if f.endswith(".png"))
+            rospy.loginfo("analyze wrote %s", pngs)
+            self.assertTrue(any(p.endswith("_attitude.png") for p in pngs), pngs)
+            self.assertTrue(any(p.endswith("_rotor_speeds.png") for p in pngs), pngs)
+            for p in pngs:
+                self.assertGreater(os.path.getsize(os.path.join(out, p)), 10000, p)
+            rc, text = sc.run(["/usr/bin/python3", sc.bringup_script("analyze"), "--check-steps", bag])
+            rospy.loginfo("analyze --check-steps:\n%s", text)
+            self.assertEqual(rc, 0, text)
+            self.assertIn("every per-step topic complete", text)
+        finally:
+            shutil.rmtree(out, ignore_errors=True)
+
+    def check_step_counts(self, bag):
+        """Message count of each per-step topic = step count (own check, beside analyze's)."""
+        import rosbag
+        steps = {}
+        with rosbag.Bag(bag) as b:
+            for topic, m, _ in b.read_messages(topics=["/hexa/" + t for t in PER_STEP]):
+                steps.setdefault(topic.rsplit("/", 1)[1], []).append(int(m.step))
+        self.assertEqual(sorted(steps), sorted(PER_STEP), "per-step topics recorded")
+        state = sorted(set(steps["state"]))
+        self.assertEqual(state, list(range(state[0], state[-1] + 1)), "state steps not contiguous")
+        lo = max(min(s) for s in steps.values())
+        hi = min(max(s) for s in steps.values())
+        n = hi - lo + 1
+        counts = {}
+        for t, s in steps.items():
+            win = [k for k in s if lo <= k <= hi]
+            counts[t] = len(win) if t != "state" else len(set(win))
+        rospy.loginfo("steps %d..%d (%d, recording began at state step %d): message counts %s", lo, hi, n,
+                      state[0], counts)
+        self.assertGreater(n, 5000)
+        for t, c in counts.items():
+            self.assertEqual(c, n, "%s: %d messages for %d steps" % (t, c, n))
+
+    def compare_with_library(self, analyze, bag):
+        run = analyze.load_run(bag)
+        t = run.t
+
+        def onset(axis, value):
+            c = run.cmd[axis]
+            hit = np.nonzero(np.abs(c - value) < 1e-6)[0]
+            self.assertGreater(hit.size, 0, "%s never commanded to %g" % (axis, value))
+            return int(hit[0])
+
+        idx = {"roll": onset("roll", 5 * DEG), "pitch": onset("pitch", 5 * DEG), "yaw": onset("yaw", 5 * DEG),
+               "z": onset("altitude", 4.0)}
+        start = t[idx["roll"]] - 0.5
+        rospy.loginfo("ROS onsets (s after the roll step - 0.5 s): roll %.3f pitch %.3f yaw %.3f z %.3f",
+                      *[t[idx[a]] - start for a in ("roll", "pitch", "yaw", "z")])
+        i_start = int(np.searchsorted(t, start))
+        z_init = run.y["altitude"][i_start]
+        ros = fig10_metrics(analyze, t, run.y["roll"], run.y["pitch"], run.y["yaw"], run.y["altitude"], idx,
+                            start + 6.0, z_init)
+
+        import roslib.packages
+        exe = roslib.packages.find_node("hexa_test", "fig10_library")
+        self.assertTrue(exe, "fig10_library not built")
+        tmp = tempfile.NamedTemporaryFile(suffix=".csv", delete=False).name
+        try:
+            rc, text = sc.run([exe[0], "--trace", tmp, "--altitude", "4.0", "--duration", "6.0"])
+            self.assertEqual(rc, 0, text)
+            rospy.loginfo("fig10_library (closed_loop::fig10Metrics):\n%s", text)
+            lib = np.loadtxt(tmp, delimiter=",", skiprows=1)
+        finally:
+            os.remove(tmp)
+        lt = lib[:, 0]
+        lidx = {"roll": int(np.searchsorted(lt, 0.5 - 1e-9)), "pitch": int(np.searchsorted(lt, 0.5 - 1e-9)),
+                "yaw": int(np.searchsorted(lt, 1.0 - 1e-9)), "z": int(np.searchsorted(lt, 2.0 - 1e-9))}
+        libm = fig10_metrics(analyze, lt, lib[:, 1], lib[:, 2], lib[:, 3], lib[:, 4], lidx, 6.0, lib[0, 4])
+        lines = ["%-36s %12s %12s %10s %8s" % ("Fig. 10 metric", "ROS graph", "library", "diff", "tol")]
+        bad = []
+        for name in ros:
+            d = ros[name] - libm[name]
+            tol = tolerance(name)
+            ok = abs(d) <= tol
+            lines.append("%-36s %12.5f %12.5f %10.5f %8.4f%s" % (name, ros[name], libm[name], d, tol,
+                                                                  "" if ok else "  DIFFERENT"))
+            if not ok:
+                bad.append(name)
+        rospy.loginfo("\n%s", "\n".join(lines))
+        print("\n".join(lines))
+        self.assertFalse(bad, "ROS graph and library differ in %s:\n%s" % (bad, "\n".join(lines)))
+
+    def check_replay(self, bag):
+        rc, text = sc.run(["/usr/bin/python3", sc.bringup_script("replay"), bag, "--ns", "hexa",
+                           "--feed", "state", "rate_setpoint",
+                           "--compare", "torque_thrust", "rotor_speed_cmd", "motor_cmd", "allocation_status",
+                           "--target-ns", "replay", "--timeout", "20", "--connect-timeout", "120"],
+                          timeout=1500)
+        rospy.loginfo("replay:\n%s", text[-3000:])
+        self.assertEqual(rc, 0, text[-3000:])
+
+
+if __name__ == "__main__":
+    rospy.init_node("test_fig10_record")
+    rostest.rosrun("hexa_test", "fig10_record_analyze", Fig10RecordAnalyze, sys.argv)
