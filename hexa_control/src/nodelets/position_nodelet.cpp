@@ -235,8 +235,9 @@ class PositionNodelet : public nodelet::Nodelet {
     configFromSettings(s, config);
   }
 
-  // Gains and limits are swapped keeping every integral (setGains keeps the state); a controller
-  // that becomes active starts from its own state; the output jump is faded out (bumpless_time).
+  // Gains and limits are swapped keeping every integral (setGains keeps the state); a cascade or
+  // rotation-matrix controller that becomes active starts with a cleared integral and derivative
+  // memory (its old state belongs to an old flight phase); the output jump is faded out.
   void applySettings(const PositionSettings& s) {
     PositionStage& st = *stage_;
     st.cascade.setGains(s.cascade);
