@@ -66,6 +66,7 @@ struct Options {
   double so3_feedforward_cutoff = 10.0;  // Hz
   bool so3_acceleration_feedforward = true;  // also omega_d' (derivative of the filtered omega_d)
   std::string allocator = "sequential_desaturation";
+  bool plant_drag = true;  // aerodynamic drag of the plant (the controllers have no drag model)
 };
 
 struct Trace {
@@ -108,6 +109,7 @@ inline Trace fly(const hexa_model::VehicleParams& vehicle, const Options& o,
                  double duration) {
   hexa_model::PlantOptions po;
   po.dt = o.dt;
+  po.drag = o.plant_drag;
   hexa_model::MultirotorPlant plant(vehicle, po);
   hexa_model::PlantState init;
   init.position = start;

@@ -98,9 +98,10 @@ TEST(PositionClosedLoop, SetpointHoverWithin2cm) {
 
 namespace {
 
-TrackingError circle(PositionKind kind, AttitudeKind att, bool so3_ff = true) {
+TrackingError circle(PositionKind kind, AttitudeKind att, bool so3_ff = true, bool drag = true) {
   const hexa_model::VehicleParams v = paperVehicle();
   Options o;
+  o.plant_drag = drag;
   o.position = kind;
   o.attitude = att;
   o.so3_rate_feedforward = so3_ff;
@@ -133,6 +134,19 @@ TEST(PositionClosedLoop, CircleSo3AttitudeLoop) {
   const TrackingError e0 = circle(PositionKind::kRotationMatrix, AttitudeKind::kSo3Torque, false);
   report("circle_rotation_matrix_so3_no_rate_feedforward_rms_m", e0.rms, "m");
   EXPECT_LE(e.rms, 0.05);
+}
+
+TEST(PositionClosedLoop, CircleSo3FeedForwardIsExactWithoutDrag) {
+  // Without the (unmodelled) plant drag, the Lee law with the omega_d, omega_d' feed-forward
+  // tracks the circle to a fraction of a millimetre; dropping the feed-forward costs about 1 cm.
+  // This checks the nonlinear correction terms. With drag, the drag force (0.25 N at 1 m/s)
+  // dominates the error, and the attitude lag without feed-forward happens to offset part of it.
+  const TrackingError ff = circle(PositionKind::kRotationMatrix, AttitudeKind::kSo3Torque, true, false);
+  const TrackingError pd = circle(PositionKind::kRotationMatrix, AttitudeKind::kSo3Torque, false, false);
+  report("circle_no_drag_so3_rms_m", ff.rms, "m");
+  report("circle_no_drag_so3_no_rate_feedforward_rms_m", pd.rms, "m");
+  EXPECT_LT(ff.rms, 0.001);
+  EXPECT_GT(pd.rms, 5.0 * ff.rms);
 }
 
 TEST(PositionClosedLoop, PathFollowingSquare) {
