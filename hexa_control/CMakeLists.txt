@@ -58,6 +58,13 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${test_name} hexa_control ${catkin_LIBRARIES} ${hexa_allocation_LIBRARIES} gtest_main)
     target_compile_definitions(${test_name} PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
   endforeach()
+  # Comparison tool (not a test): DI / DI without adaptation / PID on every library scenario,
+  # one table (scripts/compare_controllers.sh). Needs hexa_allocation, hence testing only.
+  add_executable(compare_controllers test/lib/compare_controllers.cpp)
+  target_include_directories(compare_controllers PRIVATE ${catkin_INCLUDE_DIRS} ${hexa_allocation_INCLUDE_DIRS}
+    ${CMAKE_CURRENT_SOURCE_DIR}/test/lib)
+  target_link_libraries(compare_controllers hexa_control ${catkin_LIBRARIES} ${hexa_allocation_LIBRARIES})
+  target_compile_definitions(compare_controllers PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
 
   # Nodelet tests (test/ros): each *.test loads nodelets into a manager; python test nodes feed
   # synthetic states (or the real plant and allocation for the closed-loop smoke test).
