@@ -145,6 +145,8 @@ TEST(PositionClosedLoop, CircleSo3FeedForwardIsExactWithoutDrag) {
   const TrackingError pd = circle(PositionKind::kRotationMatrix, AttitudeKind::kSo3Torque, false, false);
   report("circle_no_drag_so3_rms_m", ff.rms, "m");
   report("circle_no_drag_so3_no_rate_feedforward_rms_m", pd.rms, "m");
+  report("circle_no_drag_rotation_matrix_di_rms_m",
+         circle(PositionKind::kRotationMatrix, AttitudeKind::kDi, true, false).rms, "m");
   EXPECT_LT(ff.rms, 0.001);
   EXPECT_GT(pd.rms, 5.0 * ff.rms);
 }
