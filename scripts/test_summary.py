@@ -3,6 +3,9 @@
 
 catkin_test_results adds the <testsuites> totals of new gtest versions to those of their
 <testsuite> children and so reports twice the real number; this counts <testcase> elements.
+A rostest writes a wrapper file (rostest-*.xml) with one case for the whole launch next to the
+test node's own results (rosunit-*.xml / gtest-*.xml): the wrapper's case is counted only when it
+failed (e.g. the launch itself broke), so every test case is counted once.
 Prints one line per failing case and a final summary; exits 1 when anything failed or no
 result exists.
 """
@@ -23,7 +26,11 @@ def main(build_dir):
             continue
         if root.tag not in ("testsuite", "testsuites"):
             continue
+        wrapper = f.name.startswith("rostest-")
         for case in root.iter("testcase"):
+            failed = case.find("failure") is not None or case.find("error") is not None
+            if wrapper and not failed:
+                continue
             total += 1
             name = f"{case.get('classname', '')}.{case.get('name', '')}"
             if case.find("failure") is not None:
