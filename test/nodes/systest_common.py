@@ -29,12 +29,17 @@ def bringup_script(name):
 class Vehicle:
     """Latest state and plant status of one vehicle namespace (for timing the test only)."""
 
-    def __init__(self, ns="/hexa"):
+    def __init__(self, ns="/hexa", controller_status=None):
         self.ns = "/" + ns.strip("/")
         self.lock = threading.Lock()
         self.state = None
         self.status = None
+        self.controller_status = None
         self.t0 = None
+        if controller_status:
+            from hexa_msgs.msg import ControllerStatus
+            rospy.Subscriber(self.ns + "/" + controller_status, ControllerStatus, self._on_cs, queue_size=1,
+                             tcp_nodelay=True)
         rospy.Subscriber(self.ns + "/state", PlantState, self._on_state, queue_size=1, tcp_nodelay=True)
         rospy.Subscriber(self.ns + "/plant_status", PlantStatus, self._on_status, queue_size=1)
 
@@ -43,6 +48,23 @@ class Vehicle:
             if self.t0 is None:
                 self.t0 = m.header.stamp.to_sec()
             self.state = m
+
+    def _on_cs(self, m):
+        with self.lock:
+            self.controller_status = m
+
+    def wait_command(self, in_force, wall_timeout=300.0):
+        """Waits until in_force(controller_status, state) is true for the latest pair, i.e. the
+        stage is using a newly published command (at real_time_factor 0 a user setpoint lands
+        many sim steps after it was sent); returns the sim time of that status, None on timeout."""
+        end = time.monotonic() + wall_timeout
+        while not rospy.is_shutdown() and time.monotonic() < end:
+            with self.lock:
+                cs, st = self.controller_status, self.state
+            if cs is not None and st is not None and in_force(cs, st):
+                return cs.header.stamp.to_sec()
+            time.sleep(0.005)
+        return None
 
     def _on_status(self, m):
         with self.lock:
@@ -82,13 +104,16 @@ def wait_subscribers(pub, wall_timeout=30.0):
     return pub.get_num_connections() > 0
 
 
-def close_recorder(bag, manager="/hexa/manager", name="/hexa/recorder", wall_timeout=60.0):
-    """Unloads the in-manager recorder (it closes and renames the bag); True when the bag exists."""
+def close_recorder(bag, manager="/hexa/manager", name="/hexa/recorder", wall_timeout=60.0, stop=None):
+    """Unloads the in-manager recorder (it closes and renames the bag); True when the bag exists.
+    stop: a nodelet to unload after it (the plant), so the live graph stops using the CPU."""
     from nodelet.srv import NodeletUnload
     rospy.wait_for_service(manager + "/unload_nodelet", timeout=30)
     unload = rospy.ServiceProxy(manager + "/unload_nodelet", NodeletUnload)
     if not unload(name=name).success:
         return False
+    if stop:
+        unload(name=stop)
     end = time.monotonic() + wall_timeout
     while not os.path.exists(bag) and time.monotonic() < end:
         time.sleep(0.1)

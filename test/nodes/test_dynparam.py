@@ -34,17 +34,19 @@ class DynparamBandwidth(unittest.TestCase):
         max_ratio = rospy.get_param("~max_ratio", 0.8)
         if os.path.exists(bag):
             os.remove(bag)
-        v = sc.Vehicle("/hexa")
+        v = sc.Vehicle("/hexa", "attitude_status")
         pub = rospy.Publisher("/hexa/attitude_setpoint", AttitudeSetpoint, queue_size=10)
         self.assertTrue(v.wait_first_state(120))
         self.assertTrue(sc.wait_subscribers(pub))
-        z0 = v.latest().position.z
+        z0 = rospy.get_param("~z", 1.0)  # sim.launch's start altitude
         client = Client("/hexa/attitude", timeout=60)
         k_before = client.get_configuration(timeout=30)["K_phi"]
 
         def step(roll_deg, hold):
             pub.publish(AttitudeSetpoint(roll=roll_deg * DEG, thrust_mode=0, altitude=z0))
-            self.assertTrue(v.wait_sim_time(v.sim_time() + hold, 300), "sim time stalled")
+            t_on = v.wait_command(lambda c, s: abs(c.attitude_error.x + s.euler.x - roll_deg * DEG) < 0.2 * DEG)
+            self.assertIsNotNone(t_on, "the attitude stage never used roll %g deg" % roll_deg)
+            self.assertTrue(v.wait_sim_time(t_on + hold, 300), "sim time stalled")
 
         self.assertTrue(v.wait_sim_time(v.t0 + 2.0, 300))
         step(5.0, 1.5)
@@ -53,7 +55,7 @@ class DynparamBandwidth(unittest.TestCase):
         self.assertAlmostEqual(cfg["K_phi"], k_after)
         self.assertTrue(v.wait_sim_time(v.sim_time() + 0.5, 300))
         step(5.0, 1.5)
-        self.assertTrue(sc.close_recorder(bag))
+        self.assertTrue(sc.close_recorder(bag, stop="/hexa/plant"))
 
         s = sc.read_states(bag)
         self.assertTrue(np.all(np.diff(s.step) == 1), "recorded state stream has gaps")

@@ -90,7 +90,7 @@ class Fig10RecordAnalyze(unittest.TestCase):
         bag = rospy.get_param("~bag")
         if os.path.exists(bag):
             os.remove(bag)
-        v = sc.Vehicle("/hexa")
+        v = sc.Vehicle("/hexa", "attitude_status")
         events = []
         lock = threading.Lock()
 
@@ -106,11 +106,11 @@ class Fig10RecordAnalyze(unittest.TestCase):
         while len(events) < 3 and time.monotonic() < deadline and not rospy.is_shutdown():
             time.sleep(0.05)
         self.assertEqual(len(events), 3, "the scenario player published %d of 3 events" % len(events))
-        self.assertTrue(v.wait_sim_time(events[2].header.stamp.to_sec() + 4.2, 300), "sim time stalled")
-        self.assertTrue(sc.close_recorder(bag), "recorder did not close")
-        # Stop the live graph: replay and analysis need the CPU.
-        from nodelet.srv import NodeletUnload
-        rospy.ServiceProxy("/hexa/manager/unload_nodelet", NodeletUnload)(name="/hexa/plant")
+        t_z = v.wait_command(lambda c, s: abs(c.altitude_error + s.position.z - 4.0) < 1e-3)
+        self.assertIsNotNone(t_z, "the attitude stage never used the altitude step")
+        self.assertTrue(v.wait_sim_time(t_z + 4.2, 300), "sim time stalled")
+        # Then stop the live graph: replay and analysis need the CPU.
+        self.assertTrue(sc.close_recorder(bag, stop="/hexa/plant"), "recorder did not close")
 
         analyze = load_analyze()
         self.check_analyze(bag)
@@ -194,15 +194,20 @@ class Fig10RecordAnalyze(unittest.TestCase):
         self.assertTrue(exe, "fig10_library not built")
         tmp = tempfile.NamedTemporaryFile(suffix=".csv", delete=False).name
         try:
-            rc, text = sc.run([exe[0], "--trace", tmp, "--altitude", "4.0", "--duration", "6.0"])
+            rc, text = sc.run([exe[0], "--trace", tmp, "--altitude", "4.0", "--duration", "6.0",
+                               "--motor", rospy.get_param("~library_motor", "pid"),
+                               "--t-roll-pitch", "0.5", "--t-yaw", repr(t[idx["yaw"]] - start),
+                               "--t-altitude", repr(t[idx["z"]] - start)])
             self.assertEqual(rc, 0, text)
             rospy.loginfo("fig10_library (closed_loop::fig10Metrics):\n%s", text)
             lib = np.loadtxt(tmp, delimiter=",", skiprows=1)
         finally:
             os.remove(tmp)
         lt = lib[:, 0]
-        lidx = {"roll": int(np.searchsorted(lt, 0.5 - 1e-9)), "pitch": int(np.searchsorted(lt, 0.5 - 1e-9)),
-                "yaw": int(np.searchsorted(lt, 1.0 - 1e-9)), "z": int(np.searchsorted(lt, 2.0 - 1e-9))}
+        def lib_onset(t_ev):
+            return int(np.searchsorted(lt, t_ev - 1e-9))
+        lidx = {"roll": lib_onset(0.5), "pitch": lib_onset(0.5), "yaw": lib_onset(t[idx["yaw"]] - start),
+                "z": lib_onset(t[idx["z"]] - start)}
         libm = fig10_metrics(analyze, lt, lib[:, 1], lib[:, 2], lib[:, 3], lib[:, 4], lidx, 6.0, lib[0, 4])
         lines = ["%-36s %12s %12s %10s %8s" % ("Fig. 10 metric", "ROS graph", "library", "diff", "tol")]
         bad = []

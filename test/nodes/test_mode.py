@@ -45,7 +45,8 @@ class ModeTest(unittest.TestCase):
         tilt_tol = rospy.get_param("~tilt_tolerance_deg", 1.0) * DEG
         if os.path.exists(bag):
             os.remove(bag)
-        v = sc.Vehicle("/hexa")
+        v = sc.Vehicle("/hexa", {"rate": "rate_status", "attitude": "attitude_status",
+                                 "position": "position_status"}[mode])
         topic, mtype = {"rate": ("rate_setpoint", RateSetpoint),
                         "attitude": ("attitude_setpoint", AttitudeSetpoint),
                         "position": ("position_setpoint", PoseStamped)}[mode]
@@ -53,32 +54,39 @@ class ModeTest(unittest.TestCase):
         self.assertTrue(v.wait_first_state(120), "no state: the plant did not start")
         self.assertTrue(sc.wait_subscribers(pub), "nobody subscribes to /hexa/" + topic)
         t0 = v.t0
-        z0 = v.latest().position.z
+        z0 = rospy.get_param("~z", 1.0)  # sim.launch's start altitude: the hover it must hold
         self.assertTrue(v.wait_sim_time(t0 + hover_end, 300), "sim time stalled before the setpoint")
 
         if mode == "rate":
             m = RateSetpoint(thrust_mode=RateSetpoint.THRUST_FROM_ALTITUDE, altitude=z0)
             m.body_rate.x = 5.0 * DEG
             pub.publish(m)
-            t_on = v.sim_time()
+            t_on = v.wait_command(lambda c, s: abs(c.rate_command.x - 5.0 * DEG) < 1e-9)
+            self.assertIsNotNone(t_on, "the rate stage never used the setpoint")
             self.assertTrue(v.wait_sim_time(t_on + 0.6, 300))
             pub.publish(RateSetpoint(thrust_mode=RateSetpoint.THRUST_FROM_ALTITUDE, altitude=z0))
-            t_off = v.sim_time()
+            t_off = v.wait_command(lambda c, s: c.rate_command.x == 0.0)
+            self.assertIsNotNone(t_off, "the rate stage never used P_c = 0")
             self.assertTrue(v.wait_sim_time(t_off + 0.6, 300))
         elif mode == "attitude":
             m = AttitudeSetpoint(roll=5.0 * DEG, pitch=-3.0 * DEG, yaw=10.0 * DEG,
                                  thrust_mode=AttitudeSetpoint.THRUST_FROM_ALTITUDE, altitude=z0 + 0.5)
             pub.publish(m)
-            self.assertTrue(v.wait_sim_time(v.sim_time() + follow, 300))
+            t_on = v.wait_command(lambda c, s: abs(c.attitude_error.z + s.euler.z - m.yaw) < 0.5 * DEG and
+                                  abs(c.altitude_error + s.position.z - m.altitude) < 0.02)
+            self.assertIsNotNone(t_on, "the attitude stage never used the setpoint")
+            self.assertTrue(v.wait_sim_time(t_on + follow, 300))
         else:
             m = PoseStamped()
             m.header.frame_id = "world"
             m.pose.position.x, m.pose.position.y, m.pose.position.z = 1.0, -0.5, z0 + 0.5
             m.pose.orientation.z, m.pose.orientation.w = math.sin(0.15), math.cos(0.15)  # yaw 0.3 rad
             pub.publish(m)
-            self.assertTrue(v.wait_sim_time(v.sim_time() + follow, 300))
+            t_on = v.wait_command(lambda c, s: abs(c.altitude_error + s.position.z - m.pose.position.z) < 0.02)
+            self.assertIsNotNone(t_on, "the position stage never used the setpoint")
+            self.assertTrue(v.wait_sim_time(t_on + follow, 300))
 
-        self.assertTrue(sc.close_recorder(bag), "recorder did not close " + bag)
+        self.assertTrue(sc.close_recorder(bag, stop="/hexa/plant"), "recorder did not close " + bag)
         s = sc.read_states(bag)
         self.assertGreater(len(s.t), 1000)
         self.assertTrue(np.all(np.diff(s.step) == 1), "the recorded state stream has gaps")

@@ -32,7 +32,7 @@ class RotorFailure(unittest.TestCase):
         v = sc.Vehicle("/hexa")
         self.assertTrue(v.wait_first_state(120), "no state")
         self.assertTrue(v.wait_sim_time(v.t0 + 2.5 + after, 600), "sim time stalled")
-        self.assertTrue(sc.close_recorder(bag), "recorder did not close")
+        self.assertTrue(sc.close_recorder(bag, stop="/hexa/plant"), "recorder did not close")
         s = sc.read_states(bag)
         self.assertTrue(np.all(np.diff(s.step) == 1), "recorded state stream has gaps")
         faults = sc.read_messages(bag, "/hexa/rotor_fault")
@@ -48,6 +48,11 @@ class RotorFailure(unittest.TestCase):
         self.assertGreater(s.t[-1] - t_f, after - 0.01, "recording ends too early after the fault")
         self.assertTrue(np.all(np.isfinite(s.pos[w])) and np.all(np.isfinite(s.euler[w])))
         z_f = s.pos[i_f, 2]
+        # It must have been hovering at the start altitude when the rotor failed (a vehicle that
+        # sits on the ground would pass the excursion bounds trivially).
+        z_start = rospy.get_param("~z", 1.0)
+        self.assertLess(abs(z_f - z_start), 0.05, "not hovering at %.2f m when rotor 1 failed: z %.3f m" % (
+            z_start, z_f))
         dz = np.max(np.abs(s.pos[w, 2] - z_f))
         roll = np.max(np.abs(s.euler[w, 0]))
         pitch = np.max(np.abs(s.euler[w, 1]))
