@@ -21,8 +21,11 @@
   <arg name="use_allocation_feedback" default="true"/>
   <arg name="strategy" default="sequential_desaturation"/>
   <arg name="motor_input" default="throttle"/>
-  <arg name="motor_control" default="pid"/>
+  <!-- open_loop by default: with the rotor-acceleration reaction torque (plant default) the
+       PID mode's high-frequency gain makes the DI yaw loop limit-cycle (hexa_bringup/README.md). -->
+  <arg name="motor_control" default="open_loop"/>
   <arg name="ideal_motors" default="false"/>
+  <arg name="rotor_acceleration_torque" default="true"/>
   <arg name="apply_rotor_faults" default="true"/>
   <!-- time -->
   <arg name="real_time_factor" default="1.0"/>
@@ -60,6 +63,7 @@
     <arg name="motor_input" value="$(arg motor_input)"/>
     <arg name="motor_control" value="$(arg motor_control)"/>
     <arg name="ideal_motors" value="$(arg ideal_motors)"/>
+    <arg name="rotor_acceleration_torque" value="$(arg rotor_acceleration_torque)"/>
     <arg name="apply_rotor_faults" value="$(arg apply_rotor_faults)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>

@@ -19,10 +19,13 @@
   <arg name="rate" default="1000"/>
   <arg name="one_manager" default="true"/>
   <arg name="motor_input" default="throttle"/>
-  <arg name="motor_control" default="pid"/>
+  <!-- open_loop by default: with the rotor-acceleration reaction torque (plant default) the
+       PID mode's high-frequency gain makes the DI yaw loop limit-cycle (hexa_bringup/README.md). -->
+  <arg name="motor_control" default="open_loop"/>
   <arg name="strategy" default="sequential_desaturation"/>
   <arg name="use_allocation_feedback" default="true"/>
   <arg name="ideal_motors" default="false"/>
+  <arg name="rotor_acceleration_torque" default="true"/>
   <arg name="apply_rotor_faults" default="true"/>
   <arg name="x" default="0.0"/>
   <arg name="y" default="0.0"/>
@@ -123,6 +126,7 @@
       <param name="initial_yaw" value="$(arg yaw)"/>
       <param name="tf_prefix" value="$(arg tf_prefix)"/>
       <param name="ideal_motors" value="$(arg ideal_motors)"/>
+      <param name="rotor_acceleration_torque" value="$(arg rotor_acceleration_torque)"/>
       <param name="apply_rotor_faults" value="$(arg apply_rotor_faults)"/>
       <param name="publish_clock" value="$(arg publish_clock)"/>
     </node>
