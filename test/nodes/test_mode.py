@@ -93,7 +93,13 @@ class ModeTest(unittest.TestCase):
         self.assertTrue(np.all(np.isfinite(s.pos)) and np.all(np.isfinite(s.euler)))
 
         # Hover phase: up to the first setpoint message in the bag.
-        sp = sc.read_messages(bag, "/hexa/" + topic)
+        if mode == "position":
+            # The recorder does not record position_setpoint; the position stage's streamed
+            # attitude_setpoint shows the step it first used the new yaw.
+            sp = [(m.header.stamp.to_sec(), m) for _, m in sc.read_messages(bag, "/hexa/attitude_setpoint")
+                  if abs(m.yaw) > 1e-6]
+        else:
+            sp = sc.read_messages(bag, "/hexa/" + topic)
         self.assertGreater(len(sp), 0, "the setpoint was not recorded")
         t_sp = sp[0][0]
         hov = (s.t >= t0 + settle) & (s.t < t_sp)
