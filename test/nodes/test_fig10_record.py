@@ -86,7 +86,20 @@ def tolerance(name):
 
 
 class Fig10RecordAnalyze(unittest.TestCase):
-    def test_fig10_graph(self):
+    """setUpClass flies and records the scenario once; each test judges one aspect of it."""
+    bag = None
+    setup_error = None
+
+    @classmethod
+    def setUpClass(cls):
+        try:
+            cls.bag = cls.fly()
+        except AssertionError as e:
+            cls.setup_error = str(e)
+
+    @classmethod
+    def fly(cls):
+        import time
         bag = rospy.get_param("~bag")
         if os.path.exists(bag):
             os.remove(bag)
@@ -99,24 +112,32 @@ class Fig10RecordAnalyze(unittest.TestCase):
                 events.append(m)
 
         rospy.Subscriber("/hexa/attitude_setpoint", AttitudeSetpoint, on_sp, queue_size=10)
-        self.assertTrue(v.wait_first_state(120), "no state")
-        end_wall = rospy.get_param("~wall_timeout", 500.0)
-        import time
-        deadline = time.monotonic() + end_wall
+        assert v.wait_first_state(120), "no state"
+        deadline = time.monotonic() + rospy.get_param("~wall_timeout", 500.0)
         while len(events) < 3 and time.monotonic() < deadline and not rospy.is_shutdown():
             time.sleep(0.05)
-        self.assertEqual(len(events), 3, "the scenario player published %d of 3 events" % len(events))
+        assert len(events) == 3, "the scenario player published %d of 3 events" % len(events)
         t_z = v.wait_command(lambda c, s: abs(c.altitude_error + s.position.z - 4.0) < 1e-3)
-        self.assertIsNotNone(t_z, "the attitude stage never used the altitude step")
-        self.assertTrue(v.wait_sim_time(t_z + 4.2, 300), "sim time stalled")
+        assert t_z is not None, "the attitude stage never used the altitude step"
+        assert v.wait_sim_time(t_z + 4.2, 300), "sim time stalled"
         # Then stop the live graph: replay and analysis need the CPU.
-        self.assertTrue(sc.close_recorder(bag, stop="/hexa/plant"), "recorder did not close")
+        assert sc.close_recorder(bag, stop="/hexa/plant"), "recorder did not close"
+        return bag
 
-        analyze = load_analyze()
-        self.check_analyze(bag)
-        self.check_step_counts(bag)
-        self.compare_with_library(analyze, bag)
-        self.check_replay(bag)
+    def setUp(self):
+        self.assertIsNone(self.setup_error, "flying the scenario failed: %s" % self.setup_error)
+
+    def test_1_analyze(self):
+        self.check_analyze(self.bag)
+
+    def test_2_step_counts(self):
+        self.check_step_counts(self.bag)
+
+    def test_3_replay(self):
+        self.check_replay(self.bag)
+
+    def test_4_same_metrics_as_library(self):
+        self.compare_with_library(load_analyze(), self.bag)
 
     def check_analyze(self, bag):
         out = tempfile.mkdtemp(prefix="hexa_test_fig10_")
@@ -214,7 +235,7 @@ class Fig10RecordAnalyze(unittest.TestCase):
         for name in ros:
             d = ros[name] - libm[name]
             tol = tolerance(name)
-            ok = abs(d) <= tol
+            ok = abs(d) <= tol or (math.isnan(ros[name]) and math.isnan(libm[name]))
             lines.append("%-36s %12.5f %12.5f %10.5f %8.4f%s" % (name, ros[name], libm[name], d, tol,
                                                                   "" if ok else "  DIFFERENT"))
             if not ok:
