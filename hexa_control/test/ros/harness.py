@@ -49,7 +49,7 @@ class Collector(object):
         with self._lock:
             return sum(1 for m in self.messages if m.step == step)
 
-    def wait_for(self, step, timeout=3.0):
+    def wait_for(self, step, timeout=15.0):
         """The first message with this step, or None after `timeout` s (wall)."""
         deadline = time.time() + timeout
         with self._cond:

@@ -24,6 +24,12 @@ DT = 0.001
 GAMMA = 100.0
 
 
+def k_eff(kp, kd, dt=DT):
+    """The proportional gain RateDi applies at step dt (rate_di.h, departure 4, pole matching)."""
+    a = math.exp(-dt * kp / (1.0 + kd))
+    return (1.0 - a) * (kd + a) / (a * dt)
+
+
 class Loop(object):
     """Plays the plant and the allocation for one Rate nodelet in namespace `ns`."""
 
@@ -221,9 +227,11 @@ class RateNodeletTest(unittest.TestCase):
         self.assertEqual(cfg["K_p_roll"], 60.0)
         self.assertEqual(harness.dynparam_get("/hexa/rate")["K_p_roll"], 60.0)
         _, after, s1 = loop.cycle()
-        self.assertAlmostEqual(s1.v_pd.x, 60.0 * 0.1, places=9)  # the new gain is in force
-        # with bumpless_time 0 the jump is the gain change itself: I_xx dK_p e (+ one step of v_ad)
-        self.assertAlmostEqual(after.torque.x - before.torque.x, IXX * (22.5 * 0.1 - (s1.v_ad.x - s0.v_ad.x)),
+        self.assertAlmostEqual(s0.v_pd.x, k_eff(37.5, 0.5) * 0.1, places=9)
+        self.assertAlmostEqual(s1.v_pd.x, k_eff(60.0, 0.5) * 0.1, places=9)  # the new gain is in force
+        # with bumpless_time 0 the jump is the gain change itself: I_xx dK e (+ one step of v_ad)
+        dk = k_eff(60.0, 0.5) - k_eff(37.5, 0.5)
+        self.assertAlmostEqual(after.torque.x - before.torque.x, IXX * (dk * 0.1 - (s1.v_ad.x - s0.v_ad.x)),
                                delta=1e-6)
         # out of the .cfg range: clamped to the bound, never the requested value
         cfg = self.client.update_configuration({"K_p_roll": 1e6})
