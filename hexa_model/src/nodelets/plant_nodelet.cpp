@@ -137,6 +137,12 @@ void PlantNodelet::onInit() {
   PlantState initial;
   initial.position = Eigen::Vector3d(initial_position[0], initial_position[1], initial_position[2]);
   initial.orientation = quaternionFromEulerZYX({0.0, 0.0, initial_yaw});
+  // A vehicle that starts in the air starts in hover trim (rotors at the hover speed, as the
+  // library-level closed-loop tests do), not with stopped rotors dropping it; on the ground the
+  // rotors start at rest.
+  if (initial.position.z() > 0.0) {
+    initial.rotor_speeds = Eigen::VectorXd::Constant(params.numRotors(), hoverRotorSpeed(params));
+  }
   plant_->reset(initial);
 
   const double arm = [&] {
