@@ -65,6 +65,8 @@ if(CATKIN_ENABLE_TESTING)
     ${CMAKE_CURRENT_SOURCE_DIR}/test/lib)
   target_link_libraries(compare_controllers hexa_control ${catkin_LIBRARIES} ${hexa_allocation_LIBRARIES})
   target_compile_definitions(compare_controllers PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
+  install(TARGETS compare_controllers RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(PROGRAMS scripts/compare_controllers.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
   # Nodelet tests (test/ros): each *.test loads nodelets into a manager; python test nodes feed
   # synthetic states (or the real plant and allocation for the closed-loop smoke test).
