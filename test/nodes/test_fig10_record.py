@@ -4,8 +4,8 @@ record -> analyze end to end, replay, and the same metrics as the library-level 
 
 sim.launch scenario:=paper_fig10 (attitude mode, DI, one manager, real_time_factor 0,
 record:=true). The player steps roll = pitch = 5 deg at 0.5 s, yaw = 5 deg at 1.0 s and the
-altitude to 4 m (absolute) at 2.0 s of its scenario clock. The test waits for the three events
-and 4 s more (scenario duration 6 s), closes the recorder, stops the plant, then:
+altitude to 4 m (absolute) at 2.0 s of its scenario clock. The test waits until the altitude step is in force
+at the attitude stage and 4.2 s more (scenario duration 6 s), closes the recorder, stops the plant, then:
 
 1. analyze (hexa_bringup/scripts/analyze) on the bag: exit 0, a metrics table on stdout, a CSV
    with rows for roll, pitch, yaw and altitude, and the two PNGs (attitude figure, rotor speeds)
@@ -104,20 +104,12 @@ class Fig10RecordAnalyze(unittest.TestCase):
         if os.path.exists(bag):
             os.remove(bag)
         v = sc.Vehicle("/hexa", "attitude_status")
-        events = []
-        lock = threading.Lock()
-
-        def on_sp(m):
-            with lock:
-                events.append(m)
-
-        rospy.Subscriber("/hexa/attitude_setpoint", AttitudeSetpoint, on_sp, queue_size=10)
         assert v.wait_first_state(120), "no state"
-        deadline = time.monotonic() + rospy.get_param("~wall_timeout", 500.0)
-        while len(events) < 3 and time.monotonic() < deadline and not rospy.is_shutdown():
-            time.sleep(0.05)
-        assert len(events) == 3, "the scenario player published %d of 3 events" % len(events)
-        t_z = v.wait_command(lambda c, s: abs(c.altitude_error + s.position.z - 4.0) < 1e-3)
+        # At real_time_factor 0 the player may play the whole scenario before this node is up,
+        # so the test waits for the last event (altitude 4 m) to be in force at the attitude
+        # stage (held afterwards), not for the messages.
+        t_z = v.wait_command(lambda c, s: abs(c.altitude_error + s.position.z - 4.0) < 1e-3,
+                             rospy.get_param("~wall_timeout", 500.0))
         assert t_z is not None, "the attitude stage never used the altitude step"
         assert v.wait_sim_time(t_z + 4.2, 300), "sim time stalled"
         # Then stop the live graph: replay and analysis need the CPU.
