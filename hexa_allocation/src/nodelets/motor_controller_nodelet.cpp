@@ -109,6 +109,14 @@ class MotorControllerNodelet : public nodelet::Nodelet {
 
   void onState(const hexa_msgs::PlantState::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
+    // The plant republishes state k when no answer arrived in time (start-up, a lost message):
+    // re-send the answer already computed for k (identical, nothing recomputed) instead of
+    // dropping the repeat and stalling the lockstep.
+    if (last_output_ && pairing_.hasPaired() && msg->step == pairing_.lastPairedStep()) {
+      ++resent_answers_;
+      motor_pub_.publish(last_output_);
+      return;
+    }
     if (auto pair = pairing_.addA(msg)) compute(*pair->first, *pair->second);
   }
 
@@ -186,6 +194,7 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     m->header = state.header;
     m->step = state.step;
     m->throttle = hexa_msgs::toStdVector(throttle);
+    last_output_ = m;
     motor_pub_.publish(m);
     ++steps_;
   }
@@ -212,6 +221,7 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     kv("open_loop_fallbacks", std::to_string(open_loop_fallbacks_));
     kv("dropped_states", std::to_string(pairing_.droppedA()));
     kv("dropped_commands", std::to_string(pairing_.droppedB()));
+    kv("resent_answers", std::to_string(resent_answers_));
     status_pub_.publish(s);
   }
 
@@ -221,6 +231,8 @@ class MotorControllerNodelet : public nodelet::Nodelet {
   std::mutex mutex_;  // guards everything below
   std::unique_ptr<MotorSpeedController> controller_;
   Pairing pairing_;
+  hexa_msgs::MotorCommand::ConstPtr last_output_;  // answer of the last computed step
+  std::uint64_t resent_answers_ = 0;               // republished states answered again
   Eigen::VectorXd last_valid_speeds_;
   ros::Time last_stamp_;
   bool has_last_stamp_ = false;
