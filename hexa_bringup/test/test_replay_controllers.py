@@ -19,7 +19,7 @@ COMPARE = ["rate_setpoint", "torque_thrust", "rotor_speed_cmd", "motor_cmd"]
 class ReplayControllers(unittest.TestCase):
     def run_tool(self, *args):
         out = subprocess.run(["/usr/bin/python3"] + list(args), stdout=subprocess.PIPE,
-                             stderr=subprocess.STDOUT, text=True, timeout=300)
+                             stderr=subprocess.STDOUT, text=True, timeout=900)  # wall s: 3000 Python round trips on a loaded 2-core machine
         sys.stdout.write(out.stdout)
         return out
 
