@@ -67,11 +67,16 @@ class Collector(object):
             return self.messages[-1] if self.messages else None
 
 
-def wait_connected(pub, sub_collectors, timeout=10.0):
-    """Waits until `pub` has a subscriber and every collector is connected to a publisher."""
+def wait_connected(pubs, sub_collectors, timeout=20.0):
+    """Waits until every publisher in `pubs` (one or a list) has a subscriber and every collector
+    is connected to a publisher. A message published before its connection exists is dropped by
+    rospy without a word, and in lockstep a lost message stalls the loop: wait for all of them."""
+    if not isinstance(pubs, (list, tuple)):
+        pubs = [pubs]
     deadline = time.time() + timeout
     while time.time() < deadline and not rospy.is_shutdown():
-        if pub.get_num_connections() > 0 and all(c.sub.get_num_connections() > 0 for c in sub_collectors):
+        if all(p.get_num_connections() > 0 for p in pubs) and all(
+                c.sub.get_num_connections() > 0 for c in sub_collectors):
             return True
         time.sleep(0.05)
     return False

@@ -32,10 +32,8 @@ class Loop(object):
         self.status = harness.Collector(ns + "/attitude_status", ControllerStatus)
         self.step = 0
         self.stamp = 0.0
-        assert harness.wait_connected(self.state_pub, [self.out, self.status]), "nodelet not connected"
-        deadline = time.time() + 10.0
-        while self.setpoint_pub.get_num_connections() == 0 and time.time() < deadline:
-            time.sleep(0.05)
+        assert harness.wait_connected([self.state_pub, self.setpoint_pub], [self.out, self.status]), \
+            "nodelet not connected"
 
     def cycle(self, euler=(0.0, 0.0, YAW0), z=2.0, dt=DT):
         self.step += 1
@@ -233,9 +231,7 @@ class AttitudeNodeletTest(unittest.TestCase):
         state_pub = rospy.Publisher("/hexa_stream/state", PlantState, queue_size=100, tcp_nodelay=True)
         sp_pub = rospy.Publisher("/hexa_stream/attitude_setpoint", AttitudeSetpoint, queue_size=100, tcp_nodelay=True)
         out = harness.Collector("/hexa_stream/rate_setpoint", RateSetpoint)
-        self.assertTrue(harness.wait_connected(state_pub, [out]))
-        while sp_pub.get_num_connections() == 0:
-            time.sleep(0.05)
+        self.assertTrue(harness.wait_connected([state_pub, sp_pub], [out]))
         for k in range(1, 21):
             s = harness.make_state(k, k * DT, z=1.0)
             sp = setpoint(roll=0.01 * k, yaw=0.0, mode=AttitudeSetpoint.THRUST_DIRECT, thrust=40.0 + k, step=k)

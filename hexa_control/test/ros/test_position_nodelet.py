@@ -42,9 +42,7 @@ class PositionNodeletTest(unittest.TestCase):
         cls.sp_pub = rospy.Publisher("/hexa/position_setpoint", PoseStamped, queue_size=100, tcp_nodelay=True)
         cls.out = harness.Collector("/hexa/attitude_setpoint", AttitudeSetpoint)
         cls.status = harness.Collector("/hexa/position_status", ControllerStatus)
-        assert harness.wait_connected(cls.state_pub, [cls.out, cls.status])
-        while cls.sp_pub.get_num_connections() == 0:
-            time.sleep(0.05)
+        assert harness.wait_connected([cls.state_pub, cls.sp_pub], [cls.out, cls.status])
         cls.client = dynamic_reconfigure.client.Client("/hexa/position", timeout=20)
         cls.step = 0
         cls.stamp = 0.0

@@ -42,10 +42,8 @@ class Loop(object):
         self.status = harness.Collector(ns + "/rate_status", ControllerStatus)
         self.step = 0
         self.stamp = 0.0
-        assert harness.wait_connected(self.state_pub, [self.out, self.status]), "nodelet not connected"
-        deadline = time.time() + 10.0
-        while self.setpoint_pub.get_num_connections() == 0 and time.time() < deadline:
-            time.sleep(0.05)
+        assert harness.wait_connected([self.state_pub, self.setpoint_pub, self.feedback_pub],
+                                      [self.out, self.status]), "nodelet not connected"
 
     def next_state(self, rates=(0.0, 0.0, 0.0), z=1.0, dt=DT):
         self.step += 1
@@ -285,9 +283,7 @@ class RateNodeletTest(unittest.TestCase):
         sp_pub = rospy.Publisher("/hexa_stream/rate_setpoint", RateSetpoint, queue_size=100, tcp_nodelay=True)
         out = harness.Collector("/hexa_stream/torque_thrust", TorqueThrust)
         status = harness.Collector("/hexa_stream/rate_status", ControllerStatus)
-        self.assertTrue(harness.wait_connected(state_pub, [out, status]))
-        while sp_pub.get_num_connections() == 0:
-            time.sleep(0.05)
+        self.assertTrue(harness.wait_connected([state_pub, sp_pub], [out, status]))
         self.assertEqual(harness.dynparam_get("/hexa_stream/rate")["K_p_yaw"], 1000.0)  # launch value 5000 clamped
 
         def setpoint(step, p, thrust=50.0):
