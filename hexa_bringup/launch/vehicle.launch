@@ -54,6 +54,11 @@
        required (its death ends the launch) and a failed load still exits the loader with an
        error (required), so nothing is lost by it. -->
   <arg name="_manager" value="$(eval 'manager --no-bond' if one_manager else '')"/>
+  <!-- With one_manager, every `nodelet load` is a process that only waits; as a sim-time node it
+       would receive /clock over TCP at every step (six sockets written and six processes woken
+       per step: most of the gap to the bare baseline in benchmark_graph). Its /clock is remapped
+       away; the nodelets in the manager keep the manager's /clock (the plant advertises /clock
+       without remappings). Standalone stages (one_manager:=false) need /clock and keep it. -->
 
   <group ns="$(arg ns)">
     <node if="$(arg one_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager"
@@ -61,6 +66,7 @@
 
     <node if="$(eval mode == 'position')" pkg="nodelet" type="nodelet" name="position"
           output="screen" required="true" args="$(arg _cmd) hexa_control/Position $(arg _manager)">
+      <remap if="$(arg one_manager)" from="/clock" to="clock_not_used"/>
       <param name="vehicle_file" value="$(arg vehicle_file)"/>
       <param name="lockstep" value="$(arg lockstep)"/>
       <param name="tf_prefix" value="$(arg tf_prefix)"/>
@@ -68,6 +74,7 @@
 
     <node if="$(eval mode != 'rate')" pkg="nodelet" type="nodelet" name="attitude"
           output="screen" required="true" args="$(arg _cmd) hexa_control/Attitude $(arg _manager)">
+      <remap if="$(arg one_manager)" from="/clock" to="clock_not_used"/>
       <param name="vehicle_file" value="$(arg vehicle_file)"/>
       <param name="controller" value="$(arg _controller)"/>
       <param name="setpoint_stream" value="$(eval mode == 'position')"/>
@@ -78,6 +85,7 @@
 
     <node pkg="nodelet" type="nodelet" name="rate" output="screen" required="true"
           args="$(arg _cmd) hexa_control/Rate $(arg _manager)">
+      <remap if="$(arg one_manager)" from="/clock" to="clock_not_used"/>
       <param name="vehicle_file" value="$(arg vehicle_file)"/>
       <param name="controller" value="$(arg _controller)"/>
       <param name="setpoint_stream" value="$(eval mode != 'rate')"/>
@@ -89,6 +97,7 @@
 
     <node pkg="nodelet" type="nodelet" name="allocation" output="screen" required="true"
           args="$(arg _cmd) hexa_allocation/Allocation $(arg _manager)">
+      <remap if="$(arg one_manager)" from="/clock" to="clock_not_used"/>
       <param name="vehicle_file" value="$(arg vehicle_file)"/>
       <param name="strategy" value="$(arg strategy)"/>
     </node>
@@ -97,18 +106,21 @@
     <node if="$(eval motor_input == 'throttle')" pkg="nodelet" type="nodelet" name="motor_controller"
           output="screen" required="true"
           args="$(arg _cmd) hexa_allocation/MotorController $(arg _manager)">
+      <remap if="$(arg one_manager)" from="/clock" to="clock_not_used"/>
       <param name="vehicle_file" value="$(arg vehicle_file)"/>
       <param name="mode" value="$(arg motor_control)"/>
     </node>
 
     <node if="$(arg markers)" pkg="nodelet" type="nodelet" name="markers" output="screen"
           required="true" args="$(arg _cmd) hexa_rviz/Markers $(arg _manager)">
+      <remap if="$(arg one_manager)" from="/clock" to="clock_not_used"/>
       <param name="vehicle_file" value="$(arg vehicle_file)"/>
       <param name="rate" value="$(arg marker_rate)"/>
     </node>
 
     <node if="$(arg record)" pkg="nodelet" type="nodelet" name="recorder" output="screen"
           required="true" args="$(arg _cmd) hexa_bringup/Recorder $(arg _manager)">
+      <remap if="$(arg one_manager)" from="/clock" to="clock_not_used"/>
       <param name="bag" value="$(arg bag)"/>
     </node>
 
@@ -116,6 +128,7 @@
          computed a step whose output nobody received yet would otherwise wait for a republish). -->
     <node pkg="nodelet" type="nodelet" name="plant" output="screen" required="true"
           args="$(arg _cmd) hexa_model/Plant $(arg _manager)">
+      <remap if="$(arg one_manager)" from="/clock" to="clock_not_used"/>
       <param name="vehicle_file" value="$(arg plant_vehicle_file)"/>
       <param name="rate" value="$(arg rate)"/>
       <param name="real_time_factor" value="$(arg real_time_factor)"/>

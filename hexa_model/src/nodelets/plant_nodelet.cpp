@@ -159,7 +159,10 @@ void PlantNodelet::onInit() {
   state_pub_ = nh.advertise<hexa_msgs::PlantState>(hexa_msgs::topics::kState, 100);
   odom_pub_ = nh.advertise<nav_msgs::Odometry>(hexa_msgs::topics::kOdom, 10);
   status_pub_ = nh.advertise<hexa_msgs::PlantStatus>(hexa_msgs::topics::kPlantStatus, 10);
-  if (publish_clock_) clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 100);
+  // /clock is the process-wide ROS time source, advertised on a handle without this nodelet's
+  // remappings: vehicle.launch remaps /clock away from the loader processes (which would each
+  // receive every step over TCP for nothing), and the loader's remappings reach this nodelet.
+  if (publish_clock_) clock_pub_ = ros::NodeHandle().advertise<rosgraph_msgs::Clock>("/clock", 100);
   tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
 
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
