@@ -27,7 +27,10 @@ namespace hexa_allocation {
 
 // A demand beyond this multiple of the vehicle's wrench authority (all rotors at speed_max) is
 // not a saturating controller any more but a fault (unit error, overflow): it is refused.
-constexpr double kAbsurdDemandFactor = 10.0;
+// Not 10: yaw authority is only the c_Q drag torque (1.49 N m on hexa_x_paper) while the DI rate
+// loop asks J_zz K_p = 14.6 N m per rad/s of yaw-rate error (up to its 2 rad/s rate_limit and
+// beyond while tumbling), so a plain 10 deg yaw step (20 N m) is a legitimate saturating demand.
+constexpr double kAbsurdDemandFactor = 1000.0;
 
 // Settings changed at run time (dynamic_reconfigure), as a plain struct.
 struct AllocationSettings {
