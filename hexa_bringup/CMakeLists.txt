@@ -86,9 +86,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/test_record_bench.test)
   add_rostest(test/test_replay_allocation.test)
   add_rostest(test/test_record_sim.test)
-  # Left out of the default run: on a loaded machine the recorded run can contain a republished
-  # state (lockstep timeout) and the replay then misses one step of 3000 (the other 2999 are
-  # bit-identical). Run by hand: rostest hexa_bringup test_replay_controllers.test.
-  # See README.md "Replay".
-  # add_rostest(test/test_replay_controllers.test)
+  add_rostest(test/test_replay_controllers.test)
+  # The same with a 0.2 ms lockstep timeout: the recording holds republished states and re-sent
+  # answers (README.md "Replay").
+  add_rostest(test/test_replay_controllers.test ARGS republish:=true)
 endif()

@@ -7,6 +7,7 @@ import sys
 import time
 import unittest
 
+import rosbag
 import rospy
 import rostest
 from hexa_msgs.msg import PlantState
@@ -42,6 +43,18 @@ class ReplayControllers(unittest.TestCase):
         self.assertTrue(unload(name="/hexa/recorder").success)
         self.assertTrue(os.path.exists(bag), "bag not closed")
 
+        # Republished states in the replayed window (lockstep timeouts of the live plant).
+        min_republished = int(rospy.get_param("~min_republished", 0))
+        seen, republished = set(), 0
+        with rosbag.Bag(bag) as b:
+            for _, m, _ in b.read_messages(topics=["/hexa/state"]):
+                if m.step < steps:
+                    republished += m.step in seen
+                    seen.add(m.step)
+        print("recording: %d republished states in steps 0..%d" % (republished, steps - 1))
+        self.assertGreaterEqual(republished, min_republished,
+                                "the recording holds too few republished states to test that case")
+
         common = [os.path.join(SCRIPTS, "replay"), bag, "--feed", "state", "attitude_setpoint",
                   "--compare"] + COMPARE + ["--max-steps", str(steps)]
         out = self.run_tool(*(common + ["--target-ns", "replay"]))
@@ -50,6 +63,9 @@ class ReplayControllers(unittest.TestCase):
             row = [l for l in out.stdout.splitlines() if l.startswith(name + " ")]
             self.assertTrue(row, name + " not compared")
             self.assertGreaterEqual(int(row[0].split()[1]), steps - 1, name + ": too few steps compared")
+            if min_republished > 0 and name == "rate_setpoint":
+                # The attitude stage computes first, so it re-sends its answer to every republish.
+                self.assertGreater(int(row[0].split()[5]), 0, "no re-sent rate_setpoint in the recording")
         out = self.run_tool(*(common[:-2] + ["--max-steps", "300", "--target-ns", "replay_pid"]))
         self.assertEqual(out.returncode, 1, "the PID controller must not replay as identical to DI")
         self.assertIn("torque_thrust step", out.stdout)
