@@ -55,14 +55,11 @@ catkin_install_python(PROGRAMS scripts/benchmark_plant.py DESTINATION ${CATKIN_P
 if(CATKIN_ENABLE_TESTING)
   # The airframe files live in hexa_bringup/config (DESIGN.md); tests read them from the source tree.
   set(HEXA_CONFIG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../hexa_bringup/config)
-  catkin_add_gtest(test_vehicle_params test/test_vehicle_params.cpp)
-  target_link_libraries(test_vehicle_params hexa_model gtest_main)
-  target_compile_definitions(test_vehicle_params PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
-  catkin_add_gtest(test_rotation_motor test/test_rotation_motor.cpp)
-  target_link_libraries(test_rotation_motor hexa_model gtest_main)
-  catkin_add_gtest(test_plant test/test_plant.cpp)
-  target_link_libraries(test_plant hexa_model gtest_main)
-  target_compile_definitions(test_plant PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
+  foreach(test_name test_vehicle_params test_rotation_motor test_plant)
+    catkin_add_gtest(${test_name} test/${test_name}.cpp)
+    target_link_libraries(${test_name} hexa_model gtest_main)
+    target_compile_definitions(${test_name} PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
+  endforeach()
 
   # Nodelet tier: the plant loaded into a manager (rostest picks a free master port).
   find_package(rostest REQUIRED)

@@ -28,8 +28,8 @@
 #include <hexa_msgs/topics.h>
 
 #include "hexa_model/multirotor_plant.h"
+#include "hexa_model/ros/vehicle_param.h"
 #include "hexa_model/rotation.h"
-#include "hexa_model/vehicle_params_io.h"
 
 namespace hexa_model {
 
@@ -67,7 +67,6 @@ class PlantNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
 
   // Parameters.
-  std::string vehicle_file_;
   double rate_ = 1000.0;
   double real_time_factor_ = 1.0;
   bool lockstep_ = true;
@@ -107,16 +106,14 @@ class PlantNodelet : public nodelet::Nodelet {
 void PlantNodelet::onInit() {
   ros::NodeHandle& nh = getNodeHandle();
   ros::NodeHandle& pnh = getPrivateNodeHandle();
-  readParameters(pnh);
-
   VehicleParams params;
   try {
-    params = loadVehicleParams(vehicle_file_);
-    params.validate();
+    params = loadVehicleParam(pnh);
   } catch (const std::exception& e) {
-    NODELET_FATAL("cannot load ~vehicle_file '%s': %s", vehicle_file_.c_str(), e.what());
+    NODELET_FATAL("%s", e.what());
     throw;
   }
+  readParameters(pnh);
 
   PlantOptions options;
   options.dt = 1.0 / rate_;
@@ -201,9 +198,6 @@ void PlantNodelet::readParameters(ros::NodeHandle& pnh) {
     NODELET_FATAL("%s", why.c_str());
     throw std::invalid_argument("hexa_model/Plant: " + why);
   };
-  if (!pnh.getParam("vehicle_file", vehicle_file_) || vehicle_file_.empty()) {
-    fail("~vehicle_file is required (absolute path of an airframe YAML, see hexa_bringup/config)");
-  }
   pnh.param("rate", rate_, 1000.0);
   if (!std::isfinite(rate_) || rate_ <= 0.0 || rate_ > 1e6) fail("~rate must be in (0, 1e6] Hz");
   pnh.param("real_time_factor", real_time_factor_, 1.0);
