@@ -15,7 +15,7 @@
 
 #include "hexa_allocation/AllocationConfig.h"
 #include "hexa_allocation/control_allocator.h"
-#include "hexa_model/vehicle_params_io.h"
+#include "hexa_model/ros/vehicle_param.h"
 #include "hexa_msgs/AllocationStatus.h"
 #include "hexa_msgs/RotorFault.h"
 #include "hexa_msgs/RotorSpeeds.h"
@@ -44,18 +44,11 @@ class AllocationNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
 
-    std::string vehicle_file;
-    if (!pnh.getParam("vehicle_file", vehicle_file) || vehicle_file.empty()) {
-      NODELET_FATAL(
-          "~vehicle_file is not set: the allocation needs the airframe YAML "
-          "(hexa_bringup/config/<airframe>.yaml); there is no default");
-      throw std::runtime_error("hexa_allocation/Allocation: ~vehicle_file not set");
-    }
     AllocationSettings settings;
     pnh.param<std::string>("strategy", settings.strategy, "sequential_desaturation");
     pnh.param("yaw_margin", settings.yaw_margin, 0.0);
     try {
-      params_ = hexa_model::loadVehicleParams(vehicle_file);
+      params_ = hexa_model::loadVehicleParam(pnh);
       applySettings(settings);  // throws on an unknown strategy or a bad margin
     } catch (const std::exception& e) {
       NODELET_FATAL("hexa_allocation/Allocation: %s", e.what());

@@ -16,7 +16,7 @@
 
 #include "hexa_allocation/MotorControllerConfig.h"
 #include "hexa_allocation/motor_controller.h"
-#include "hexa_model/vehicle_params_io.h"
+#include "hexa_model/ros/vehicle_param.h"
 #include "hexa_msgs/MotorCommand.h"
 #include "hexa_msgs/PlantState.h"
 #include "hexa_msgs/RotorSpeeds.h"
@@ -41,13 +41,6 @@ class MotorControllerNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    std::string vehicle_file;
-    if (!pnh.getParam("vehicle_file", vehicle_file) || vehicle_file.empty()) {
-      NODELET_FATAL(
-          "~vehicle_file is not set: the motor controller needs the airframe YAML "
-          "(hexa_bringup/config/<airframe>.yaml); there is no default");
-      throw std::runtime_error("hexa_allocation/MotorController: ~vehicle_file not set");
-    }
     std::string mode;
     pnh.param<std::string>("mode", mode, "pid");
     MotorPidGains g;
@@ -57,7 +50,7 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     pnh.param("derivative_filter", g.derivative_filter, g.derivative_filter);
     pnh.param("feedforward", g.feedforward, g.feedforward);
     try {
-      params_ = hexa_model::loadVehicleParams(vehicle_file);
+      params_ = hexa_model::loadVehicleParam(pnh);
       controller_ = std::make_unique<MotorSpeedController>(params_.motor, params_.numRotors(),
                                                            motorControlModeFromString(mode), g);
     } catch (const std::exception& e) {
