@@ -113,10 +113,13 @@ struct RotationCommand {
 // Traditional PID (section 2 (1)), here PD + feed-forward as in the lecture:
 //   a_h = a_hd - K_d (v_h - v_hd) - K_p (p_h - p_hd),  Theta_hd = sat(g^-1 A_psi^-1 a_h, a_0)
 //   a_z = a_zd - k_d (v_z - v_zd) - k_p (p_z - p_zd),  f_d = sat_[fmin,fmax](m (g + a_z))
+// Defaults (here and in CascadeGains) are the tuned values of cfg/Position.cfg for the paper's
+// hexacopter (test_cfg_defaults keeps the two equal): position loop ~1 rad/s, velocity loop
+// ~2.5 rad/s, 3-8x slower than the DI attitude loop (8 rad/s) as the lecture asks (4-10x).
 struct TraditionalPidGains {
-  Eigen::Vector3d kp = Eigen::Vector3d::Zero();  // 1/s^2, (x, y, z)
-  Eigen::Vector3d kd = Eigen::Vector3d::Zero();  // 1/s
-  bool tilt_compensation = false;
+  Eigen::Vector3d kp = Eigen::Vector3d(2.5, 2.5, 3.6);  // 1/s^2, (x, y, z)
+  Eigen::Vector3d kd = Eigen::Vector3d(2.5, 2.5, 3.0);  // 1/s
+  bool tilt_compensation = true;
 };
 
 // Autopilot cascade (section 2 (2)):
@@ -124,13 +127,13 @@ struct TraditionalPidGains {
 //   a = a_ref - K_vp e_v - K_vi int(e_v) - K_vd d(e_v)/dt
 //   Theta_hd = sat(g^-1 A_psi^-1 a_h, a_2),  f_d = sat_[fmin,fmax](m (g + a_z))
 struct CascadeGains {
-  Eigen::Vector3d position_p = Eigen::Vector3d::Zero();  // 1/s
-  Eigen::Vector3d velocity_p = Eigen::Vector3d::Zero();  // 1/s
-  Eigen::Vector3d velocity_i = Eigen::Vector3d::Zero();  // 1/s^2
-  Eigen::Vector3d velocity_d = Eigen::Vector3d::Zero();  // 1 (acceleration per m/s^2)
-  double integral_limit = 1e300;    // m (per-axis bound of int(e_v))
+  Eigen::Vector3d position_p = Eigen::Vector3d(1.0, 1.0, 1.2);  // 1/s
+  Eigen::Vector3d velocity_p = Eigen::Vector3d(2.5, 2.5, 3.0);  // 1/s
+  Eigen::Vector3d velocity_i = Eigen::Vector3d(0.6, 0.6, 1.0);  // 1/s^2
+  Eigen::Vector3d velocity_d = Eigen::Vector3d::Zero();         // 1 (acceleration per m/s^2)
+  double integral_limit = 2.0;      // m (per-axis bound of int(e_v))
   double derivative_cutoff = 20.0;  // Hz, low-pass of d(e_v)/dt (<= 0: unfiltered)
-  bool tilt_compensation = false;
+  bool tilt_compensation = true;    // off = the lecture's form f_d = m (g + a_z)
 };
 
 // Validates (throws std::invalid_argument naming the field): mass, gravity > 0 and finite,

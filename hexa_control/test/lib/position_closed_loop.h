@@ -80,18 +80,8 @@ inline hexa_model::VehicleParams paperVehicle() {
   return hexa_model::loadVehicleParams(std::string(HEXA_CONFIG_DIR) + "/hexa_x_paper.yaml");
 }
 
-// Default gains of the position tests: position loop ~1 rad/s, velocity loop ~2.5 rad/s, i.e.
-// 3-8x slower than the DI attitude loop (8 rad/s) as the lecture asks (4-10x).
-inline CascadeGains defaultGains() {
-  CascadeGains g;
-  g.position_p = Eigen::Vector3d(1.0, 1.0, 1.2);
-  g.velocity_p = Eigen::Vector3d(2.5, 2.5, 3.0);
-  g.velocity_i = Eigen::Vector3d(0.6, 0.6, 1.0);
-  g.velocity_d = Eigen::Vector3d::Zero();
-  g.integral_limit = 2.0;
-  g.tilt_compensation = true;
-  return g;
-}
+// Gains of the position tests: the library defaults (= cfg/Position.cfg, what sim.launch flies).
+inline CascadeGains defaultGains() { return CascadeGains(); }
 
 inline PositionLimits defaultLimits(const hexa_model::VehicleParams& v) {
   PositionLimits l;

@@ -31,6 +31,8 @@ CascadeGains cascadeGains() {
   g.velocity_p = Eigen::Vector3d(2.0, 2.0, 3.0);
   g.velocity_i = Eigen::Vector3d(0.5, 0.5, 1.0);
   g.velocity_d = Eigen::Vector3d::Zero();
+  g.integral_limit = 1e300;      // unbounded integral and
+  g.tilt_compensation = false;   // the lecture's thrust form: the analytic checks below use both
   return g;
 }
 
@@ -60,6 +62,7 @@ TEST(PositionControl, TraditionalPidMatchesLectureNed) {
   TraditionalPidGains gains;
   gains.kp = Eigen::Vector3d(0.8, 0.8, 1.2);  // equal x/y gains: frame swap x<->y is harmless
   gains.kd = Eigen::Vector3d(1.6, 1.6, 2.0);
+  gains.tilt_compensation = false;            // the lecture's formula
   PositionLimits lim = limits();
   lim.tilt = 1.4;  // no saturation in this test
   const TraditionalPositionPid ctrl(plant(), gains, lim);

@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include "hexa_control/AttitudeConfig.h"
+#include "hexa_control/PositionConfig.h"
 #include "hexa_control/RateConfig.h"
 #include "hexa_control/altitude_pid.h"
 #include "hexa_control/attitude_di.h"
 #include "hexa_control/euler_pid.h"
+#include "hexa_control/position_control.h"
 #include "hexa_control/rate_di.h"
 
 using namespace hexa_control;
@@ -95,4 +97,32 @@ TEST(CfgDefaults, AttitudeMatchesLibrary) {
   EXPECT_DOUBLE_EQ(c.rate_limit_pitch, d.rate_limit(1));
   EXPECT_DOUBLE_EQ(c.rate_limit_yaw, d.rate_limit(2));
   expectAltitudeDefaults(c);
+}
+
+TEST(CfgDefaults, PositionMatchesLibrary) {
+  const PositionConfig c = PositionConfig::__getDefault__();
+  const CascadeGains k;
+  EXPECT_DOUBLE_EQ(c.position_p_xy, k.position_p(0));
+  EXPECT_DOUBLE_EQ(c.position_p_xy, k.position_p(1));
+  EXPECT_DOUBLE_EQ(c.position_p_z, k.position_p(2));
+  EXPECT_DOUBLE_EQ(c.velocity_p_xy, k.velocity_p(0));
+  EXPECT_DOUBLE_EQ(c.velocity_p_xy, k.velocity_p(1));
+  EXPECT_DOUBLE_EQ(c.velocity_p_z, k.velocity_p(2));
+  EXPECT_DOUBLE_EQ(c.velocity_i_xy, k.velocity_i(0));
+  EXPECT_DOUBLE_EQ(c.velocity_i_xy, k.velocity_i(1));
+  EXPECT_DOUBLE_EQ(c.velocity_i_z, k.velocity_i(2));
+  EXPECT_DOUBLE_EQ(c.velocity_d_xy, k.velocity_d(0));
+  EXPECT_DOUBLE_EQ(c.velocity_d_xy, k.velocity_d(1));
+  EXPECT_DOUBLE_EQ(c.velocity_d_z, k.velocity_d(2));
+  EXPECT_DOUBLE_EQ(c.integral_limit, k.integral_limit);
+  EXPECT_DOUBLE_EQ(c.derivative_cutoff, k.derivative_cutoff);
+  EXPECT_EQ(c.tilt_compensation, k.tilt_compensation);
+  const TraditionalPidGains t;
+  EXPECT_DOUBLE_EQ(c.pd_kp_xy, t.kp(0));
+  EXPECT_DOUBLE_EQ(c.pd_kp_xy, t.kp(1));
+  EXPECT_DOUBLE_EQ(c.pd_kp_z, t.kp(2));
+  EXPECT_DOUBLE_EQ(c.pd_kd_xy, t.kd(0));
+  EXPECT_DOUBLE_EQ(c.pd_kd_xy, t.kd(1));
+  EXPECT_DOUBLE_EQ(c.pd_kd_z, t.kd(2));
+  EXPECT_EQ(c.tilt_compensation, t.tilt_compensation);  // one switch serves both laws
 }
