@@ -16,7 +16,7 @@
 #include <ros/ros.h>
 #include <visualization_msgs/MarkerArray.h>
 
-#include "hexa_model/vehicle_params_io.h"
+#include "hexa_model/ros/vehicle_param.h"
 #include "hexa_msgs/AllocationStatus.h"
 #include "hexa_msgs/AttitudeSetpoint.h"
 #include "hexa_msgs/PlantState.h"
@@ -62,16 +62,8 @@ class MarkersNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
 
-    std::string vehicle_file;
-    if (!pnh.getParam("vehicle_file", vehicle_file) || vehicle_file.empty()) {
-      const std::string why = "parameter " + pnh.resolveName("vehicle_file") +
-                              " (absolute path of an airframe YAML) is not set";
-      NODELET_FATAL("%s", why.c_str());
-      throw std::runtime_error(why);
-    }
     try {
-      params_ = hexa_model::loadVehicleParams(vehicle_file);
-      params_.validate();
+      params_ = hexa_model::loadVehicleParam(pnh);
       double scale = VehicleGeometry::defaultThrustArrowScale(params_);
       pnh.param("thrust_arrow_scale", scale, scale);
       geometry_ = std::make_unique<VehicleGeometry>(params_, scale);
@@ -109,7 +101,7 @@ class MarkersNodelet : public nodelet::Nodelet {
     // Wall timer: rviz gets at most `rate` updates per wall second at any simulation speed.
     timer_ = nh.createWallTimer(ros::WallDuration(1.0 / rate), &MarkersNodelet::onTimer, this);
     NODELET_INFO("hexa_rviz/Markers: %s (%d rotors) from %s, %.1f Hz, frame '%s', arrow %.3g m/N",
-                 params_.name.c_str(), params_.numRotors(), vehicle_file.c_str(), rate,
+                 params_.name.c_str(), params_.numRotors(), hexa_model::vehicleFileParam(pnh).c_str(), rate,
                  frame_id_.c_str(), geometry_->thrustArrowScale());
   }
 
