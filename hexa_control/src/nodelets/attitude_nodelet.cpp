@@ -55,16 +55,13 @@ struct AttitudeSettings {
 struct AttitudeStage {
   AttitudeDi di;
   EulerPidAttitude pid;
-  AltitudePid altitude;
-  bool was_direct = true;    // previous step used a direct thrust (altitude PID idle)
-  double last_thrust = 0.0;  // N
+  nc::ThrustLoop thrust;
 };
 
 struct AttitudeStepOutput {
   Eigen::Vector4d y = Eigen::Vector4d::Zero();  // body-rate command (rad/s) and thrust (N)
   AttitudeOutput attitude;
-  AltitudeOutput altitude;
-  bool altitude_loop = false;
+  std::optional<AltitudeOutput> altitude;  // when the altitude loop gave the thrust
 };
 
 static AttitudeStepOutput runStage(AttitudeStage& st, const AttitudeSettings& s, const hexa_msgs::AttitudeSetpoint& sp,
@@ -75,24 +72,7 @@ static AttitudeStepOutput runStage(AttitudeStage& st, const AttitudeSettings& s,
   ai.euler_rate_cmd = hexa_msgs::toEigen(sp.euler_rate);
   ai.euler = hexa_msgs::toEigen(x.euler);
   out.attitude = s.controller == "pid" ? st.pid.update(ai, dt) : st.di.update(ai, dt);
-  double thrust = 0.0;
-  if (sp.thrust_mode == hexa_msgs::AttitudeSetpoint::THRUST_DIRECT) {
-    thrust = sp.thrust;
-    st.was_direct = true;
-  } else {
-    if (st.was_direct) st.altitude.initializeFromThrust(st.last_thrust, x.euler.x, x.euler.y);  // bumpless
-    AltitudeInput in;
-    in.altitude_cmd = sp.altitude;
-    in.altitude = x.position.z;
-    in.vertical_velocity = x.velocity.z;
-    in.roll = x.euler.x;
-    in.pitch = x.euler.y;
-    out.altitude = st.altitude.update(in, dt);
-    out.altitude_loop = true;
-    thrust = out.altitude.thrust;
-    st.was_direct = false;
-  }
-  st.last_thrust = thrust;
+  const double thrust = st.thrust.update(sp.thrust_mode, sp.thrust, sp.altitude, x, dt, out.altitude);
   out.y << out.attitude.rate_cmd, thrust;
   return out;
 }
@@ -108,27 +88,16 @@ class AttitudeNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     try {
-      vehicle_ = nc::loadVehicle(pnh);
+      vehicle_ = hexa_model::loadVehicleParam(pnh);
       max_total_thrust_ = maxTotalThrust(vehicle_);
       limits_ = nc::readSetpointLimits(pnh, max_total_thrust_);
       pnh.param("setpoint_stream", setpoint_stream_, false);
       pnh.param("lockstep", lockstep_, true);
-      pnh.param("max_dt", max_dt_, kDefaultMaxDt);
-      if (!(std::isfinite(max_dt_) && max_dt_ > 0.0)) throw std::invalid_argument("~max_dt must be > 0 s");
-      if (pnh.hasParam("initial_altitude")) {
-        double z = 0.0;
-        pnh.getParam("initial_altitude", z);
-        if (!std::isfinite(z) || z < limits_.min_altitude || z > limits_.max_altitude)
-          throw std::invalid_argument(
-              nc::outside("~initial_altitude (m)", z, limits_.min_altitude, limits_.max_altitude));
-        initial_altitude_ = z;
-      }
-      std::string tf_prefix;
-      pnh.param<std::string>("tf_prefix", tf_prefix, "");
-      body_frame_ = tf_prefix + hexa_msgs::topics::kBodyFrame;
-      stage_ = std::make_unique<AttitudeStage>(AttitudeStage{AttitudeDi(), EulerPidAttitude(),
-                                                             AltitudePid(altitudeModelFromVehicle(vehicle_)), true,
-                                                             vehicle_.mass * vehicle_.gravity});
+      max_dt_ = nc::readMaxDt(pnh);
+      initial_altitude_ = nc::readInitialAltitude(pnh, limits_);
+      body_frame_ = nc::readBodyFrame(pnh);
+      stage_ = std::make_unique<AttitudeStage>(
+          AttitudeStage{AttitudeDi(), EulerPidAttitude(), nc::ThrustLoop(altitudeModelFromVehicle(vehicle_))});
     } catch (const std::exception& e) {
       NODELET_FATAL("hexa_control/Attitude: %s", e.what());
       throw;
@@ -226,17 +195,13 @@ class AttitudeNodelet : public nodelet::Nodelet {
     configFromSettings(s, config);
   }
 
-  // Applies settings (under mutex_). Both attitude laws are static, so only the altitude integral
-  // needs care: it is rescaled so that K_i * integral is unchanged (no thrust step).
+  // Applies settings (under mutex_). Both attitude laws are static; the altitude loop keeps its
+  // K_i * integral (nc::ThrustLoop::setGains).
   void applySettings(const AttitudeSettings& s) {
     AttitudeStage& st = *stage_;
     st.di.setGains(s.di);
     st.pid.setGains(s.pid);
-    const double old_ki = st.altitude.gains().ki;
-    const double ki_integral = old_ki * st.altitude.integral();
-    st.altitude.setGains(s.altitude);
-    if (old_ki > 0.0 && s.altitude.ki > 0.0)
-      st.altitude.initializeFromThrust(vehicle_.mass * (vehicle_.gravity + ki_integral), 0.0, 0.0);
+    st.thrust.setGains(s.altitude);
     active_ = s;
   }
 
@@ -252,27 +217,11 @@ class AttitudeNodelet : public nodelet::Nodelet {
 
   void onState(const StatePtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const std::string bad = nc::checkState(*msg);
-    if (!bad.empty()) {
-      ++stale_states_;
-      NODELET_WARN_THROTTLE(1.0, "state step %lu not used (%s); %lu states not used so far",
-                            static_cast<unsigned long>(msg->step), bad.c_str(),
-                            static_cast<unsigned long>(stale_states_));
-      return;
-    }
-    const auto verdict = guard_.check(*msg);
-    if (verdict != nc::StateGuard::Verdict::kFresh) {
-      ++stale_states_;
-      if (guard_.isRepeatOfLast(*msg) && last_output_) {
-        rate_pub_.publish(last_output_);  // the cached answer of this step, not recomputed
-        return;
-      }
-      NODELET_WARN_THROTTLE(1.0, "state step %lu not used: %s (last computed step %lu); %lu stale so far",
-                            static_cast<unsigned long>(msg->step), nc::verdictName(verdict),
-                            static_cast<unsigned long>(guard_.lastStep()),
-                            static_cast<unsigned long>(stale_states_));
-      return;
-    }
+    std::string warning;
+    const nc::StateGuard::Use use = guard_.triage(*msg, last_output_ != nullptr, warning);
+    if (use == nc::StateGuard::Use::kResendAnswer) rate_pub_.publish(last_output_);  // not recomputed
+    if (use == nc::StateGuard::Use::kDrop) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
+    if (use != nc::StateGuard::Use::kCompute) return;
     if (setpoint_stream_ && lockstep_) {
       if (auto pair = pairing_.addA(msg)) compute(pair->first, pair->second);
       return;
@@ -309,23 +258,12 @@ class AttitudeNodelet : public nodelet::Nodelet {
     }
     const double dt = guard_.accept(x);
 
-    std::optional<AttitudeStage> old_stage;
-    AttitudeSettings old_settings;
-    if (pending_) {
-      old_stage = *stage_;
-      old_settings = active_;
-      try {
-        applySettings(*pending_);
-      } catch (const std::exception& e) {  // validated in the callback; last line of defence
-        NODELET_ERROR("hexa_control/Attitude: settings not applied: %s", e.what());
-        *stage_ = *old_stage;
-        active_ = old_settings;
-        old_stage.reset();
-      }
-      pending_.reset();
-    }
+    std::string error;
+    auto previous = nc::applyPending(pending_, *stage_, active_, [this](const AttitudeSettings& s) { applySettings(s); },
+                                     error);
+    if (!error.empty()) NODELET_ERROR("hexa_control/Attitude: settings not applied: %s", error.c_str());
     const AttitudeStepOutput out = runStage(*stage_, active_, held_, x, dt);
-    if (old_stage) fade_.addJump(runStage(*old_stage, old_settings, held_, x, dt).y - out.y);
+    if (previous) fade_.addJump(runStage(previous->stage, previous->settings, held_, x, dt).y - out.y);
     Eigen::Vector4d y = out.y + fade_.take(dt, active_.bumpless_time);
     const Eigen::Vector3d& limit = active_.rateLimit();
     for (int i = 0; i < 3; ++i) y(i) = std::clamp(y(i), -limit(i), limit(i));
@@ -344,7 +282,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
     cmd->thrust_mode = hexa_msgs::RateSetpoint::THRUST_DIRECT;
     cmd->thrust = y(3);
     // Informative only (THRUST_DIRECT): the altitude command in force, else the measured height.
-    cmd->altitude = out.altitude_loop ? held_.altitude : x.position.z;
+    cmd->altitude = out.altitude ? held_.altitude : x.position.z;
     rate_pub_.publish(cmd);
     last_output_ = cmd;
 
@@ -356,10 +294,10 @@ class AttitudeNodelet : public nodelet::Nodelet {
     status->attitude_error = hexa_msgs::toVector3Msg(out.attitude.euler_error);
     status->rate_command = cmd->body_rate;
     status->rate_error = hexa_msgs::toVector3Msg(y.head<3>() - hexa_msgs::toEigen(x.angular_velocity));
-    status->altitude_error = out.altitude_loop ? out.altitude.error : 0.0;
+    status->altitude_error = out.altitude ? out.altitude->error : 0.0;
     status->thrust = y(3);
     status->rejected_setpoints = rejected_setpoints_;
-    status->stale_states = stale_states_;
+    status->stale_states = guard_.notUsed();
     status_pub_.publish(status);
   }
 
@@ -384,7 +322,6 @@ class AttitudeNodelet : public nodelet::Nodelet {
   bool have_setpoint_ = false;
   std::optional<double> initial_altitude_;
   std::uint64_t rejected_setpoints_ = 0;
-  std::uint64_t stale_states_ = 0;
 
   ros::Publisher rate_pub_, status_pub_;
   ros::Subscriber state_sub_, setpoint_sub_;

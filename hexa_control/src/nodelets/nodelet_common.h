@@ -1,24 +1,32 @@
 // Pieces shared by the hexa_control nodelets (ROS side only; the algorithms are in the library):
-// input checks with the documented rejection limits, the stale-state guard, the bumpless
-// output fade and vehicle-file loading.
+// parameter readers, input checks with the documented rejection limits, the stale-state guard,
+// the thrust source of the attitude and rate stages, the hand-over of new settings and the
+// bumpless output fade. The airframe comes from hexa_model/ros/vehicle_param.h, as in every
+// package.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <Eigen/Core>
 #include <ros/ros.h>
 
+#include <hexa_model/ros/vehicle_param.h>
 #include <hexa_model/vehicle_params.h>
-#include <hexa_model/vehicle_params_io.h>
 #include <hexa_msgs/AttitudeSetpoint.h>
 #include <hexa_msgs/PlantState.h>
 #include <hexa_msgs/RateSetpoint.h>
 #include <hexa_msgs/conversions.h>
+#include <hexa_msgs/topics.h>
+
+#include "hexa_control/altitude_pid.h"
+#include "hexa_control/controller.h"
 
 namespace hexa_control {
 namespace nodelet_common {
@@ -28,22 +36,19 @@ namespace nodelet_common {
 // from the current measurement and nothing integrates over the time the controller was idle.
 constexpr double kReactivationDt = 1e9;
 
-// Reads and validates ~vehicle_file. Throws std::runtime_error with the reason (the caller logs
-// NODELET_FATAL and rethrows, so the load fails loudly). There is no default.
-inline hexa_model::VehicleParams loadVehicle(ros::NodeHandle& pnh) {
-  std::string file;
-  if (!pnh.getParam("vehicle_file", file) || file.empty()) {
-    throw std::runtime_error(
-        "~vehicle_file is not set: the controller needs the airframe YAML "
-        "(hexa_bringup/config/<airframe>.yaml); there is no default");
-  }
-  try {
-    hexa_model::VehicleParams p = hexa_model::loadVehicleParams(file);
-    p.validate();
-    return p;
-  } catch (const std::exception& e) {
-    throw std::runtime_error("cannot load ~vehicle_file '" + file + "': " + e.what());
-  }
+// ~max_dt (s): a longer gap between two states restarts the controllers' memory (controller.h).
+inline double readMaxDt(ros::NodeHandle& pnh) {
+  double max_dt = kDefaultMaxDt;
+  pnh.param("max_dt", max_dt, kDefaultMaxDt);
+  if (!(std::isfinite(max_dt) && max_dt > 0.0)) throw std::invalid_argument("~max_dt must be > 0 s");
+  return max_dt;
+}
+
+// The frame of the stage's outputs: ~tf_prefix + "base_link".
+inline std::string readBodyFrame(ros::NodeHandle& pnh) {
+  std::string tf_prefix;
+  pnh.param<std::string>("tf_prefix", tf_prefix, "");
+  return tf_prefix + hexa_msgs::topics::kBodyFrame;
 }
 
 // Limits beyond which a setpoint is "absurd" and refused (README "Parameters"). They are
@@ -82,6 +87,17 @@ inline std::string outside(const char* what, double value, double lo, double hi)
   std::ostringstream os;
   os << what << " = " << value << " outside [" << lo << ", " << hi << "]";
   return os.str();
+}
+
+// ~initial_altitude (m), held until the first setpoint arrives; nothing when it is not set (the
+// stage then holds the first state's altitude). Throws std::invalid_argument outside the limits.
+inline std::optional<double> readInitialAltitude(ros::NodeHandle& pnh, const SetpointLimits& l) {
+  if (!pnh.hasParam("initial_altitude")) return std::nullopt;
+  double z = 0.0;
+  pnh.getParam("initial_altitude", z);
+  if (!std::isfinite(z) || z < l.min_altitude || z > l.max_altitude)
+    throw std::invalid_argument(outside("~initial_altitude (m)", z, l.min_altitude, l.max_altitude));
+  return z;
 }
 
 // Empty when the thrust source (mode + altitude or thrust) is acceptable, else the reason.
@@ -137,11 +153,38 @@ inline std::string checkState(const hexa_msgs::PlantState& s) {
 }
 
 // Decides whether a state may be computed with, and gives its dt. A state is STALE when its step
-// was already computed (step <= last computed step) or its stamp goes backwards; a stale state
-// is not used (no output, nothing integrates) and is counted.
+// was already computed (step <= last computed step) or its stamp goes backwards; a stale state,
+// like one with a non-finite field the stage reads, is not used (no output, nothing integrates)
+// and is counted (notUsed(), the status' stale_states).
 class StateGuard {
  public:
   enum class Verdict { kFresh, kRepeatedStep, kStampBackwards };
+  // What an arriving state is used for.
+  enum class Use { kCompute, kResendAnswer, kDrop };
+
+  // reads_orientation: the stage reads the quaternion (position stage), so it must be finite too.
+  explicit StateGuard(bool reads_orientation = false) : reads_orientation_(reads_orientation) {}
+
+  // Sorts an arriving state. kCompute: fresh and finite. kResendAnswer: a republish of the last
+  // computed state while `have_answer` (see isRepeatOfLast). kDrop: not finite or stale, and
+  // `warning` says why (the caller logs it, throttled). Counts every state that is not kCompute.
+  Use triage(const hexa_msgs::PlantState& s, bool have_answer, std::string& warning) {
+    std::string bad = checkState(s);
+    if (bad.empty() && reads_orientation_ && !hexa_msgs::allFinite(s.orientation)) bad = "orientation not finite";
+    if (!bad.empty()) {
+      ++not_used_;
+      warning = "state step " + std::to_string(s.step) + " not used (" + bad + "); " + std::to_string(not_used_) +
+                " states not used so far";
+      return Use::kDrop;
+    }
+    const Verdict verdict = check(s);
+    if (verdict == Verdict::kFresh) return Use::kCompute;
+    ++not_used_;
+    if (have_answer && isRepeatOfLast(s)) return Use::kResendAnswer;
+    warning = "state step " + std::to_string(s.step) + " not used: " + verdictName(verdict) + " (last computed step " +
+              std::to_string(last_step_) + "); " + std::to_string(not_used_) + " stale so far";
+    return Use::kDrop;
+  }
 
   Verdict check(const hexa_msgs::PlantState& s) const {
     if (!has_last_) return Verdict::kFresh;
@@ -170,12 +213,104 @@ class StateGuard {
 
   bool hasComputed() const { return has_last_; }
   std::uint64_t lastStep() const { return last_step_; }
+  std::uint64_t notUsed() const { return not_used_; }
 
  private:
+  static const char* verdictName(Verdict v) {
+    switch (v) {
+      case Verdict::kRepeatedStep:
+        return "its step was already computed";
+      case Verdict::kStampBackwards:
+        return "its stamp goes backwards";
+      default:
+        return "fresh";
+    }
+  }
+
+  bool reads_orientation_ = false;
+  std::uint64_t not_used_ = 0;
   bool has_last_ = false;
   std::uint64_t last_step_ = 0;
   ros::Time last_stamp_;
 };
+
+// Thrust of the attitude and rate stages: the setpoint's direct thrust (THRUST_DIRECT), or the
+// altitude PID holding the setpoint's altitude (THRUST_FROM_ALTITUDE). When the PID takes over
+// from a direct thrust it is preset from that thrust (bumpless); before the first step, from the
+// hover thrust m g. Copyable with the rest of a stage (bumpless transfer of settings).
+class ThrustLoop {
+ public:
+  explicit ThrustLoop(const AltitudeModel& model)
+      : model_(model), altitude_(model), last_thrust_(model.mass * model.gravity) {}
+
+  // thrust_mode, direct_thrust (N) and altitude_cmd (m) as in Rate/AttitudeSetpoint (same
+  // constants). Returns the thrust (N); `altitude` holds the PID's output when it was in force.
+  double update(std::uint8_t thrust_mode, double direct_thrust, double altitude_cmd, const hexa_msgs::PlantState& x,
+                double dt, std::optional<AltitudeOutput>& altitude) {
+    altitude.reset();
+    if (thrust_mode == hexa_msgs::RateSetpoint::THRUST_DIRECT) {
+      was_direct_ = true;
+    } else {
+      if (was_direct_) altitude_.initializeFromThrust(last_thrust_, x.euler.x, x.euler.y);
+      AltitudeInput in;
+      in.altitude_cmd = altitude_cmd;
+      in.altitude = x.position.z;
+      in.vertical_velocity = x.velocity.z;
+      in.roll = x.euler.x;
+      in.pitch = x.euler.y;
+      altitude = altitude_.update(in, dt);
+      was_direct_ = false;
+    }
+    last_thrust_ = altitude ? altitude->thrust : direct_thrust;
+    return last_thrust_;
+  }
+
+  // New altitude gains (throws on invalid ones). The integral is rescaled so that K_i * integral
+  // is unchanged: no thrust step.
+  void setGains(const AltitudeGains& gains) {
+    const double old_ki = altitude_.gains().ki;
+    const double ki_integral = old_ki * altitude_.integral();
+    altitude_.setGains(gains);
+    // initializeFromThrust at zero tilt presets K_i * integral = thrust / m - g.
+    if (old_ki > 0.0 && gains.ki > 0.0)
+      altitude_.initializeFromThrust(model_.mass * (model_.gravity + ki_integral), 0.0, 0.0);
+  }
+
+ private:
+  AltitudeModel model_;
+  AltitudePid altitude_;
+  bool was_direct_ = true;  // the previous step used a direct thrust (altitude PID idle)
+  double last_thrust_;      // N, thrust of the previous step
+};
+
+// The stage and settings in force before a change of settings, kept for the step of the change
+// so that the bumpless fade can evaluate the old controllers once more.
+template <class Stage, class Settings>
+struct Previous {
+  Stage stage;
+  Settings settings;
+};
+
+// Start of a step: applies the settings the reconfigure callback left in `pending` (if any) with
+// `apply(settings)`, which updates `stage` and `active`. Returns what was in force before, or
+// nothing when nothing was pending or `apply` threw; then stage and settings are restored and
+// `error` holds the reason (the settings were validated in the callback: last line of defence).
+template <class Stage, class Settings, class Apply>
+std::optional<Previous<Stage, Settings>> applyPending(std::optional<Settings>& pending, Stage& stage,
+                                                      Settings& active, Apply&& apply, std::string& error) {
+  if (!pending) return std::nullopt;
+  std::optional<Previous<Stage, Settings>> previous = Previous<Stage, Settings>{stage, active};
+  try {
+    apply(*pending);
+  } catch (const std::exception& e) {
+    error = e.what();
+    stage = previous->stage;
+    active = previous->settings;
+    previous.reset();
+  }
+  pending.reset();
+  return previous;
+}
 
 // Bumpless transfer by output fading: when gains or the controller change, the jump between the
 // old and the new controller's output at that step is added as an offset that then decays with
@@ -207,17 +342,6 @@ class BumplessFade {
  private:
   Vector offset_ = Vector::Zero();
 };
-
-inline const char* verdictName(StateGuard::Verdict v) {
-  switch (v) {
-    case StateGuard::Verdict::kRepeatedStep:
-      return "its step was already computed";
-    case StateGuard::Verdict::kStampBackwards:
-      return "its stamp goes backwards";
-    default:
-      return "fresh";
-  }
-}
 
 }  // namespace nodelet_common
 }  // namespace hexa_control

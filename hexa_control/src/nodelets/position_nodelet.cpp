@@ -97,7 +97,7 @@ class PositionNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     try {
-      vehicle_ = nc::loadVehicle(pnh);
+      vehicle_ = hexa_model::loadVehicleParam(pnh);
       plant_.mass = vehicle_.mass;
       plant_.gravity = vehicle_.gravity;
       max_total_thrust_ = maxTotalThrust(vehicle_);
@@ -106,10 +106,8 @@ class PositionNodelet : public nodelet::Nodelet {
       if (!(std::isfinite(max_horizontal_) && max_horizontal_ > 0.0))
         throw std::invalid_argument("~max_horizontal_setpoint must be finite and > 0 m");
       pnh.param("lockstep", lockstep_, true);
-      std::string tf_prefix;
-      pnh.param<std::string>("tf_prefix", tf_prefix, "");
       world_frame_ = hexa_msgs::topics::kWorldFrame;
-      body_frame_ = tf_prefix + hexa_msgs::topics::kBodyFrame;
+      body_frame_ = nc::readBodyFrame(pnh);
       const PositionSettings defaults = withDerived(PositionSettings());
       stage_ = std::make_unique<PositionStage>(
           PositionStage{CascadePositionController(plant_, defaults.cascade, defaults.limits),
@@ -298,25 +296,11 @@ class PositionNodelet : public nodelet::Nodelet {
 
   void onState(const hexa_msgs::PlantState::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const std::string bad = nc::checkState(*msg);
-    if (!bad.empty() || !hexa_msgs::allFinite(msg->orientation)) {
-      ++stale_states_;
-      NODELET_WARN_THROTTLE(1.0, "state step %lu not used (%s)", static_cast<unsigned long>(msg->step),
-                            bad.empty() ? "orientation not finite" : bad.c_str());
-      return;
-    }
-    const auto verdict = guard_.check(*msg);
-    if (verdict != nc::StateGuard::Verdict::kFresh) {
-      ++stale_states_;
-      if (guard_.isRepeatOfLast(*msg) && last_output_) {
-        attitude_pub_.publish(last_output_);  // the cached answer of this step, not recomputed
-        return;
-      }
-      NODELET_WARN_THROTTLE(1.0, "state step %lu not used: %s; %lu stale so far",
-                            static_cast<unsigned long>(msg->step), nc::verdictName(verdict),
-                            static_cast<unsigned long>(stale_states_));
-      return;
-    }
+    std::string warning;
+    const nc::StateGuard::Use use = guard_.triage(*msg, last_output_ != nullptr, warning);
+    if (use == nc::StateGuard::Use::kResendAnswer) attitude_pub_.publish(last_output_);  // not recomputed
+    if (use == nc::StateGuard::Use::kDrop) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
+    if (use != nc::StateGuard::Use::kCompute) return;
     compute(*msg);
   }
 
@@ -328,21 +312,10 @@ class PositionNodelet : public nodelet::Nodelet {
       target_ = SetpointTrajectory(hexa_msgs::toEigen(x.position), x.euler.z).sample(0.0);
       have_target_ = true;
     }
-    std::optional<PositionStage> old_stage;
-    PositionSettings old_settings;
-    if (pending_) {
-      old_stage = *stage_;
-      old_settings = active_;
-      try {
-        applySettings(*pending_);
-      } catch (const std::exception& e) {
-        NODELET_ERROR("hexa_control/Position: settings not applied: %s", e.what());
-        *stage_ = *old_stage;
-        active_ = old_settings;
-        old_stage.reset();
-      }
-      pending_.reset();
-    }
+    std::string error;
+    auto previous = nc::applyPending(pending_, *stage_, active_, [this](const PositionSettings& s) { applySettings(s); },
+                                     error);
+    if (!error.empty()) NODELET_ERROR("hexa_control/Position: settings not applied: %s", error.c_str());
     if (trajectory_change_) {
       trajectory_change_ = false;
       if (active_.trajectory == "circle") {
@@ -370,7 +343,7 @@ class PositionNodelet : public nodelet::Nodelet {
     const PositionReference ref = target_.reference();
 
     const PositionStepOutput out = runStage(*stage_, active_, ref, meas, attitude, dt);
-    if (old_stage) fade_.addJump(runStage(*old_stage, old_settings, ref, meas, attitude, dt).y - out.y);
+    if (previous) fade_.addJump(runStage(previous->stage, previous->settings, ref, meas, attitude, dt).y - out.y);
     Eigen::Vector3d y = out.y + fade_.take(dt, active_.bumpless_time);
     y(0) = std::clamp(y(0), -active_.limits.tilt, active_.limits.tilt);  // the fade never exceeds the tilt limit
     y(1) = std::clamp(y(1), -active_.limits.tilt, active_.limits.tilt);
@@ -409,7 +382,7 @@ class PositionNodelet : public nodelet::Nodelet {
     status->altitude_error = ref.position.z() - x.position.z;
     status->thrust = y(2);
     status->rejected_setpoints = rejected_setpoints_;
-    status->stale_states = stale_states_;
+    status->stale_states = guard_.notUsed();
     status_pub_.publish(status);
   }
 
@@ -428,14 +401,13 @@ class PositionNodelet : public nodelet::Nodelet {
   std::optional<PositionSettings> in_force_;
   bool trajectory_change_ = false;
   nc::BumplessFade<3> fade_;
-  nc::StateGuard guard_;
+  nc::StateGuard guard_{/*reads_orientation=*/true};
   hexa_msgs::AttitudeSetpoint::ConstPtr last_output_;  // answer of the last computed step (re-sent on a republish)
   TrajectorySample target_;
   bool have_target_ = false;
   std::unique_ptr<CircleTrajectory> circle_;
   double circle_start_ = 0.0;
   std::uint64_t rejected_setpoints_ = 0;
-  std::uint64_t stale_states_ = 0;
 
   ros::Publisher attitude_pub_, status_pub_;
   ros::Subscriber state_sub_, setpoint_sub_;

@@ -60,11 +60,9 @@ struct RateSettings {
 struct RateStage {
   RateDi di;
   RatePid pid;
-  AltitudePid altitude;
-  bool restart_di = false;   // first step after (re)activation: derivative memory restarts
+  nc::ThrustLoop thrust;
+  bool restart_di = false;  // first step after (re)activation: derivative memory restarts
   bool restart_pid = false;
-  bool was_direct = true;    // previous step used a direct thrust (altitude PID idle)
-  double last_thrust = 0.0;  // N, thrust of the previous step
 };
 
 struct RateStepInput {
@@ -77,8 +75,7 @@ struct RateStepInput {
 struct RateStepOutput {
   Eigen::Vector4d y = Eigen::Vector4d::Zero();  // torque (N m, FLU) and thrust (N)
   RateOutput rate;
-  AltitudeOutput altitude;
-  bool altitude_loop = false;
+  std::optional<AltitudeOutput> altitude;  // when the altitude loop gave the thrust
 };
 
 // One step of the inner loop with the given stage and settings. dt: sim-time step (s).
@@ -97,24 +94,8 @@ static RateStepOutput runStage(RateStage& st, const RateSettings& s, const RateS
     out.rate = st.di.update(ri, st.restart_di ? nc::kReactivationDt : dt);
     st.restart_di = false;
   }
-  double thrust = 0.0;
-  if (in.setpoint.thrust_mode == hexa_msgs::RateSetpoint::THRUST_DIRECT) {
-    thrust = in.setpoint.thrust;
-    st.was_direct = true;
-  } else {
-    if (st.was_direct) st.altitude.initializeFromThrust(st.last_thrust, x.euler.x, x.euler.y);  // bumpless
-    AltitudeInput ai;
-    ai.altitude_cmd = in.setpoint.altitude;
-    ai.altitude = x.position.z;
-    ai.vertical_velocity = x.velocity.z;
-    ai.roll = x.euler.x;
-    ai.pitch = x.euler.y;
-    out.altitude = st.altitude.update(ai, dt);
-    out.altitude_loop = true;
-    thrust = out.altitude.thrust;
-    st.was_direct = false;
-  }
-  st.last_thrust = thrust;
+  const hexa_msgs::RateSetpoint& sp = in.setpoint;
+  const double thrust = st.thrust.update(sp.thrust_mode, sp.thrust, sp.altitude, x, dt, out.altitude);
   out.y << out.rate.torque, thrust;
   return out;
 }
@@ -130,28 +111,17 @@ class RateNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     try {
-      vehicle_ = nc::loadVehicle(pnh);
+      vehicle_ = hexa_model::loadVehicleParam(pnh);
       max_total_thrust_ = maxTotalThrust(vehicle_);
       limits_ = nc::readSetpointLimits(pnh, max_total_thrust_);
       pnh.param("setpoint_stream", setpoint_stream_, false);
       pnh.param("lockstep", lockstep_, true);
       pnh.param("use_allocation_feedback", use_allocation_feedback_, true);
-      pnh.param("max_dt", max_dt_, kDefaultMaxDt);
-      if (!(std::isfinite(max_dt_) && max_dt_ > 0.0)) throw std::invalid_argument("~max_dt must be > 0 s");
-      if (pnh.hasParam("initial_altitude")) {
-        double z = 0.0;
-        pnh.getParam("initial_altitude", z);
-        if (!std::isfinite(z) || z < limits_.min_altitude || z > limits_.max_altitude)
-          throw std::invalid_argument(nc::outside("~initial_altitude (m)", z, limits_.min_altitude, limits_.max_altitude));
-        initial_altitude_ = z;
-      }
-      std::string tf_prefix;
-      pnh.param<std::string>("tf_prefix", tf_prefix, "");
-      body_frame_ = tf_prefix + hexa_msgs::topics::kBodyFrame;
-      const RateModel model = rateModelFromVehicle(vehicle_);
-      const AltitudeModel altitude_model = altitudeModelFromVehicle(vehicle_);
-      stage_ = std::make_unique<RateStage>(RateStage{RateDi(model), RatePid(), AltitudePid(altitude_model), false,
-                                                     false, true, vehicle_.mass * vehicle_.gravity});
+      max_dt_ = nc::readMaxDt(pnh);
+      initial_altitude_ = nc::readInitialAltitude(pnh, limits_);
+      body_frame_ = nc::readBodyFrame(pnh);
+      stage_ = std::make_unique<RateStage>(RateStage{RateDi(rateModelFromVehicle(vehicle_)), RatePid(),
+                                                     nc::ThrustLoop(altitudeModelFromVehicle(vehicle_))});
     } catch (const std::exception& e) {
       NODELET_FATAL("hexa_control/Rate: %s", e.what());
       throw;
@@ -296,19 +266,13 @@ class RateNodelet : public nodelet::Nodelet {
   // Applies pending settings (under mutex_) to the stage. Bumpless rules (README "Live tuning"):
   // gains are swapped keeping v_ad, integrals and derivative memory; a controller that becomes
   // active keeps its adaptive/integral state from when it was last active and restarts its
-  // derivative memory; the altitude integral is rescaled so that K_i * integral is unchanged.
+  // derivative memory; the altitude loop keeps K_i * integral (nc::ThrustLoop::setGains).
   void applySettings(const RateSettings& s) {
     RateStage& st = *stage_;
     st.di.setGains(s.di);
     if (s.reset_adaptation) st.di.resetAdaptation();
     st.pid.setGains(s.pid);
-    const double old_ki = st.altitude.gains().ki;
-    const double ki_integral = old_ki * st.altitude.integral();
-    st.altitude.setGains(s.altitude);
-    if (old_ki > 0.0 && s.altitude.ki > 0.0) {
-      // initializeFromThrust at zero tilt presets K_i * integral = thrust / m - g.
-      st.altitude.initializeFromThrust(vehicle_.mass * (vehicle_.gravity + ki_integral), 0.0, 0.0);
-    }
+    st.thrust.setGains(s.altitude);
     if (s.controller != active_.controller) {
       if (s.controller == "pid") st.restart_pid = true;
       else st.restart_di = true;
@@ -346,27 +310,11 @@ class RateNodelet : public nodelet::Nodelet {
         compute(p.first, p.second, false);
       }
     }
-    const std::string bad = nc::checkState(*msg);
-    if (!bad.empty()) {
-      ++stale_states_;
-      NODELET_WARN_THROTTLE(1.0, "state step %lu not used (%s); %lu states not used so far",
-                            static_cast<unsigned long>(msg->step), bad.c_str(),
-                            static_cast<unsigned long>(stale_states_));
-      return;
-    }
-    const auto verdict = guard_.check(*msg);
-    if (verdict != nc::StateGuard::Verdict::kFresh) {
-      ++stale_states_;
-      if (guard_.isRepeatOfLast(*msg) && last_output_) {
-        torque_pub_.publish(last_output_);  // the cached answer of this step, not recomputed
-        return;
-      }
-      NODELET_WARN_THROTTLE(1.0, "state step %lu not used: %s (last computed step %lu); %lu stale so far",
-                            static_cast<unsigned long>(msg->step), nc::verdictName(verdict),
-                            static_cast<unsigned long>(guard_.lastStep()),
-                            static_cast<unsigned long>(stale_states_));
-      return;
-    }
+    std::string warning;
+    const nc::StateGuard::Use use = guard_.triage(*msg, last_output_ != nullptr, warning);
+    if (use == nc::StateGuard::Use::kResendAnswer) torque_pub_.publish(last_output_);  // not recomputed
+    if (use == nc::StateGuard::Use::kDrop) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
+    if (use != nc::StateGuard::Use::kCompute) return;
     if (setpoint_stream_ && lockstep_) {
       if (auto pair = pairing_.addA(msg)) candidate(pair->first, pair->second);
       return;
@@ -433,23 +381,12 @@ class RateNodelet : public nodelet::Nodelet {
     in.state = &x;
     if (use_feedback || (!lockstep_ && have_feedback_)) in.saturated = feedback_saturated_;
 
-    std::optional<RateStage> old_stage;
-    RateSettings old_settings;
-    if (pending_) {
-      old_stage = *stage_;
-      old_settings = active_;
-      try {
-        applySettings(*pending_);
-      } catch (const std::exception& e) {  // validated in the callback; kept as a last line of defence
-        NODELET_ERROR("hexa_control/Rate: settings not applied: %s", e.what());
-        *stage_ = *old_stage;
-        active_ = old_settings;
-        old_stage.reset();
-      }
-      pending_.reset();
-    }
+    std::string error;
+    auto previous =
+        nc::applyPending(pending_, *stage_, active_, [this](const RateSettings& s) { applySettings(s); }, error);
+    if (!error.empty()) NODELET_ERROR("hexa_control/Rate: settings not applied: %s", error.c_str());
     const RateStepOutput out = runStage(*stage_, active_, in, dt);
-    if (old_stage) fade_.addJump(runStage(*old_stage, old_settings, in, dt).y - out.y);
+    if (previous) fade_.addJump(runStage(previous->stage, previous->settings, in, dt).y - out.y);
     Eigen::Vector4d y = out.y + fade_.take(dt, active_.bumpless_time);
     y(3) = std::clamp(y(3), 0.0, max_total_thrust_);
     if (!y.allFinite()) {  // cannot happen with finite inputs; never publish it
@@ -480,10 +417,10 @@ class RateNodelet : public nodelet::Nodelet {
     status->v_pd = hexa_msgs::toVector3Msg(out.rate.v_pd);
     status->v_ad = hexa_msgs::toVector3Msg(out.rate.v_ad);
     for (int i = 0; i < 3; ++i) status->adaptation_frozen[i] = out.rate.adaptation_frozen[i];
-    status->altitude_error = out.altitude_loop ? out.altitude.error : 0.0;
+    status->altitude_error = out.altitude ? out.altitude->error : 0.0;
     status->thrust = y(3);
     status->rejected_setpoints = rejected_setpoints_;
-    status->stale_states = stale_states_;
+    status->stale_states = guard_.notUsed();
     status_pub_.publish(status);
   }
 
@@ -515,7 +452,6 @@ class RateNodelet : public nodelet::Nodelet {
   std::uint64_t feedback_step_ = 0;
   std::array<bool, 3> feedback_saturated_{{false, false, false}};
   std::uint64_t rejected_setpoints_ = 0;
-  std::uint64_t stale_states_ = 0;
   std::uint64_t nonfinite_outputs_ = 0;
 
   ros::Publisher torque_pub_, status_pub_;
