@@ -12,7 +12,12 @@ at the attitude stage and 4.2 s more (scenario duration 6 s), closes the recorde
    written and non-empty; analyze --check-steps: every per-step topic has exactly one message per
    plant step, re-checked here (message count of each per-step topic = step count).
 2. ROS vs library: fig10_library (this package: hexa_control's closed-loop harness flown with
-   the same scenario: 1 m hover, same events, MotorController PID motors) gives a trace; the
+   the same scenario and events) gives a trace. It flies the configuration the launched graph
+   flies, read from the parameter server while the graph is up (launch_configuration(): vehicle
+   file, plant rate / start altitude / options, allocation strategy, motor controller mode, every
+   dynamic_reconfigure value in force of the Attitude and Rate stages), and the ROS plant must
+   have started in the library's initial condition (hover trim at rest at the start altitude,
+   checked on the recorded states before the first step). The
    same metric code (analyze.step_metrics, = hexa_control::computeStepMetrics) is applied to both
    with each step at its onset (ROS: the step where the attitude stage first used the command,
    from attitude_status) and the window end at scenario time 6 s. Asserted equal within: rise
@@ -85,10 +90,45 @@ def tolerance(name):
     raise KeyError(name)
 
 
+def launch_configuration(ns="/hexa"):
+    """fig10_library arguments for the configuration the launched graph flies, from its parameter
+    server (the values in force: dynamic_reconfigure servers write theirs back), so that the
+    library loop cannot silently fly other gains, options or another airframe."""
+    from hexa_control.cfg import AttitudeConfig, RateConfig
+
+    def get(name):
+        return rospy.get_param(ns + "/" + name)
+
+    vehicle_file = get("rate/vehicle_file")
+    for stage in ("attitude", "allocation", "motor_controller", "plant"):
+        assert get(stage + "/vehicle_file") == vehicle_file, (
+            "%s/vehicle_file %s differs from rate/vehicle_file %s: the library loop flies one airframe"
+            % (stage, get(stage + "/vehicle_file"), vehicle_file))
+    motor_input = rospy.get_param(ns + "/plant/motor_input", "throttle")
+    mode = get("motor_controller/mode") if motor_input == "throttle" else "open_loop"
+    assert mode in ("open_loop", "pid"), "motor_controller/mode %s" % mode
+    args = ["--vehicle-file", vehicle_file,
+            "--dt", repr(1.0 / rospy.get_param(ns + "/plant/rate", 1000.0)),
+            "--initial-altitude", repr(float(rospy.get_param(ns + "/plant/initial_position", [0, 0, 0])[2])),
+            "--strategy", get("allocation/strategy"),
+            # open_loop sigma = (omega - omega_b)/C_R: the plant's speed target is the command (bypass)
+            "--motor", "pid" if mode == "pid" else "bypass"]
+    for option in ("rotor_acceleration_torque", "ideal_motors", "drag"):
+        if rospy.has_param(ns + "/plant/" + option):
+            args += ["--plant", "%s=%s" % (option, get("plant/" + option))]
+    for stage, cfg in (("attitude", AttitudeConfig), ("rate", RateConfig)):
+        for name in sorted(cfg.defaults) + ["max_dt"]:
+            if name == "max_dt" and not rospy.has_param("%s/%s/max_dt" % (ns, stage)):
+                continue
+            args += ["--" + stage, "%s=%s" % (name, get(stage + "/" + name))]
+    return args
+
+
 class Fig10RecordAnalyze(unittest.TestCase):
     """setUpClass flies and records the scenario once; each test judges one aspect of it."""
     bag = None
     setup_error = None
+    library_args = None
 
     @classmethod
     def setUpClass(cls):
@@ -112,6 +152,7 @@ class Fig10RecordAnalyze(unittest.TestCase):
                              rospy.get_param("~wall_timeout", 500.0))
         assert t_z is not None, "the attitude stage never used the altitude step"
         assert v.wait_sim_time(t_z + 4.2, 300), "sim time stalled"
+        cls.library_args = launch_configuration()
         # Then stop the live graph: replay and analysis need the CPU.
         assert sc.close_recorder(bag, stop="/hexa/plant"), "recorder did not close"
         return bag
@@ -197,8 +238,9 @@ class Fig10RecordAnalyze(unittest.TestCase):
         start = t[idx["roll"]] - 0.5
         rospy.loginfo("ROS onsets (s after the roll step - 0.5 s): roll %.3f pitch %.3f yaw %.3f z %.3f",
                       *[t[idx[a]] - start for a in ("roll", "pitch", "yaw", "z")])
-        i_start = int(np.searchsorted(t, start))
+        i_start = int(np.searchsorted(t, start - 1e-9))
         z_init = run.y["altitude"][i_start]
+        self.check_initial_condition(bag, t[idx["roll"]])
         ros = fig10_metrics(analyze, t, run.y["roll"], run.y["pitch"], run.y["yaw"], run.y["altitude"], idx,
                             start + 6.0, z_init)
 
@@ -207,10 +249,11 @@ class Fig10RecordAnalyze(unittest.TestCase):
         self.assertTrue(exe, "fig10_library not built")
         tmp = tempfile.NamedTemporaryFile(suffix=".csv", delete=False).name
         try:
+            self.assertIsNotNone(self.library_args, "launch configuration not read")
             rc, text = sc.run([exe[0], "--trace", tmp, "--altitude", "4.0", "--duration", "6.0",
-                               "--motor", rospy.get_param("~library_motor", "pid"),
                                "--t-roll-pitch", "0.5", "--t-yaw", repr(t[idx["yaw"]] - start),
-                               "--t-altitude", repr(t[idx["z"]] - start)])
+                               "--t-altitude", repr(t[idx["z"]] - start), "--print-config"]
+                              + self.library_args)
             self.assertEqual(rc, 0, text)
             rospy.loginfo("fig10_library (closed_loop::fig10Metrics):\n%s", text)
             lib = np.loadtxt(tmp, delimiter=",", skiprows=1)
@@ -235,6 +278,30 @@ class Fig10RecordAnalyze(unittest.TestCase):
         rospy.loginfo("\n%s", "\n".join(lines))
         print("\n".join(lines))
         self.assertFalse(bad, "ROS graph and library differ in %s:\n%s" % (bad, "\n".join(lines)))
+
+    def check_initial_condition(self, bag, t_first_step):
+        """The library loop starts in hover trim: at rest, level, rotors at the hover speed
+        sqrt(m g / (n c_T)), at the launch's start altitude. The recorded ROS states before the
+        first step must be exactly that (a plant starting with stopped rotors sags ~56 mm and
+        recovers for seconds: the altitude metrics then differ although the loops are the same)."""
+        import yaml
+        s = sc.read_states(bag)
+        pre = s.t < t_first_step
+        self.assertGreater(pre.sum(), 100, "too few recorded states before the first step")
+        with open(rospy.get_param("/hexa/plant/vehicle_file")) as f:
+            v = yaml.safe_load(f)
+        hover = math.sqrt(v["mass"] * v["gravity"] / (len(v["rotors"]) * v["thrust_coefficient"]))
+        z0 = float(rospy.get_param("/hexa/plant/initial_position")[2])
+        dev = {"|z - z0| [m]": np.max(np.abs(s.pos[pre, 2] - z0)),
+               "|v| [m/s]": np.max(np.abs(s.vel[pre])),
+               "|omega| [rad/s]": np.max(np.abs(s.omega[pre])),
+               "|roll|, |pitch|, |yaw| [rad]": np.max(np.abs(s.euler[pre])),
+               "|w_i - w_hover| / w_hover": np.max(np.abs(s.rotor_speeds[pre] - hover)) / hover}
+        rospy.loginfo("ROS states before the first step (steps %d..%d) vs hover trim: %s", s.step[pre][0],
+                      s.step[pre][-1], ", ".join("%s %.3g" % kv for kv in dev.items()))
+        bad = {k: x for k, x in dev.items() if not x < 1e-6}
+        self.assertFalse(bad, "the ROS plant did not hover in trim before the first step like the library loop "
+                         "(starts at rest, rotors at %.1f rad/s, z %.3f m): %s" % (hover, z0, bad))
 
     def check_replay(self, bag):
         rc, text = sc.run(["/usr/bin/python3", sc.bringup_script("replay"), bag, "--ns", "hexa",
