@@ -49,8 +49,10 @@ def stamp(t):
     return rospy.Time.from_sec(max(t, 1e-9))
 
 
-def write_rate_bag(path, drop_motor_step=None, gain=1.0):
-    """2 s at 1 kHz: P +1 deg/s at 0.5 s, Q -30 deg/s at 1.0 s, R +30 deg/s at 1.5 s."""
+def write_rate_bag(path, drop_motor_step=None, gain=1.0, republish_step=None, extra_motor_step=None):
+    """2 s at 1 kHz: P +1 deg/s at 0.5 s, Q -30 deg/s at 1.0 s, R +30 deg/s at 1.5 s.
+    republish_step: that state is recorded twice, and so is its answer (the stage's re-send);
+    extra_motor_step: that motor_cmd is recorded twice although its state was not republished."""
     n = 2001
     t = np.arange(n) * DT
     p_amp, q_amp, r_amp = 1 * DEG, -30 * DEG, 30 * DEG
@@ -68,6 +70,8 @@ def write_rate_bag(path, drop_motor_step=None, gain=1.0):
             s.orientation.w = 1.0
             s.rotor_speeds = [3795.0 + 10 * i for i in range(6)]
             bag.write("/hexa/state", s, st)
+            if k == republish_step:
+                bag.write("/hexa/state", s, st)
             c = ControllerStatus()
             c.header.stamp = st
             c.step = k
@@ -88,7 +92,8 @@ def write_rate_bag(path, drop_motor_step=None, gain=1.0):
                 m.header.stamp = st
                 m.step = k
                 m.throttle = [0.5] * 6
-                bag.write("/hexa/motor_cmd", m, st)
+                for _ in range(2 if k in (republish_step, extra_motor_step) else 1):
+                    bag.write("/hexa/motor_cmd", m, st)
     return t
 
 
@@ -206,6 +211,14 @@ class AnalyzeSynthetic(unittest.TestCase):
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         self.assertEqual(out.returncode, 1, out.stdout)
         self.assertIn("INCOMPLETE", out.stdout)
+        # A republished state with the stage's re-sent answer is complete; a second answer to a
+        # state sent once is not (an answer nobody asked for).
+        resent = os.path.join(self.dir, "resent.bag")
+        write_rate_bag(resent, republish_step=700)
+        self.assertTrue(analyze.check_steps(resent, open(os.devnull, "w")))
+        extra = os.path.join(self.dir, "extra.bag")
+        write_rate_bag(extra, extra_motor_step=700)
+        self.assertFalse(analyze.check_steps(extra, open(os.devnull, "w")))
 
 
 if __name__ == "__main__":
