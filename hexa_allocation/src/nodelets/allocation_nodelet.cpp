@@ -141,12 +141,6 @@ class AllocationNodelet : public nodelet::Nodelet {
     }
     const AllocationResult r = allocator_->allocate(last_valid_demand_);
 
-    auto speeds = boost::make_shared<hexa_msgs::RotorSpeeds>();
-    speeds->header = msg->header;
-    speeds->step = msg->step;
-    speeds->speeds = hexa_msgs::toStdVector(r.rotor_speeds);
-    speeds_pub_.publish(speeds);
-
     auto status = boost::make_shared<hexa_msgs::AllocationStatus>();
     status->header = msg->header;
     status->step = msg->step;
@@ -163,7 +157,16 @@ class AllocationNodelet : public nodelet::Nodelet {
     status->rotor_efficiency = hexa_msgs::toStdVector(allocator_->rotorEfficiency());
     status->condition_number = r.condition_number;
     status->rejected_inputs = rejected_inputs_;
+    // The status first: in one manager the rate stage's queue then holds allocation_status k
+    // before state k+1 can exist (the plant needs motor_cmd k, which needs rotor_speed_cmd k),
+    // so the saturation feedback of step k is always in time for step k+1.
     status_pub_.publish(status);
+
+    auto speeds = boost::make_shared<hexa_msgs::RotorSpeeds>();
+    speeds->header = msg->header;
+    speeds->step = msg->step;
+    speeds->speeds = hexa_msgs::toStdVector(r.rotor_speeds);
+    speeds_pub_.publish(speeds);
   }
 
   void onRotorFault(const hexa_msgs::RotorFault::ConstPtr& msg) {

@@ -11,7 +11,7 @@
 //                           computation: ~pair_with_state (step k waits for `state` k as well, as
 //                           the rate and motor stages do), ~feedback (step k waits for the
 //                           AllocationStatus k-1 on that topic, as the rate stage does) and
-//                           ~feedback_output (publishes an AllocationStatus k after the output, as
+//                           ~feedback_output (publishes an AllocationStatus k before the output, as
 //                           the allocation does).
 // hexa_bringup/LatencyProbe receive time of `state` k and `motor_cmd` k (steady clock) ->
 //                           lockstep steps/s and state -> motor_cmd latency (p50, p99),
@@ -195,13 +195,13 @@ class BenchRelay : public nodelet::Nodelet {
   }
 
   void forward(std::uint64_t step, const std_msgs::Header& header) {
-    forward_(step, header);
-    if (feedback_pub_) {
+    if (feedback_pub_) {  // before the output, as the allocation publishes its status
       auto f = boost::make_shared<hexa_msgs::AllocationStatus>();
       f->header = header;
       f->step = step;
       feedback_pub_.publish(f);
     }
+    forward_(step, header);
     last_forwarded_ = step;
     have_forwarded_ = true;
   }
