@@ -28,17 +28,23 @@ SCRIPTS = os.path.join(HERE, "..", "scripts")
 
 
 class TorqueSource:
-    """Answers state k with torque_thrust k (same step and stamp)."""
+    """Answers state k with torque_thrust k (same step and stamp). A republished state gets the
+    same answer again, as the real stages do: the first answer may have been published before
+    the allocation's subscription was connected (rospy drops it), and the plant republishes."""
 
     def __init__(self, mass, gravity, last_step):
         self.weight = mass * gravity
         self.last_step = last_step
         self.answered = -1
+        self.last_answer = None
         self.pub = rospy.Publisher("/hexa/torque_thrust", TorqueThrust, queue_size=100, tcp_nodelay=True)
         self.sub = rospy.Subscriber("/hexa/state", PlantState, self.on_state, queue_size=100, tcp_nodelay=True)
 
     def on_state(self, s):
-        if s.step <= self.answered or s.step > self.last_step:
+        if s.step == self.answered and self.last_answer is not None:
+            self.pub.publish(self.last_answer)
+            return
+        if s.step < self.answered or s.step > self.last_step:
             return
         t = s.header.stamp.to_sec()
         m = TorqueThrust()
@@ -49,6 +55,7 @@ class TorqueSource:
         m.torque.y = -3.0 * s.euler.y - 0.8 * s.angular_velocity.y + 0.3 * math.cos(5 * t)
         m.torque.z = -1.0 * s.angular_velocity.z + 0.5 * math.sin(3 * t)
         self.answered = s.step
+        self.last_answer = m
         self.pub.publish(m)
 
 
