@@ -201,7 +201,11 @@ class Fig10RecordAnalyze(unittest.TestCase):
             shutil.rmtree(out, ignore_errors=True)
 
     def check_step_counts(self, bag):
-        """Message count of each per-step topic = step count (own check, beside analyze's)."""
+        """One message per plant step on each per-step topic (own check, beside analyze's): every
+        step of the common window present on every topic, and a second message of a step only
+        where the plant republished that state (lockstep timeout under load: the stages re-send
+        their cached answer, docs/ARCHITECTURE.md; replay checks that re-sends are identical)."""
+        import collections
         import rosbag
         steps = {}
         with rosbag.Bag(bag) as b:
@@ -213,15 +217,19 @@ class Fig10RecordAnalyze(unittest.TestCase):
         lo = max(min(s) for s in steps.values())
         hi = min(max(s) for s in steps.values())
         n = hi - lo + 1
-        counts = {}
-        for t, s in steps.items():
-            win = [k for k in s if lo <= k <= hi]
-            counts[t] = len(win) if t != "state" else len(set(win))
-        rospy.loginfo("steps %d..%d (%d, recording began at state step %d): message counts %s", lo, hi, n,
-                      state[0], counts)
+        per_step = {t: collections.Counter(k for k in s if lo <= k <= hi) for t, s in steps.items()}
+        republished = {k for k, c in per_step["state"].items() if c > 1}
+        counts = {t: len(c) for t, c in per_step.items()}
+        resent = {t: sum(x - 1 for x in c.values()) for t, c in per_step.items()}
+        rospy.loginfo("steps %d..%d (%d, recording began at state step %d): steps per topic %s; re-sent messages "
+                      "%s (states republished at %s)", lo, hi, n, state[0], counts, resent,
+                      sorted(republished)[:10])
         self.assertGreater(n, 5000)
-        for t, c in counts.items():
-            self.assertEqual(c, n, "%s: %d messages for %d steps" % (t, c, n))
+        for t, c in per_step.items():
+            self.assertEqual(len(c), n, "%s: %d of %d steps" % (t, len(c), n))
+            unexplained = sorted(k for k, x in c.items() if x > 1 and k not in republished)
+            self.assertFalse(unexplained, "%s: more than one message at steps %s where the state was not "
+                                          "republished" % (t, unexplained[:10]))
 
     def compare_with_library(self, analyze, bag):
         run = analyze.load_run(bag)
