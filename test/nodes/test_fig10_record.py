@@ -79,6 +79,10 @@ def fig10_metrics(analyze, t, roll, pitch, yaw, z, cmd_idx, t_end, z_init):
     return out
 
 
+# s: the Fig. 10 rise bound (closed_loop::fig10Metrics): an analyze window at least this long must
+# contain the attitude rise.
+MIN_RISE_WINDOW = 0.3
+
 TOLERANCE = {"rise": 0.002, "overshoot": 0.5, "ss error [deg]": 0.01, "ss error [m]": 0.002,
              "settling": 0.05, "hold": 0.002}
 
@@ -184,9 +188,20 @@ class Fig10RecordAnalyze(unittest.TestCase):
                 rows = list(csv.DictReader(f))
             axes = {r["axis"] for r in rows}
             self.assertTrue({"roll", "pitch", "yaw", "altitude"} <= axes, "table axes %s" % sorted(axes))
+            # analyze ends a step's window at the next setpoint event. At real_time_factor 0 the
+            # player's events can land bunched (the first one is often delivered late: roll and
+            # yaw once reached the stage 67 ms apart), and a 10-90 % rise cannot be reached in a
+            # window shorter than it: such rows are reported, the others must have a rise. The
+            # library comparison judges every axis's rise over the whole run regardless.
             for r in rows:
                 if r["axis"] in ("roll", "pitch", "yaw"):
-                    self.assertTrue(math.isfinite(float(r["rise_time"])), r)
+                    span = float(r["t_end"]) - float(r["t_step"])
+                    if span >= MIN_RISE_WINDOW:
+                        self.assertTrue(math.isfinite(float(r["rise_time"])), r)
+                    else:
+                        rospy.loginfo("analyze row %s at %.3f s: window %.3f s < %.1f s (next event came "
+                                      "sooner), rise %s not judged", r["axis"], float(r["t_step"]), span,
+                                      MIN_RISE_WINDOW, r["rise_time"])
             pngs = sorted(f for f in os.listdir(out) if f.endswith(".png"))
             rospy.loginfo("analyze wrote %s", pngs)
             self.assertTrue(any(p.endswith("_attitude.png") for p in pngs), pngs)
@@ -274,7 +289,7 @@ class Fig10RecordAnalyze(unittest.TestCase):
                 "z": lib_onset(t[idx["z"]] - start)}
         libm = fig10_metrics(analyze, lt, lib[:, 1], lib[:, 2], lib[:, 3], lib[:, 4], lidx, 6.0, lib[0, 4])
         lines = ["%-36s %12s %12s %10s %8s" % ("Fig. 10 metric", "ROS graph", "library", "diff", "tol")]
-        bad = []
+        bad = [name for name in ros if "rise" in name and not math.isfinite(ros[name])]
         for name in ros:
             d = ros[name] - libm[name]
             tol = tolerance(name)
@@ -285,7 +300,8 @@ class Fig10RecordAnalyze(unittest.TestCase):
                 bad.append(name)
         rospy.loginfo("\n%s", "\n".join(lines))
         print("\n".join(lines))
-        self.assertFalse(bad, "ROS graph and library differ in %s:\n%s" % (bad, "\n".join(lines)))
+        self.assertFalse(bad, "ROS graph and library differ (or a ROS rise is not finite) in %s:\n%s"
+                         % (bad, "\n".join(lines)))
 
     def check_initial_condition(self, bag, t_first_step):
         """The library loop starts in hover trim: at rest, level, rotors at the hover speed
