@@ -55,10 +55,11 @@
        error (required), so nothing is lost by it. -->
   <arg name="_manager" value="$(eval 'manager --no-bond' if one_manager else '')"/>
   <!-- With one_manager, every `nodelet load` is a process that only waits; as a sim-time node it
-       would receive /clock over TCP at every step (six sockets written and six processes woken
-       per step: most of the gap to the bare baseline in benchmark_graph). Its /clock is remapped
-       away; the nodelets in the manager keep the manager's /clock (the plant advertises /clock
-       without remappings). Standalone stages (one_manager:=false) need /clock and keep it. -->
+       would receive /clock over TCP at every step (at real_time_factor 0, 5-10 % of a core per
+       loader in `top`; on an idle 2-core machine benchmark_graph shows no steps/s difference,
+       under load it competes with the graph). Its /clock is remapped away; the nodelets in the
+       manager keep the manager's /clock (the plant advertises /clock without remappings).
+       Standalone stages (one_manager:=false) need /clock and keep it. -->
 
   <group ns="$(arg ns)">
     <node if="$(arg one_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager"

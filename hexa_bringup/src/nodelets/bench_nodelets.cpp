@@ -68,7 +68,9 @@ class BenchPlant : public nodelet::Nodelet {
     max_steps_ = static_cast<std::uint64_t>(std::max(0, pnh.param("max_steps", 0)));
     const double timeout = pnh.param("lockstep_timeout", 0.5);
     state_pub_ = nh.advertise<hexa_msgs::PlantState>(hexa_msgs::topics::kState, 10);
-    if (publish_clock_) clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    // As hexa_model/Plant: /clock on a handle without the loader's remappings (vehicle.launch and
+    // benchmark_graph remap /clock away from the loader processes).
+    if (publish_clock_) clock_pub_ = ros::NodeHandle().advertise<rosgraph_msgs::Clock>("/clock", 10);
     cmd_sub_ = nh.subscribe(hexa_msgs::topics::kMotorCmd, 10, &BenchPlant::onCommand, this,
                             ros::TransportHints().tcpNoDelay());
     // Republishes the awaited state while nobody answers (start-up: subscribers connect late).
