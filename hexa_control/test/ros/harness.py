@@ -6,7 +6,7 @@ import threading
 import time
 
 import rospy
-from hexa_msgs.msg import AllocationStatus, ControllerStatus, PlantState
+from hexa_msgs.msg import AllocationStatus, PlantState
 
 HOVER_SPEED = 3795.0  # rad/s, hexa_x_paper hover (only used to fill rotor_speeds)
 
@@ -79,6 +79,23 @@ def wait_connected(pubs, sub_collectors, timeout=20.0):
                 c.sub.get_num_connections() > 0 for c in sub_collectors):
             return True
         time.sleep(0.05)
+    return False
+
+
+def publish_until_used(loop, msg, taken):
+    """Publishes the held setpoint `msg` on loop.setpoint_pub and steps `loop` (an object with
+    setpoint_pub, status and cycle()) until the stage's status shows it has taken it
+    (`taken(status)`) or refused it (rejected_setpoints went up). Two topics are not ordered, so
+    the setpoint lands some steps after it was sent. False when neither happened in 100 steps."""
+    before = loop.status.last()
+    rejected0 = before.rejected_setpoints if before else 0
+    loop.setpoint_pub.publish(msg)
+    time.sleep(0.1)
+    for _ in range(100):
+        _, _, st = loop.cycle()
+        if st.rejected_setpoints > rejected0 or taken(st):
+            return True
+        time.sleep(0.02)
     return False
 
 

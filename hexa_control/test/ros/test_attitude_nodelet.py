@@ -68,21 +68,13 @@ class AttitudeNodeletTest(unittest.TestCase):
 
     def send(self, **kwargs):
         m = setpoint(**kwargs)
-        before = self.loop.status.last()
-        rejected0 = before.rejected_setpoints if before else 0
-        self.loop.setpoint_pub.publish(m)
-        time.sleep(0.1)
-        # Two topics are not ordered: step the loop (level, yaw YAW0) until the nodelet shows it has
-        # taken the setpoint (its attitude error) or refused it (the counter).
-        for _ in range(100):
-            _, _, st = self.loop.cycle()
-            if st.rejected_setpoints > rejected0:
-                return
+        # Taken (loop level, yaw YAW0): the attitude error equals the command.
+        def taken(st):
             e = st.attitude_error
-            if abs(e.x - m.roll) < 1e-12 and abs(e.y - m.pitch) < 1e-12 and abs(e.z - (m.yaw - YAW0)) < 1e-9:
-                return
-            time.sleep(0.02)
-        self.fail("the nodelet neither took nor refused the setpoint %s" % m)
+            return abs(e.x - m.roll) < 1e-12 and abs(e.y - m.pitch) < 1e-12 and abs(e.z - (m.yaw - YAW0)) < 1e-9
+
+        if not harness.publish_until_used(self.loop, m, taken):
+            self.fail("the nodelet neither took nor refused the setpoint %s" % m)
 
     def test_01_every_state_answered_once_with_initial_hold(self):
         loop = self.loop

@@ -80,21 +80,13 @@ class RateNodeletTest(unittest.TestCase):
         m.thrust_mode = mode
         m.altitude = altitude
         m.thrust = thrust
-        before = self.loop.status.last()
-        rejected0 = before.rejected_setpoints if before else 0
-        self.loop.setpoint_pub.publish(m)
-        time.sleep(0.1)
-        # Two topics are not ordered: step the loop until the nodelet shows it has taken the
-        # setpoint (the command in force) or refused it (the counter); the test then continues.
-        for _ in range(100):
-            _, _, st = self.loop.cycle()
-            if st.rejected_setpoints > rejected0:
-                return
-            if (st.rate_command.x, st.rate_command.y, st.rate_command.z) == (p, q, r) and not any(
-                    math.isnan(v) for v in (p, q, r)):
-                return
-            time.sleep(0.02)
-        self.fail("the nodelet neither took nor refused the setpoint %s" % m)
+        # Taken: the command in force; NaN never compares equal (a NaN setpoint must be refused).
+        def taken(st):
+            return (st.rate_command.x, st.rate_command.y, st.rate_command.z) == (p, q, r) and not any(
+                math.isnan(v) for v in (p, q, r))
+
+        if not harness.publish_until_used(self.loop, m, taken):
+            self.fail("the nodelet neither took nor refused the setpoint %s" % m)
 
     def test_01_every_state_answered_once_same_step_and_stamp(self):
         loop = self.loop
