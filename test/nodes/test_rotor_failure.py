@@ -21,6 +21,28 @@ import systest_common as sc
 DEG = sc.DEG
 
 
+def wait_fault_heard(wall_timeout):
+    """Sim time of an allocation_status with rotor 1 at efficiency 0 (live, latest only: at or
+    after the first such step), None on wall timeout."""
+    import threading
+    import time
+    from hexa_msgs.msg import AllocationStatus
+    heard = []
+    done = threading.Event()
+
+    def on_status(m):
+        if not heard and len(m.rotor_efficiency) == 6 and m.rotor_efficiency[0] == 0.0:
+            heard.append(m.header.stamp.to_sec())
+            done.set()
+
+    sub = rospy.Subscriber("/hexa/allocation_status", AllocationStatus, on_status, queue_size=1)
+    end = time.monotonic() + wall_timeout
+    while not done.wait(0.1) and not rospy.is_shutdown() and time.monotonic() < end:
+        pass
+    sub.unregister()
+    return heard[0] if heard else None
+
+
 class RotorFailure(unittest.TestCase):
     def test_stays_up(self):
         bag = rospy.get_param("~bag")
@@ -31,7 +53,12 @@ class RotorFailure(unittest.TestCase):
             os.remove(bag)
         v = sc.Vehicle("/hexa")
         self.assertTrue(v.wait_first_state(120), "no state")
-        self.assertTrue(v.wait_sim_time(v.t0 + 2.5 + after, 600), "sim time stalled")
+        # The window is timed from the fault as the allocation heard it, not from this node's
+        # first state: at real_time_factor 0 the player's start and its events land a varying
+        # number of steps late (measured up to about 1 s of sim time on a loaded machine).
+        t_heard = wait_fault_heard(rospy.get_param("~wall_timeout", 600.0))
+        self.assertIsNotNone(t_heard, "the allocation never reported rotor 1 failed")
+        self.assertTrue(v.wait_sim_time(t_heard + after + 0.1, 600), "sim time stalled")
         self.assertTrue(sc.close_recorder(bag, stop="/hexa/plant"), "recorder did not close")
         s = sc.read_states(bag)
         self.assertTrue(np.all(np.diff(s.step) == 1), "recorded state stream has gaps")
