@@ -8,14 +8,14 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib hexa_msgs geometry_msgs nav_msgs
-  rosgraph_msgs tf2_ros)
+  rosgraph_msgs std_msgs tf2_ros)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES hexa_model
-  CATKIN_DEPENDS roscpp nodelet hexa_msgs geometry_msgs nav_msgs rosgraph_msgs tf2_ros
+  CATKIN_DEPENDS roscpp nodelet hexa_msgs geometry_msgs nav_msgs rosgraph_msgs std_msgs tf2_ros
   DEPENDS EIGEN3
 )
 
@@ -65,6 +65,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/plant_hz.test DEPENDENCIES hexa_model_nodelets)
   add_rostest(test/plant_startup.test DEPENDENCIES hexa_model_nodelets)
+  add_rostest(test/plant_clearance.test DEPENDENCIES hexa_model_nodelets)
   # gtest nodes with their own main() (ros::init): test/<name>.test runs test/test_<name>.cpp.
   foreach(name plant_lockstep plant_bad_input)
     add_rostest_gtest(test_${name} test/${name}.test test/test_${name}.cpp)

@@ -18,6 +18,7 @@
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>rosgraph_msgs</depend>
+  <depend>std_msgs</depend>
   <depend>tf2_ros</depend>
   <exec_depend>rospy</exec_depend>      <!-- scripts/benchmark_plant.py -->
   <exec_depend>roslaunch</exec_depend>

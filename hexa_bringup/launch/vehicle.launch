@@ -143,6 +143,8 @@
       <param name="rotor_acceleration_torque" value="$(arg rotor_acceleration_torque)"/>
       <param name="apply_rotor_faults" value="$(arg apply_rotor_faults)"/>
       <param name="publish_clock" value="$(arg publish_clock)"/>
+      <!-- In lockstep the scenario player is part of it: the plant steps as far as it clears. -->
+      <param name="wait_for_clearance" value="$(arg lockstep)"/>
     </node>
 
     <!-- required only when it is meant to end the launch (scenario over). -->
@@ -153,6 +155,8 @@
       <param name="vehicle_file" value="$(arg vehicle_file)"/>
       <param name="tf_prefix" value="$(arg tf_prefix)"/>
       <param name="shutdown_after" value="$(arg shutdown_after)"/>
+      <param name="lockstep" value="$(arg lockstep)"/>
+      <param name="rate" value="$(arg rate)"/>
       <!-- It times events by its vehicle's state stamps: /clock would only cost CPU. -->
       <remap from="/clock" to="clock_not_used"/>
     </node>

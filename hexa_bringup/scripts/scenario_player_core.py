@@ -441,6 +441,19 @@ class Shutdown(Exception):
     """Raised by a clock's sleep_until when the node is shutting down."""
 
 
+# std_msgs/UInt64 clearance that lets the plant run on for good (after the last event).
+CLEAR_ALL = 2 ** 64 - 1
+
+
+def due_step(start_step, start_time, t, rate):
+    """The plant step at which something due at sim time t (already less TIME_EPSILON, as play()
+    passes it) takes effect: the first step whose time is >= t, never the start step itself (its
+    answers were computed before the player could send anything). Plant step k is at
+    start_time + (k - start_step) / rate."""
+    steps = math.ceil((t - start_time) * rate - 1e-6)  # 1e-6 of a step: float sums, not time
+    return start_step + max(1, steps)
+
+
 def play(scenario, state, clock, publish, log=lambda text: None):
     """Plays `scenario` against `clock` (sim time, s): clock.now() -> float, clock.sleep_until(t)
     returns once now() >= t (raises Shutdown). The scenario starts at the clock's current time;

@@ -11,5 +11,9 @@ uint64 commands_clamped                  # motor commands with entries clamped i
 uint64 commands_stale                    # commands whose step did not match the awaited one (dropped)
 uint64 deadlines_missed                  # free-running: steps taken with the previous command held (zero-order hold)
 uint64 lockstep_timeouts                 # lockstep: warnings issued while waiting for a command
-uint64 disturbances_rejected             # disturbance wrenches refused (non-finite or beyond the plant's bounds)
-uint64 faults_rejected                   # rotor_fault messages refused (rotor out of range, efficiency outside [0, 1])
+uint64 disturbances_rejected             # disturbance wrenches refused (non-finite, beyond the plant's bounds, stamped too far ahead)
+uint64 faults_rejected                   # rotor_fault messages refused (rotor out of range, efficiency outside [0, 1], stamped too far ahead)
+uint64 inputs_pending                    # disturbance / rotor_fault messages stamped ahead of sim time, waiting for their step
+bool wait_for_clearance                  # true = the plant only steps as far as the scenario player's clearance
+uint64 clearance                         # wait_for_clearance: last step the plant may publish
+bool held                                # wait_for_clearance: holding at `step` (its command used) until the clearance moves on

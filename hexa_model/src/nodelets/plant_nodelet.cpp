@@ -2,6 +2,8 @@
 // parameters, owns simulated time (/clock) and runs the lockstep protocol of
 // docs/ARCHITECTURE.md. All physics lives in the library.
 #include <cmath>
+#include <deque>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -17,6 +19,7 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
+#include <std_msgs/UInt64.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <hexa_msgs/MotorCommand.h>
@@ -49,6 +52,11 @@ class PlantNodelet : public nodelet::Nodelet {
   void rotorSpeedCallback(const hexa_msgs::RotorSpeeds::ConstPtr& msg);
   void disturbanceCallback(const geometry_msgs::WrenchStamped::ConstPtr& msg);
   void rotorFaultCallback(const hexa_msgs::RotorFault::ConstPtr& msg);
+  void clearanceCallback(const std_msgs::UInt64::ConstPtr& msg);
+  // Disturbances and faults stamped ahead of sim time wait for the step that starts at their
+  // stamp (under mutex_); false (with the reason) when the stamp is too far ahead to keep.
+  bool schedule(const ros::Time& stamp, std::function<void()> apply, std::string& reason);
+  void applyDueInputs();
   // Common path of both command types (under mutex_).
   void handleCommand(std::uint64_t step, const std::vector<double>& values);
   Verdict checkCommand(const std::vector<double>& values, Eigen::VectorXd& out, std::string& reason) const;
@@ -60,6 +68,7 @@ class PlantNodelet : public nodelet::Nodelet {
   void statusCallback(const ros::WallTimerEvent&);
   void releaseStep();        // lockstep: step now or when wall time has caught up
   void stepAndPublish();
+  void hold();               // wait_for_clearance: the next step is not cleared yet
   void publishState(bool republish);
 
   std::mutex mutex_;
@@ -76,13 +85,14 @@ class PlantNodelet : public nodelet::Nodelet {
   bool publish_clock_ = true;
   double status_rate_ = 1.0;
   bool apply_rotor_faults_ = true;
+  bool wait_for_clearance_ = false;
   double max_disturbance_force_ = 0.0;
   double max_disturbance_torque_ = 0.0;
   std::string world_frame_;
   std::string body_frame_;
 
-  ros::Publisher state_pub_, odom_pub_, clock_pub_, status_pub_;
-  ros::Subscriber cmd_sub_, disturbance_sub_, fault_sub_;
+  ros::Publisher state_pub_, odom_pub_, clock_pub_, status_pub_, hold_pub_;
+  ros::Subscriber cmd_sub_, disturbance_sub_, fault_sub_, clearance_sub_;
   ros::WallTimer pace_timer_, watchdog_timer_, free_run_timer_, status_timer_;
 
   // Lockstep bookkeeping (all under mutex_).
@@ -96,6 +106,16 @@ class PlantNodelet : public nodelet::Nodelet {
   // Free-running: step of the last command applied (zero-order hold).
   std::uint64_t last_command_step_ = std::numeric_limits<std::uint64_t>::max();
   bool have_command_ = false;
+  // Scenario lockstep (~wait_for_clearance): the plant publishes states up to step clearance_.
+  std::uint64_t clearance_ = 0;
+  bool held_ = false;
+  std::uint64_t hold_published_ = std::numeric_limits<std::uint64_t>::max();
+
+  struct TimedInput {
+    double stamp;  // s sim; applied before the step that starts at or after it
+    std::function<void()> apply;
+  };
+  std::deque<TimedInput> pending_inputs_;  // arrival order
 
   // Counters reported in plant_status.
   hexa_msgs::PlantStatus counters_;
@@ -152,6 +172,7 @@ void PlantNodelet::onInit() {
 
   counters_.target_real_time_factor = real_time_factor_;
   counters_.lockstep = lockstep_;
+  counters_.wait_for_clearance = wait_for_clearance_;
 
   state_pub_ = nh.advertise<hexa_msgs::PlantState>(hexa_msgs::topics::kState, 100);
   odom_pub_ = nh.advertise<nav_msgs::Odometry>(hexa_msgs::topics::kOdom, 10);
@@ -172,6 +193,13 @@ void PlantNodelet::onInit() {
   if (apply_rotor_faults_) {
     fault_sub_ = nh.subscribe(hexa_msgs::topics::kRotorFault, 10, &PlantNodelet::rotorFaultCallback, this);
   }
+  if (wait_for_clearance_) {
+    // Latched: a player that connects late still learns where the plant holds (low rate: once
+    // per scenario event).
+    hold_pub_ = nh.advertise<std_msgs::UInt64>(hexa_msgs::topics::kScenarioHold, 1, /*latch=*/true);
+    clearance_sub_ = nh.subscribe(hexa_msgs::topics::kScenarioClearance, 10, &PlantNodelet::clearanceCallback,
+                                  this, hints);
+  }
 
   // No publishing here (onInit never blocks and nobody is connected yet): the watchdog
   // publishes state 0 on its first tick and republishes it until the loop starts.
@@ -187,8 +215,9 @@ void PlantNodelet::onInit() {
   }
   status_timer_ = nh.createWallTimer(ros::WallDuration(1.0 / status_rate_), &PlantNodelet::statusCallback, this);
 
-  NODELET_INFO("plant '%s': %d rotors, %.0f Hz, real_time_factor %.2f, %s, motor input %s%s", params.name.c_str(),
+  NODELET_INFO("plant '%s': %d rotors, %.0f Hz, real_time_factor %.2f, %s%s, motor input %s%s", params.name.c_str(),
                params.numRotors(), rate_, real_time_factor_, lockstep_ ? "lockstep" : "free-running",
+               wait_for_clearance_ ? " (steps as far as the scenario player's clearance)" : "",
                motor_input_ == MotorInput::kThrottle ? "throttle (motor_cmd)" : "rotor speed (rotor_speed_cmd)",
                options.ideal_motors ? ", ideal motors" : "");
 }
@@ -205,6 +234,10 @@ void PlantNodelet::readParameters(ros::NodeHandle& pnh) {
   pnh.param("lockstep", lockstep_, true);
   if (!lockstep_ && real_time_factor_ <= 0.0) {
     fail("free-running mode (~lockstep false) needs ~real_time_factor > 0 (it steps on a wall clock)");
+  }
+  pnh.param("wait_for_clearance", wait_for_clearance_, false);
+  if (wait_for_clearance_ && !lockstep_) {
+    fail("~wait_for_clearance needs ~lockstep true (a free-running plant steps on the wall clock)");
   }
   pnh.param("lockstep_timeout", lockstep_timeout_, 0.5);
   if (!std::isfinite(lockstep_timeout_) || lockstep_timeout_ <= 0.0) fail("~lockstep_timeout must be > 0 s");
@@ -350,8 +383,68 @@ void PlantNodelet::paceTimerCallback(const ros::WallTimerEvent&) {
 }
 
 void PlantNodelet::stepAndPublish() {
+  if (wait_for_clearance_ && plant_->state().step >= clearance_) {
+    hold();
+    return;
+  }
+  held_ = false;
+  applyDueInputs();
   plant_->step();
   publishState(false);
+}
+
+void PlantNodelet::hold() {
+  held_ = true;
+  const std::uint64_t step = plant_->state().step;
+  if (hold_published_ == step) return;  // a republished state answered again: same hold
+  hold_published_ = step;
+  auto msg = boost::make_shared<std_msgs::UInt64>();
+  msg->data = step;
+  hold_pub_.publish(msg);
+}
+
+void PlantNodelet::clearanceCallback(const std_msgs::UInt64::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  // Taken as sent, also backwards: a player that restarts clears from where the plant is.
+  clearance_ = msg->data;
+  // While a republished held state is being answered, its answer releases the step.
+  if (held_ && !awaiting_command_ && plant_->state().step < clearance_) releaseStep();
+}
+
+bool PlantNodelet::schedule(const ros::Time& stamp, std::function<void()> apply, std::string& reason) {
+  // Stamps up to an hour ahead are kept (a scenario sends an event one step early); a stamp
+  // further out is a unit error, and a long queue a flood that would hold memory for nothing.
+  constexpr double kMaxLead = 3600.0;  // s sim
+  constexpr std::size_t kMaxPending = 1000;
+  const double now = plant_->state().time;
+  const double t = stamp.toSec();
+  if (t <= now) {
+    apply();  // stamp 0 (rostopic pub) or past: from the next step
+    return true;
+  }
+  if (t - now > kMaxLead) {
+    reason = "stamped " + std::to_string(t - now) + " s ahead of sim time (at most 3600 s)";
+    return false;
+  }
+  if (pending_inputs_.size() >= kMaxPending) {
+    reason = "1000 inputs already wait for their stamp";
+    return false;
+  }
+  pending_inputs_.push_back({t, std::move(apply)});
+  return true;
+}
+
+void PlantNodelet::applyDueInputs() {
+  // Sim times are sums of floats: an input stamped within 1 ns of the step is due at it.
+  const double now = plant_->state().time + 1e-9;
+  for (auto it = pending_inputs_.begin(); it != pending_inputs_.end();) {
+    if (it->stamp <= now) {
+      it->apply();
+      it = pending_inputs_.erase(it);
+    } else {
+      ++it;
+    }
+  }
 }
 
 void PlantNodelet::publishState(bool republish) {
@@ -429,8 +522,18 @@ void PlantNodelet::watchdogCallback(const ros::WallTimerEvent&) {
     publishState(false);  // state 0
     return;
   }
-  if (!awaiting_command_) return;
-  if ((ros::WallTime::now() - last_publish_wall_).toSec() < lockstep_timeout_) return;
+  const bool quiet = (ros::WallTime::now() - last_publish_wall_).toSec() >= lockstep_timeout_;
+  if (!awaiting_command_) {
+    if (held_ && quiet) {
+      // Held for the scenario player: the held state is published again (its answers are the
+      // stages' cached ones), so a player or tool that subscribed late gets its first state.
+      NODELET_WARN_THROTTLE(10.0, "holding at step %lu: waiting for the scenario player's clearance on %s",
+                            static_cast<unsigned long>(plant_->state().step), clearance_sub_.getTopic().c_str());
+      publishState(true);
+    }
+    return;
+  }
+  if (!quiet) return;
   ++counters_.lockstep_timeouts;
   NODELET_WARN_THROTTLE(5.0, "no %s for step %lu within %.2f s: republishing the state (%lu times so far)",
                         motor_input_ == MotorInput::kThrottle ? "motor_cmd" : "rotor_speed_cmd",
@@ -490,7 +593,11 @@ void PlantNodelet::disturbanceCallback(const geometry_msgs::WrenchStamped::Const
                           reason.c_str(), static_cast<unsigned long>(counters_.disturbances_rejected));
     return;
   }
-  plant_->setExternalWrench(force, torque);
+  if (!schedule(msg->header.stamp, [this, force, torque] { plant_->setExternalWrench(force, torque); }, reason)) {
+    ++counters_.disturbances_rejected;
+    NODELET_WARN_THROTTLE(1.0, "disturbance rejected (%s); the previous one stays applied (%lu rejected so far)",
+                          reason.c_str(), static_cast<unsigned long>(counters_.disturbances_rejected));
+  }
 }
 
 void PlantNodelet::rotorFaultCallback(const hexa_msgs::RotorFault::ConstPtr& msg) {
@@ -503,8 +610,18 @@ void PlantNodelet::rotorFaultCallback(const hexa_msgs::RotorFault::ConstPtr& msg
                           static_cast<int>(msg->rotor), n, msg->efficiency);
     return;
   }
-  plant_->setRotorEfficiency(msg->rotor - 1, msg->efficiency);
-  NODELET_INFO("rotor %d efficiency set to %.3f in the plant", static_cast<int>(msg->rotor), msg->efficiency);
+  const int rotor = msg->rotor;
+  const double efficiency = msg->efficiency;
+  std::string reason;
+  const bool kept = schedule(msg->header.stamp, [this, rotor, efficiency] {
+    plant_->setRotorEfficiency(rotor - 1, efficiency);
+    NODELET_INFO("rotor %d efficiency set to %.3f in the plant from t = %.4f s", rotor, efficiency,
+                 plant_->state().time);
+  }, reason);
+  if (!kept) {
+    ++counters_.faults_rejected;
+    NODELET_WARN_THROTTLE(1.0, "rotor_fault rejected (%s)", reason.c_str());
+  }
 }
 
 void PlantNodelet::statusCallback(const ros::WallTimerEvent&) {
@@ -517,6 +634,9 @@ void PlantNodelet::statusCallback(const ros::WallTimerEvent&) {
   msg->step = plant_->state().step;
   msg->sim_time = sim;
   msg->real_time_factor = wall > 0.0 ? (sim - status_last_sim_) / wall : 0.0;
+  msg->inputs_pending = pending_inputs_.size();
+  msg->clearance = clearance_;
+  msg->held = held_;
   status_last_sim_ = sim;
   status_last_wall_ = now;
   status_pub_.publish(msg);

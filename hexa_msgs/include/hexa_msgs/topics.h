@@ -20,6 +20,9 @@ constexpr const char* kAllocationStatus = "allocation_status";  // hexa_msgs/All
 constexpr const char* kAttitudeStatus = "attitude_status";   // hexa_msgs/ControllerStatus
 constexpr const char* kRateStatus = "rate_status";           // hexa_msgs/ControllerStatus
 constexpr const char* kMarkers = "markers";                  // visualization_msgs/MarkerArray
+// Scenario lockstep (plant ~wait_for_clearance): the player allows steps, the plant says where it holds.
+constexpr const char* kScenarioClearance = "scenario_clearance";  // std_msgs/UInt64: last step the plant may publish
+constexpr const char* kScenarioHold = "scenario_hold";            // std_msgs/UInt64 (latched): step held at
 
 // tf frame ids (REP-103: world ENU, body FLU). Prefixed with tf_prefix when several vehicles run.
 constexpr const char* kWorldFrame = "world";
