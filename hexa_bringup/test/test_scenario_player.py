@@ -287,6 +287,31 @@ class SimTimeSchedule(unittest.TestCase):
             core.play(sc, core.SetpointState(0, 0, 1, 0), Stopping(0, 0.001), lambda *a: None)
 
 
+class DueStep(unittest.TestCase):
+    """Lockstep player: the step an event takes effect at (play() passes time - TIME_EPSILON)."""
+
+    def due(self, start_step, start_time, event_time, rate=1000.0):
+        return core.due_step(start_step, start_time, start_time + event_time - core.TIME_EPSILON, rate)
+
+    def test_on_the_grid_at_its_own_step(self):
+        self.assertEqual(self.due(0, 0.0, 2.0), 2000)
+        self.assertEqual(self.due(600, 0.6, 0.5), 1100)
+        self.assertEqual(self.due(837, 0.837, 0.5), 1337)  # float sums of the start time
+
+    def test_between_grid_points_the_next_step(self):
+        self.assertEqual(self.due(0, 0.0, 1.0005), 1001)
+        self.assertEqual(self.due(0, 0.0, 0.0101, rate=200.0), 3)  # 5 ms steps: 15 ms
+
+    def test_never_the_start_step(self):
+        # The start step's answers were computed before the player could send anything.
+        self.assertEqual(self.due(0, 0.0, 0.0), 1)
+        self.assertEqual(self.due(42, 0.042, 0.0), 43)
+
+    def test_every_step_of_a_long_run(self):
+        for k in range(1, 20001, 7):
+            self.assertEqual(self.due(0, 0.0, k * 0.001), k)
+
+
 class Messages(unittest.TestCase):
     def test_messages_carry_radians_and_modes(self):
         from hexa_msgs.msg import AttitudeSetpoint, RateSetpoint

@@ -152,6 +152,47 @@ def read_states(bag_path, ns="/hexa"):
     return s
 
 
+STATE_FIELDS = ["position", "velocity", "velocity_body", "acceleration", "orientation", "euler",
+                "angular_velocity", "rotor_speeds", "throttle"]
+
+
+def read_state_fields(bag_path, ns):
+    """Every field of `ns`/state by step (first message of a step): dict step -> {field: array}."""
+    import rosbag
+    rows = {}
+    with rosbag.Bag(bag_path) as bag:
+        for _, m, _ in bag.read_messages(topics=[ns + "/state"]):
+            if m.step in rows:
+                continue
+            row = {}
+            for f in STATE_FIELDS:
+                v = getattr(m, f)
+                row[f] = np.array([getattr(v, a) for a in v.__slots__] if hasattr(v, "__slots__") else v,
+                                  dtype=float)
+            rows[m.step] = row
+    return rows
+
+
+def compare_state_fields(a, b, steps):
+    """Bit-for-bit comparison of two read_state_fields results over `steps` (all present in
+    both): (first differing step or None, {field: largest |difference|}). A length mismatch
+    counts as a difference of inf."""
+    worst = {f: 0.0 for f in STATE_FIELDS}
+    first = None
+    for k in steps:
+        for f in STATE_FIELDS:
+            x, y = a[k][f], b[k][f]
+            if x.shape != y.shape:
+                d = float("inf")
+            elif np.array_equal(x, y):
+                continue
+            else:
+                d = float(np.max(np.abs(x - y)))
+            first = k if first is None else first
+            worst[f] = max(worst[f], d)
+    return first, worst
+
+
 def read_messages(bag_path, topic):
     """[(bag time s, msg)] of one topic, in bag order."""
     import rosbag

@@ -31,8 +31,6 @@ from hexa_msgs.msg import AttitudeSetpoint, PlantState
 import systest_common as sc
 
 DEG = sc.DEG
-FIELDS = ["position", "velocity", "velocity_body", "acceleration", "orientation", "euler",
-          "angular_velocity", "rotor_speeds", "throttle"]
 
 
 def schedule(step):
@@ -72,26 +70,6 @@ class Injector:
             return self.max_step >= self.last_step
 
 
-def flat(m):
-    out = {}
-    for f in FIELDS:
-        v = getattr(m, f)
-        if hasattr(v, "__slots__"):
-            out[f] = np.array([getattr(v, a) for a in v.__slots__], dtype=float)
-        else:
-            out[f] = np.array(v, dtype=float)
-    return out
-
-
-def read(bag, ns):
-    import rosbag
-    rows = {}
-    with rosbag.Bag(bag) as b:
-        for _, m, _ in b.read_messages(topics=[ns + "/state"]):
-            rows.setdefault(m.step, flat(m))
-    return rows
-
-
 class OneVsProcesses(unittest.TestCase):
     def test_identical_trajectories(self):
         steps = int(rospy.get_param("~steps", 6000))
@@ -123,24 +101,15 @@ class OneVsProcesses(unittest.TestCase):
         time.sleep(1.0)  # the last answers are recorded
         self.assertTrue(sc.close_recorder(bag_one, "/hexa_one/manager", "/hexa_one/recorder"))
         self.assertTrue(sc.close_recorder(bag_proc, "/hexa_proc/rec_manager", "/hexa_proc/recorder"))
-        a = read(bag_one, "/hexa_one")
-        b = read(bag_proc, "/hexa_proc")
+        a = sc.read_state_fields(bag_one, "/hexa_one")
+        b = sc.read_state_fields(bag_proc, "/hexa_proc")
         want = set(range(0, steps + 1))
         miss_a, miss_b = sorted(want - set(a)), sorted(want - set(b))
         self.assertFalse(miss_a, "one manager: %d states missing from the recording (first %s)" % (
             len(miss_a), miss_a[:5]))
         self.assertFalse(miss_b, "processes: %d states missing from the recording (first %s)" % (
             len(miss_b), miss_b[:5]))
-        worst = {f: 0.0 for f in FIELDS}
-        first = None
-        for k in range(0, steps + 1):
-            for f in FIELDS:
-                if a[k][f].shape != b[k][f].shape:
-                    self.fail("step %d: %s has length %d vs %d" % (k, f, a[k][f].size, b[k][f].size))
-                d = float(np.max(np.abs(a[k][f] - b[k][f]))) if a[k][f].size else 0.0
-                if d != 0.0 or not np.array_equal(a[k][f], b[k][f]):
-                    first = k if first is None else first
-                    worst[f] = max(worst[f], d)
+        first, worst = sc.compare_state_fields(a, b, range(0, steps + 1))
         euler_a = np.array([a[k]["euler"] for k in range(steps + 1)])
         z_a = np.array([a[k]["position"][2] for k in range(steps + 1)])
         rospy.loginfo("compared steps 0..%d: first differing step %s; max |difference| per field %s; "

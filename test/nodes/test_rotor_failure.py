@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """System test (rostest rotor_failure.test): sim.launch scenario:=rotor_failure (attitude mode,
 hover at 1 m, rotor 1 fails completely at 2 s, RotorFault on rotor_fault) at real_time_factor 0.
+The fault must reach the allocation at exactly step 2000 (scenario lockstep).
 
 Asserts over [fault, fault + after] of sim time, from the lossless recording: the vehicle stays
 up, |z - z(fault)| <= 0.5 m and |roll|, |pitch| <= 5 deg, every state finite; the allocation
@@ -54,8 +55,7 @@ class RotorFailure(unittest.TestCase):
         v = sc.Vehicle("/hexa")
         self.assertTrue(v.wait_first_state(120), "no state")
         # The window is timed from the fault as the allocation heard it, not from this node's
-        # first state: at real_time_factor 0 the player's start and its events land a varying
-        # number of steps late (measured up to about 1 s of sim time on a loaded machine).
+        # first state (this node may come up seconds of sim time after the plant).
         t_heard = wait_fault_heard(rospy.get_param("~wall_timeout", 600.0))
         self.assertIsNotNone(t_heard, "the allocation never reported rotor 1 failed")
         self.assertTrue(v.wait_sim_time(t_heard + after + 0.1, 600), "sim time stalled")
@@ -70,6 +70,9 @@ class RotorFailure(unittest.TestCase):
         failed = [m for _, m in alloc if len(m.rotor_efficiency) == 6 and m.rotor_efficiency[0] == 0.0]
         self.assertTrue(failed, "the allocation never ran with rotor 1 failed")
         t_f = min(m.header.stamp.to_sec() for m in failed)  # first step the allocation knew it
+        # In lockstep the scenario starts at step 0 and its player holds the plant until the
+        # fault is out: the allocation takes it at exactly step 2000 (2 s), at every pace.
+        self.assertAlmostEqual(t_f, 2.0, delta=1e-9, msg="rotor 1 failed at %.4f s, not at 2 s" % t_f)
         i_f = int(np.searchsorted(s.t, t_f))
         w = (s.t >= t_f) & (s.t <= t_f + after)
         self.assertGreater(s.t[-1] - t_f, after - 0.01, "recording ends too early after the fault")
