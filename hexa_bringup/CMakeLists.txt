@@ -79,6 +79,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(launch/vehicle.launch)
   roslaunch_add_file_check(launch/multi.launch)
   add_rostest(test/scenario_player_node.test)
+  add_rostest(test/scenario_player_lockstep.test)
   add_rostest(test/sim_hover.test)
   add_rostest(test/sim_hover_processes.test)
   # Recording, analysis, replay (helper "record").

@@ -39,7 +39,10 @@ class StatusLine(object):
                                         ", lockstep" if plant.lockstep else ", free-running")
         parts.append(rate)
         if rtf is not None and rtf == 0.0:
-            parts.append("STALLED (no new state: lockstep waiting for motor_cmd?)")
+            if plant is not None and getattr(plant, "held", False):  # field added later
+                parts.append("HELD at step %d (waiting for the scenario player's clearance)" % plant.step)
+            else:
+                parts.append("STALLED (no new state: lockstep waiting for motor_cmd?)")
         p = state.position
         e = state.euler
         parts.append("pos %.2f %.2f %.2f m" % (p.x, p.y, p.z))

@@ -31,9 +31,12 @@ def allocation(saturated_axes=(), saturated_rotors=(), efficiency=(1.0,) * 6):
     return a
 
 
-def plant(target=1.0, stale=0, timeouts=0):
+def plant(target=1.0, stale=0, timeouts=0, held_at=None):
     from hexa_msgs.msg import PlantStatus
     p = PlantStatus()
+    if held_at is not None:
+        p.wait_for_clearance = p.held = True
+        p.step = p.clearance = held_at
     p.target_real_time_factor = target
     p.lockstep = True
     p.commands_stale = stale
@@ -54,6 +57,13 @@ class StatusLineTest(unittest.TestCase):
         third = line.format(104.0, state_at(5.0), plant())
         self.assertIn("rtf 0.00", third)
         self.assertIn("STALLED", third)
+
+    def test_held_for_the_scenario_player(self):
+        line = status_core.StatusLine("hexa")
+        line.format(100.0, state_at(2.0), plant(held_at=1999))
+        text = line.format(101.0, state_at(2.0), plant(held_at=1999))
+        self.assertIn("HELD at step 1999 (waiting for the scenario player's clearance)", text)
+        self.assertNotIn("STALLED", text)
 
     def test_fields(self):
         line = status_core.StatusLine("hexa1")

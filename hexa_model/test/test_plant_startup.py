@@ -54,6 +54,12 @@ class PlantStartup(unittest.TestCase):
         self.assertNotEqual(code, 0, out)
         self.assertIn("free-running", out)
 
+    def test_clearance_needs_lockstep(self):
+        code, out = run_plant("bad_gate", "_vehicle_file:=" + CONFIG, "_lockstep:=false", "_real_time_factor:=1",
+                              "_wait_for_clearance:=true")
+        self.assertNotEqual(code, 0, out)
+        self.assertIn("~wait_for_clearance needs ~lockstep true", out)
+
 
 if __name__ == "__main__":
     rostest.rosrun("hexa_model", "plant_startup", PlantStartup, sys.argv)
