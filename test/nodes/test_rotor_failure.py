@@ -88,12 +88,14 @@ class RotorFailure(unittest.TestCase):
         pitch = np.max(np.abs(s.euler[w, 1]))
         yaw_exc = np.max(np.abs(np.unwrap(s.euler[w, 2]) - s.euler[i_f, 2]))
         yaw_rate_end = s.omega[w, 2][-1]
-        yaw_dropped = [m for m in failed if not m.axis_controllable[3] or m.axis_saturated[3]]
+        # One allocation answer per step of the window (a republished state is answered twice).
+        in_window = {m.step: m for m in reversed(failed) if m.header.stamp.to_sec() <= t_f + after}
+        yaw_dropped = [m for m in in_window.values() if not m.axis_controllable[3] or m.axis_saturated[3]]
         rospy.loginfo("rotor 1 failed at %.3f s sim (allocation); over %.1f s: max |z - z_f| %.4f m, "
                       "max |roll| %.3f deg, max |pitch| %.3f deg; yaw excursion %.1f deg, final yaw rate "
                       "%.1f deg/s; yaw axis dropped/saturated in %d of %d steps; xy drift %.3f m",
                       t_f, after, dz, roll / DEG, pitch / DEG, yaw_exc / DEG, yaw_rate_end / DEG,
-                      len(yaw_dropped), len(failed),
+                      len(yaw_dropped), len(in_window),
                       np.max(np.hypot(s.pos[w, 0] - s.pos[i_f, 0], s.pos[w, 1] - s.pos[i_f, 1])))
         self.assertLess(dz, z_tol, "altitude excursion %.3f m" % dz)
         self.assertLess(roll, tilt_tol, "roll excursion %.3f deg" % (roll / DEG))
