@@ -59,10 +59,12 @@ class AllocationNodelet : public nodelet::Nodelet {
     speeds_pub_ = nh.advertise<hexa_msgs::RotorSpeeds>(hexa_msgs::topics::kRotorSpeedCmd, 10);
     status_pub_ =
         nh.advertise<hexa_msgs::AllocationStatus>(hexa_msgs::topics::kAllocationStatus, 10);
+    // No Nagle delay on the lockstep path when the stages are separate processes (TCP).
+    const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     demand_sub_ = nh.subscribe(hexa_msgs::topics::kTorqueThrust, 10,
-                               &AllocationNodelet::onTorqueThrust, this);
+                               &AllocationNodelet::onTorqueThrust, this, hints);
     fault_sub_ =
-        nh.subscribe(hexa_msgs::topics::kRotorFault, 10, &AllocationNodelet::onRotorFault, this);
+        nh.subscribe(hexa_msgs::topics::kRotorFault, 10, &AllocationNodelet::onRotorFault, this, hints);
 
     // The server reads ~strategy / ~yaw_margin itself; the callback validates and applies.
     reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh);

@@ -62,10 +62,12 @@ class MotorControllerNodelet : public nodelet::Nodelet {
 
     motor_pub_ = nh.advertise<hexa_msgs::MotorCommand>(hexa_msgs::topics::kMotorCmd, 10);
     status_pub_ = nh.advertise<diagnostic_msgs::DiagnosticStatus>(kMotorStatusTopic, 1);
+    // No Nagle delay on the lockstep path when the stages are separate processes (TCP).
+    const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     state_sub_ =
-        nh.subscribe(hexa_msgs::topics::kState, 10, &MotorControllerNodelet::onState, this);
+        nh.subscribe(hexa_msgs::topics::kState, 10, &MotorControllerNodelet::onState, this, hints);
     cmd_sub_ = nh.subscribe(hexa_msgs::topics::kRotorSpeedCmd, 10,
-                            &MotorControllerNodelet::onSpeedCmd, this);
+                            &MotorControllerNodelet::onSpeedCmd, this, hints);
     status_timer_ =
         nh.createWallTimer(ros::WallDuration(1.0), &MotorControllerNodelet::publishStatus, this);
 

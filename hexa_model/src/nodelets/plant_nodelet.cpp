@@ -189,9 +189,11 @@ void PlantNodelet::onInit() {
   } else {
     cmd_sub_ = nh.subscribe(hexa_msgs::topics::kRotorSpeedCmd, 10, &PlantNodelet::rotorSpeedCallback, this, hints);
   }
-  disturbance_sub_ = nh.subscribe(hexa_msgs::topics::kDisturbance, 10, &PlantNodelet::disturbanceCallback, this);
+  // Scenario events arrive while the plant holds for the player: no Nagle delay on them either.
+  disturbance_sub_ =
+      nh.subscribe(hexa_msgs::topics::kDisturbance, 10, &PlantNodelet::disturbanceCallback, this, hints);
   if (apply_rotor_faults_) {
-    fault_sub_ = nh.subscribe(hexa_msgs::topics::kRotorFault, 10, &PlantNodelet::rotorFaultCallback, this);
+    fault_sub_ = nh.subscribe(hexa_msgs::topics::kRotorFault, 10, &PlantNodelet::rotorFaultCallback, this, hints);
   }
   if (wait_for_clearance_) {
     // Latched: a player that connects late still learns where the plant holds (low rate: once
