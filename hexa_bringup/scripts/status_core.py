@@ -78,8 +78,9 @@ class StatusLine(object):
             drops.append("alloc rejected %d" % alloc.rejected_inputs)
         for c in controllers:
             if c is not None:
-                drops.append("%s rejected %d stale %d" % (c.stage, c.rejected_setpoints,
-                                                          c.stale_states))
+                late = getattr(c, "late_setpoints", 0)  # field added later
+                drops.append("%s rejected %d stale %d%s" % (c.stage, c.rejected_setpoints,
+                                                            c.stale_states, " late %d" % late if late else ""))
         if drops:
             parts.append("| " + ", ".join(drops))
         return "  ".join(parts)

@@ -9,7 +9,8 @@ the pace (DESIGN.md "Time": results identical at every pace).
 Asserted, from both recordings: every state of steps 0..3000 recorded and bit-identical between
 the two; in each, the attitude stage's rate command changes at exactly the step of each setpoint
 event (roll/pitch at 500, yaw at 1.0005 s -> 1001, the first step at or after it) and not one step
-before; the allocation first runs with rotor 3 at 0.6 at step 2500; the push of 2 s shows in the
+before, and it counted no setpoint as late (used after its stamp); the allocation first runs
+with rotor 3 at 0.6 at step 2500; the push of 2 s shows in the
 acceleration from state 2001 on (it acts on the step that starts at 2000).
 """
 import os
@@ -71,6 +72,8 @@ class ScenarioPace(unittest.TestCase):
                                  "%s: %s setpoint did not take effect at step %d: rate command changes %s "
                                  "(steps %d..%d)" % (ns, what, step, change, step - 3, step + 3))
                 self.assertGreater(max(change), 0.01, "%s: %s step too small to see: %s" % (ns, what, change))
+            last = sc.read_controller_status(bags[ns], ns + "/attitude_status")[LAST_STEP]
+            self.assertEqual(last.late_setpoints, 0, ns + ": the attitude stage used setpoints after their step")
             self.assertEqual(first_fault_step(bags[ns], ns), 2500, ns + ": rotor 3 fault not first used at step 2500")
             ax = [states[ns][k]["acceleration"][0] - states[ns][k - 1]["acceleration"][0] for k in range(1998, 2004)]
             self.assertEqual(int(np.argmax(ax)) + 1998, 2001, "%s: the push did not start at state 2001: "

@@ -234,6 +234,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
     if (bad.empty()) {
       held_ = sp;
       have_setpoint_ = true;
+      timing_.received(sp.header.stamp);
       return;
     }
     ++rejected_setpoints_;
@@ -257,6 +258,8 @@ class AttitudeNodelet : public nodelet::Nodelet {
       have_setpoint_ = true;
     }
     const double dt = guard_.accept(x);
+    if (timing_.lateAt(x.header.stamp))
+      NODELET_WARN_THROTTLE(1.0, "%s", timing_.lateMessage("attitude_setpoint", x).c_str());
 
     std::string error;
     auto previous = nc::applyPending(pending_, *stage_, active_, [this](const AttitudeSettings& s) { applySettings(s); },
@@ -298,6 +301,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
     status->thrust = y(3);
     status->rejected_setpoints = rejected_setpoints_;
     status->stale_states = guard_.notUsed();
+    status->late_setpoints = timing_.late();
     status_pub_.publish(status);
   }
 
@@ -319,6 +323,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
   hexa_msgs::RateSetpoint::ConstPtr last_output_;  // answer of the last computed step (re-sent on a republish)
   hexa_msgs::StepPairing<StatePtr, SetpointPtr> pairing_;
   hexa_msgs::AttitudeSetpoint held_;
+  nc::SetpointTiming timing_;
   bool have_setpoint_ = false;
   std::optional<double> initial_altitude_;
   std::uint64_t rejected_setpoints_ = 0;

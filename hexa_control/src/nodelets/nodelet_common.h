@@ -152,6 +152,40 @@ inline std::string checkState(const hexa_msgs::PlantState& s) {
   return "";
 }
 
+// Counts setpoints first used at a later step than their stamp says. The scenario player (in
+// lockstep) stamps each event with the time of the step it is due at, so a non-zero count means
+// an event missed its step. Stamp 0 (rostopic pub without a header) is not judged; a setpoint
+// stamped "now" by a user's node is usually a step or so late and counts too.
+class SetpointTiming {
+ public:
+  void received(const ros::Time& stamp) {
+    stamp_ = stamp;
+    unused_ = true;
+  }
+  // At each computed step; true once for a setpoint whose first step is after its stamp.
+  bool lateAt(const ros::Time& step_stamp) {
+    if (!unused_) return false;
+    unused_ = false;
+    // 1 us: stamps are nanosecond roundings of float sums; steps are >= 10 us apart.
+    if (stamp_.isZero() || stamp_.toSec() + 1e-6 >= step_stamp.toSec()) return false;
+    ++late_;
+    return true;
+  }
+  std::uint64_t late() const { return late_; }
+  // The warning for the step lateAt() found late.
+  std::string lateMessage(const char* topic, const hexa_msgs::PlantState& step) const {
+    std::ostringstream text;
+    text << topic << " stamped " << stamp_.toSec() << " s first used at step " << step.step << " ("
+         << step.header.stamp.toSec() << " s): late (" << late_ << " so far)";
+    return text.str();
+  }
+
+ private:
+  ros::Time stamp_;
+  bool unused_ = false;
+  std::uint64_t late_ = 0;
+};
+
 // Decides whether a state may be computed with, and gives its dt. A state is STALE when its step
 // was already computed (step <= last computed step) or its stamp goes backwards; a stale state,
 // like one with a non-finite field the stage reads, is not used (no output, nothing integrates)

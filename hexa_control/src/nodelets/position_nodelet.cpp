@@ -292,6 +292,7 @@ class PositionNodelet : public nodelet::Nodelet {
     }
     target_ = SetpointTrajectory(p, yaw).sample(0.0);
     have_target_ = true;
+    timing_.received(msg->header.stamp);
   }
 
   void onState(const hexa_msgs::PlantState::ConstPtr& msg) {
@@ -307,6 +308,8 @@ class PositionNodelet : public nodelet::Nodelet {
   // ---------------------------------------------------------------- one step (under mutex_)
   void compute(const hexa_msgs::PlantState& x) {
     const double dt = guard_.accept(x);
+    if (timing_.lateAt(x.header.stamp))
+      NODELET_WARN_THROTTLE(1.0, "%s", timing_.lateMessage("position_setpoint", x).c_str());
     const double t = x.header.stamp.toSec();
     if (!have_target_) {
       target_ = SetpointTrajectory(hexa_msgs::toEigen(x.position), x.euler.z).sample(0.0);
@@ -383,6 +386,7 @@ class PositionNodelet : public nodelet::Nodelet {
     status->thrust = y(2);
     status->rejected_setpoints = rejected_setpoints_;
     status->stale_states = guard_.notUsed();
+    status->late_setpoints = timing_.late();
     status_pub_.publish(status);
   }
 
@@ -405,6 +409,7 @@ class PositionNodelet : public nodelet::Nodelet {
   hexa_msgs::AttitudeSetpoint::ConstPtr last_output_;  // answer of the last computed step (re-sent on a republish)
   TrajectorySample target_;
   bool have_target_ = false;
+  nc::SetpointTiming timing_;
   std::unique_ptr<CircleTrajectory> circle_;
   double circle_start_ = 0.0;
   std::uint64_t rejected_setpoints_ = 0;

@@ -353,6 +353,7 @@ class RateNodelet : public nodelet::Nodelet {
     if (bad.empty()) {
       held_ = sp;
       have_setpoint_ = true;
+      timing_.received(sp.header.stamp);
       return;
     }
     ++rejected_setpoints_;
@@ -374,6 +375,8 @@ class RateNodelet : public nodelet::Nodelet {
       have_setpoint_ = true;
     }
     const double dt = guard_.accept(x);
+    if (timing_.lateAt(x.header.stamp))
+      NODELET_WARN_THROTTLE(1.0, "%s", timing_.lateMessage("rate_setpoint", x).c_str());
 
     RateStepInput in;
     in.rate_cmd = hexa_msgs::toEigen(held_.body_rate);
@@ -421,6 +424,7 @@ class RateNodelet : public nodelet::Nodelet {
     status->thrust = y(3);
     status->rejected_setpoints = rejected_setpoints_;
     status->stale_states = guard_.notUsed();
+    status->late_setpoints = timing_.late();
     status_pub_.publish(status);
   }
 
@@ -447,6 +451,7 @@ class RateNodelet : public nodelet::Nodelet {
   std::optional<std::pair<StatePtr, SetpointPtr>> pending_step_;  // waiting for allocation feedback
   hexa_msgs::RateSetpoint held_;
   bool have_setpoint_ = false;
+  nc::SetpointTiming timing_;
   std::optional<double> initial_altitude_;
   bool have_feedback_ = false;
   std::uint64_t feedback_step_ = 0;

@@ -251,5 +251,27 @@ class AttitudeNodeletTest(unittest.TestCase):
         _, out, _ = self.loop.cycle()
         self.assertIsNotNone(out)  # the manager and the good nodelet survive
 
+    def test_09_setpoints_used_after_their_stamp_are_counted_late(self):
+        loop = self.loop
+        _, _, status = loop.cycle()
+        late = status.late_setpoints
+
+        def first_used(roll, stamp):
+            m = setpoint(roll=roll)
+            m.header.stamp = rospy.Time.from_sec(stamp)
+            loop.setpoint_pub.publish(m)
+            time.sleep(0.3)  # wall: arrived and held before the next state
+            _, _, st = loop.cycle()
+            self.assertAlmostEqual(st.attitude_error.x, roll, places=12, msg="setpoint not in force")
+            return st.late_setpoints
+
+        self.assertEqual(first_used(0.05, 0.0), late, "stamp 0 (no header) judged")
+        self.assertEqual(first_used(0.06, loop.stamp + DT), late, "due at the next step: on time")
+        self.assertEqual(first_used(0.07, loop.stamp - 5 * DT), late + 1, "meant 6 steps ago: not counted late")
+        _, _, status = loop.cycle()
+        self.assertEqual(status.late_setpoints, late + 1, "a held setpoint counted again")
+        self.send(roll=0.0)
+
+
 if __name__ == "__main__":
     rostest.rosrun("hexa_control", "attitude_nodelet", AttitudeNodeletTest, sys.argv)
