@@ -589,17 +589,13 @@ void PlantNodelet::disturbanceCallback(const geometry_msgs::WrenchStamped::Const
     reason = "exceeds ~max_disturbance_force " + std::to_string(max_disturbance_force_) +
              " N or ~max_disturbance_torque " + std::to_string(max_disturbance_torque_) + " N m";
   }
-  if (!reason.empty()) {
-    ++counters_.disturbances_rejected;
-    NODELET_WARN_THROTTLE(1.0, "disturbance rejected (%s); the previous one stays applied (%lu rejected so far)",
-                          reason.c_str(), static_cast<unsigned long>(counters_.disturbances_rejected));
+  if (reason.empty() &&
+      schedule(msg->header.stamp, [this, force, torque] { plant_->setExternalWrench(force, torque); }, reason)) {
     return;
   }
-  if (!schedule(msg->header.stamp, [this, force, torque] { plant_->setExternalWrench(force, torque); }, reason)) {
-    ++counters_.disturbances_rejected;
-    NODELET_WARN_THROTTLE(1.0, "disturbance rejected (%s); the previous one stays applied (%lu rejected so far)",
-                          reason.c_str(), static_cast<unsigned long>(counters_.disturbances_rejected));
-  }
+  ++counters_.disturbances_rejected;
+  NODELET_WARN_THROTTLE(1.0, "disturbance rejected (%s); the previous one stays applied (%lu rejected so far)",
+                        reason.c_str(), static_cast<unsigned long>(counters_.disturbances_rejected));
 }
 
 void PlantNodelet::rotorFaultCallback(const hexa_msgs::RotorFault::ConstPtr& msg) {
