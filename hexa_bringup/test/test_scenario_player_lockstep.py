@@ -2,9 +2,10 @@
 """rostest scenario_player_lockstep.test: the player's side of the scenario lockstep.
 
 This node is a fake plant with ~wait_for_clearance, at 1 kHz from step START_STEP (sim time
-START): it republishes its held state until the player clears, then "steps" at once to the
-cleared step, publishes it on scenario_hold (latched), and notes at which held step each event
-and each clearance arrived. Asserted (player_test.yaml): the events in file order, each arriving
+START): it holds there, its state on scenario_hold (latched), until the player clears; then it
+"steps" at once to the cleared step and publishes that state on scenario_hold, and notes at
+which held step each event and each clearance arrived. It publishes no `state` at all: in
+lockstep the player needs only the holds. Asserted (player_test.yaml): the events in file order, each arriving
 while the plant holds at its due step - 1 and stamped with the due step's time; no clearance
 passes a step with an event not yet sent; after the scenario end (2.5 s) the clearance 2^64 - 1.
 """
@@ -32,13 +33,19 @@ class FakeGatedPlant:
         self.lock = threading.Lock()
         self.step = START_STEP
         self.log = []  # ("event", topic, msg, held step) / ("clearance", value, held step)
-        self.state_pub = rospy.Publisher("state", PlantState, queue_size=10)
-        self.hold_pub = rospy.Publisher("scenario_hold", UInt64, queue_size=1, latch=True)
+        self.hold_pub = rospy.Publisher("scenario_hold", PlantState, queue_size=1, latch=True)
         rospy.Subscriber("scenario_clearance", UInt64, self.on_clearance, queue_size=100)
         for topic, t in (("attitude_setpoint", AttitudeSetpoint), ("rotor_fault", RotorFault),
                          ("disturbance", WrenchStamped)):
             rospy.Subscriber(topic, t, self.keep(topic), queue_size=100)
-        self.hold_pub.publish(UInt64(data=START_STEP))
+        self.hold_pub.publish(self.state(START_STEP))
+
+    @staticmethod
+    def state(step):
+        s = PlantState(step=step)
+        s.header.stamp = rospy.Time.from_sec(START + (step - START_STEP) / RATE)
+        s.position.z = 2.0
+        return s
 
     def keep(self, topic):
         def cb(msg):
@@ -51,15 +58,7 @@ class FakeGatedPlant:
             self.log.append(("clearance", msg.data, self.step))
             if msg.data != CLEAR_ALL and msg.data > self.step:
                 self.step = msg.data  # the real plant publishes every state on the way
-                self.hold_pub.publish(UInt64(data=self.step))
-
-    def publish_held_state(self):
-        with self.lock:
-            step = self.step
-        s = PlantState(step=step)
-        s.header.stamp = rospy.Time.from_sec(START + (step - START_STEP) / RATE)
-        s.position.z = 2.0
-        self.state_pub.publish(s)
+                self.hold_pub.publish(self.state(self.step))
 
     def done(self):
         with self.lock:
@@ -71,7 +70,6 @@ class PlayerLockstep(unittest.TestCase):
         plant = FakeGatedPlant()
         end = time.monotonic() + 40.0
         while not plant.done() and time.monotonic() < end and not rospy.is_shutdown():
-            plant.publish_held_state()  # as the real plant republishes while held
             time.sleep(0.05)
         self.assertTrue(plant.done(), "the player never cleared the plant for good: %s" % plant.log)
         with plant.lock:
@@ -82,6 +80,7 @@ class PlayerLockstep(unittest.TestCase):
             due = START_STEP + int(round(t * RATE))
             self.assertEqual(held, due - 1, "%s of t+%g s arrived while held at %d, not %d" % (topic, t, held, due - 1))
             self.assertAlmostEqual(msg.header.stamp.to_sec(), START + t, delta=1e-9)
+        self.assertEqual(events[0][2].altitude, 2.0, "held altitude not from the first held state")
         # Every clearance before the last lets the plant on only as far as the step before the
         # next event not yet sent (or the scenario end at 2.5 s).
         sent = 0

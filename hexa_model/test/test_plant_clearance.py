@@ -3,8 +3,9 @@
 
 This node answers every state with the same motor command, like a control chain would, and
 plays the scenario player's part: it clears steps on scenario_clearance and reads
-scenario_hold. Asserted: without a clearance only state 0 exists (republished while held, so a
-late subscriber gets it); the plant holds exactly at the cleared step and reports it; a
+scenario_hold. Asserted: without a clearance only state 0 exists, and scenario_hold (latched)
+carries it; held, the plant publishes nothing more (no republish, nothing for the stages to
+count); it holds exactly at the cleared step and reports it; a
 disturbance stamped at a later step changes the motion from that step on, not before; a fault
 stamped more than an hour ahead is refused and counted; plant_status tells the hold.
 """
@@ -17,7 +18,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import WrenchStamped
 from hexa_msgs.msg import MotorCommand, PlantState, PlantStatus, RotorFault
-from std_msgs.msg import UInt64
+from std_msgs.msg import UInt64  # scenario_clearance
 
 NS = "/gated/"
 DT = 0.001  # the plant's default rate, 1 kHz
@@ -34,7 +35,7 @@ class Chain:
         self.status = None
         self.pub = rospy.Publisher(NS + "motor_cmd", MotorCommand, queue_size=100, tcp_nodelay=True)
         rospy.Subscriber(NS + "state", PlantState, self.on_state, queue_size=100, tcp_nodelay=True)
-        rospy.Subscriber(NS + "scenario_hold", UInt64, self.on_hold, queue_size=10)
+        rospy.Subscriber(NS + "scenario_hold", PlantState, self.on_hold, queue_size=10)
         rospy.Subscriber(NS + "plant_status", PlantStatus, self.on_status, queue_size=10)
 
     def on_state(self, s):
@@ -46,7 +47,8 @@ class Chain:
 
     def on_hold(self, m):
         with self.lock:
-            self.hold = m.data
+            self.hold = m.step
+            self.hold_state = m
 
     def on_status(self, m):
         with self.lock:
@@ -78,14 +80,21 @@ class PlantClearance(unittest.TestCase):
         for p in (chain.pub, clearance, disturbance, fault):
             self.assertTrue(wait_connected(p), "no subscriber on " + p.resolved_name)
 
-        # Not cleared yet: held at step 0, the state republished for late subscribers.
+        # Not cleared yet: held at step 0; scenario_hold is state 0 itself.
         self.assertTrue(chain.wait(lambda: chain.hold == 0), "no hold at step 0")
-        self.assertTrue(chain.wait(lambda: chain.republished >= 2), "held state 0 not republished")
+        with chain.lock:
+            republished = chain.republished  # lockstep start-up republishes until our first answer
+        time.sleep(1.0)  # wall: 5 lockstep timeouts
         with chain.lock:
             self.assertEqual(sorted(chain.states), [0])
+            self.assertEqual(chain.republished, republished, "the held state was republished")
+            self.assertEqual(chain.hold_state.header.stamp, chain.states[0].header.stamp)
+            self.assertEqual(chain.hold_state.position, chain.states[0].position)
 
         clearance.publish(UInt64(data=50))
         self.assertTrue(chain.wait(lambda: chain.hold == 50), "no hold at the cleared step 50")
+        with chain.lock:
+            self.assertEqual(chain.hold_state.step, 50)
         time.sleep(0.5)  # wall: a plant that did not hold would be thousands of steps on by now
         with chain.lock:
             self.assertEqual(max(chain.states), 50)

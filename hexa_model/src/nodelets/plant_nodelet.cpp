@@ -19,7 +19,7 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
-#include <std_msgs/UInt64.h>
+#include <std_msgs/UInt64.h>  // scenario_clearance
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <hexa_msgs/MotorCommand.h>
@@ -109,6 +109,7 @@ class PlantNodelet : public nodelet::Nodelet {
   // Scenario lockstep (~wait_for_clearance): the plant publishes states up to step clearance_.
   std::uint64_t clearance_ = 0;
   bool held_ = false;
+  ros::WallTime held_since_;
   std::uint64_t hold_published_ = std::numeric_limits<std::uint64_t>::max();
 
   struct TimedInput {
@@ -196,9 +197,9 @@ void PlantNodelet::onInit() {
     fault_sub_ = nh.subscribe(hexa_msgs::topics::kRotorFault, 10, &PlantNodelet::rotorFaultCallback, this, hints);
   }
   if (wait_for_clearance_) {
-    // Latched: a player that connects late still learns where the plant holds (low rate: once
-    // per scenario event).
-    hold_pub_ = nh.advertise<std_msgs::UInt64>(hexa_msgs::topics::kScenarioHold, 1, /*latch=*/true);
+    // The held state, latched: a player that connects late still gets where the plant holds and
+    // the state it starts from (low rate: once per scenario event).
+    hold_pub_ = nh.advertise<hexa_msgs::PlantState>(hexa_msgs::topics::kScenarioHold, 1, /*latch=*/true);
     clearance_sub_ = nh.subscribe(hexa_msgs::topics::kScenarioClearance, 10, &PlantNodelet::clearanceCallback,
                                   this, hints);
   }
@@ -396,21 +397,19 @@ void PlantNodelet::stepAndPublish() {
 }
 
 void PlantNodelet::hold() {
+  if (!held_) held_since_ = ros::WallTime::now();
   held_ = true;
   const std::uint64_t step = plant_->state().step;
-  if (hold_published_ == step) return;  // a republished state answered again: same hold
+  if (hold_published_ == step || !last_state_msg_) return;  // a republished state answered again
   hold_published_ = step;
-  auto msg = boost::make_shared<std_msgs::UInt64>();
-  msg->data = step;
-  hold_pub_.publish(msg);
+  hold_pub_.publish(last_state_msg_);
 }
 
 void PlantNodelet::clearanceCallback(const std_msgs::UInt64::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
   // Taken as sent, also backwards: a player that restarts clears from where the plant is.
   clearance_ = msg->data;
-  // While a republished held state is being answered, its answer releases the step.
-  if (held_ && !awaiting_command_ && plant_->state().step < clearance_) releaseStep();
+  if (held_ && plant_->state().step < clearance_) releaseStep();
 }
 
 bool PlantNodelet::schedule(const ros::Time& stamp, std::function<void()> apply, std::string& reason) {
@@ -524,18 +523,17 @@ void PlantNodelet::watchdogCallback(const ros::WallTimerEvent&) {
     publishState(false);  // state 0
     return;
   }
-  const bool quiet = (ros::WallTime::now() - last_publish_wall_).toSec() >= lockstep_timeout_;
   if (!awaiting_command_) {
-    if (held_ && quiet) {
-      // Held for the scenario player: the held state is published again (its answers are the
-      // stages' cached ones), so a player or tool that subscribed late gets its first state.
-      NODELET_WARN_THROTTLE(10.0, "holding at step %lu: waiting for the scenario player's clearance on %s",
-                            static_cast<unsigned long>(plant_->state().step), clearance_sub_.getTopic().c_str());
-      publishState(true);
+    // Held for the scenario player (not republished: the player gets the held state from
+    // scenario_hold). Only a long hold is worth a word: the player takes a second to start.
+    if (held_ && (ros::WallTime::now() - held_since_).toSec() > 5.0) {
+      NODELET_WARN_THROTTLE(10.0, "holding at step %lu for %.0f s: waiting for the scenario player's clearance on %s",
+                            static_cast<unsigned long>(plant_->state().step),
+                            (ros::WallTime::now() - held_since_).toSec(), clearance_sub_.getTopic().c_str());
     }
     return;
   }
-  if (!quiet) return;
+  if ((ros::WallTime::now() - last_publish_wall_).toSec() < lockstep_timeout_) return;
   ++counters_.lockstep_timeouts;
   NODELET_WARN_THROTTLE(5.0, "no %s for step %lu within %.2f s: republishing the state (%lu times so far)",
                         motor_input_ == MotorInput::kThrottle ? "motor_cmd" : "rotor_speed_cmd",

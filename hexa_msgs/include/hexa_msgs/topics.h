@@ -22,7 +22,7 @@ constexpr const char* kRateStatus = "rate_status";           // hexa_msgs/Contro
 constexpr const char* kMarkers = "markers";                  // visualization_msgs/MarkerArray
 // Scenario lockstep (plant ~wait_for_clearance): the player allows steps, the plant says where it holds.
 constexpr const char* kScenarioClearance = "scenario_clearance";  // std_msgs/UInt64: last step the plant may publish
-constexpr const char* kScenarioHold = "scenario_hold";            // std_msgs/UInt64 (latched): step held at
+constexpr const char* kScenarioHold = "scenario_hold";            // hexa_msgs/PlantState (latched): the held state
 
 // tf frame ids (REP-103: world ENU, body FLU). Prefixed with tf_prefix when several vehicles run.
 constexpr const char* kWorldFrame = "world";
