@@ -32,6 +32,7 @@ class Chain:
         self.states = {}
         self.republished = 0
         self.hold = None
+        self.hold_state = None
         self.status = None
         self.pub = rospy.Publisher(NS + "motor_cmd", MotorCommand, queue_size=100, tcp_nodelay=True)
         rospy.Subscriber(NS + "state", PlantState, self.on_state, queue_size=100, tcp_nodelay=True)

@@ -110,7 +110,6 @@ class PlantNodelet : public nodelet::Nodelet {
   std::uint64_t clearance_ = 0;
   bool held_ = false;
   ros::WallTime held_since_;
-  std::uint64_t hold_published_ = std::numeric_limits<std::uint64_t>::max();
 
   struct TimedInput {
     double stamp;  // s sim; applied before the step that starts at or after it
@@ -397,12 +396,10 @@ void PlantNodelet::stepAndPublish() {
 }
 
 void PlantNodelet::hold() {
-  if (!held_) held_since_ = ros::WallTime::now();
+  // Entered once per held step: while held no state is out, so no command can step us here again.
   held_ = true;
-  const std::uint64_t step = plant_->state().step;
-  if (hold_published_ == step || !last_state_msg_) return;  // a republished state answered again
-  hold_published_ = step;
-  hold_pub_.publish(last_state_msg_);
+  held_since_ = ros::WallTime::now();
+  hold_pub_.publish(last_state_msg_);  // the state just answered (lockstep published it)
 }
 
 void PlantNodelet::clearanceCallback(const std_msgs::UInt64::ConstPtr& msg) {
