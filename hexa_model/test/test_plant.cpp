@@ -90,7 +90,8 @@ TEST(Plant, FreeFallWithoutAndWithDrag) {
     for (int k = 0; k < 2000; ++k) plant.step();
     const double k_w = p.linear_drag.z(), m = p.mass, t = 2.0;
     const double v = -(m * p.gravity / k_w) * (1.0 - std::exp(-k_w * t / m));
-    const double z = 100.0 - (m * p.gravity / k_w) * (t - (m / k_w) * (1.0 - std::exp(-k_w * t / m)));
+    const double z =
+        100.0 - (m * p.gravity / k_w) * (t - (m / k_w) * (1.0 - std::exp(-k_w * t / m)));
     EXPECT_NEAR(plant.state().velocity.z(), v, 1e-10);
     EXPECT_NEAR(plant.state().position.z(), z, 1e-10);
   }
@@ -167,7 +168,8 @@ TEST(Plant, RotorTorquesMatchPaperEquation5) {
   // Paper eq. (5) with Hexa-X numbering: roll row = FLU tau_x, yaw row = FLU tau_z and the
   // pitch row (positive nose up) = -tau_y.
   const VehicleParams p = airframe("hexa_x_paper");
-  const double L = 0.5, cT = p.thrust_coefficient, cQ = p.torque_coefficient, s3 = std::sqrt(3.0) / 2.0;
+  const double L = 0.5, cT = p.thrust_coefficient, cQ = p.torque_coefficient,
+               s3 = std::sqrt(3.0) / 2.0;
   Eigen::Matrix<double, 3, 6> eq5;
   eq5 << -L * cT, L * cT, 0.5 * L * cT, -0.5 * L * cT, -0.5 * L * cT, 0.5 * L * cT,  //
       0, 0, s3 * L * cT, -s3 * L * cT, s3 * L * cT, -s3 * L * cT,                    //
@@ -324,7 +326,8 @@ PlantState manoeuvre(double dt, double duration) {
 
 double stateError(const PlantState& a, const PlantState& b) {
   return (a.position - b.position).norm() + (a.velocity - b.velocity).norm() +
-         a.orientation.angularDistance(b.orientation) + (a.angular_velocity - b.angular_velocity).norm();
+         a.orientation.angularDistance(b.orientation) +
+         (a.angular_velocity - b.angular_velocity).norm();
 }
 
 }  // namespace

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include <boost/make_shared.hpp>
 #include <geometry_msgs/WrenchStamped.h>
 #include <ros/ros.h>
+#include <boost/make_shared.hpp>
 
 #include <hexa_msgs/MotorCommand.h>
 #include <hexa_msgs/PlantState.h>
@@ -27,12 +27,17 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::uint64_t kLastStep = 300;
 
 bool finite(const hexa_msgs::PlantState& s) {
-  auto ok3 = [](double x, double y, double z) { return std::isfinite(x) && std::isfinite(y) && std::isfinite(z); };
-  bool ok = ok3(s.position.x, s.position.y, s.position.z) && ok3(s.velocity.x, s.velocity.y, s.velocity.z) &&
+  auto ok3 = [](double x, double y, double z) {
+    return std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
+  };
+  bool ok = ok3(s.position.x, s.position.y, s.position.z) &&
+            ok3(s.velocity.x, s.velocity.y, s.velocity.z) &&
             ok3(s.velocity_body.x, s.velocity_body.y, s.velocity_body.z) &&
-            ok3(s.acceleration.x, s.acceleration.y, s.acceleration.z) && ok3(s.euler.x, s.euler.y, s.euler.z) &&
+            ok3(s.acceleration.x, s.acceleration.y, s.acceleration.z) &&
+            ok3(s.euler.x, s.euler.y, s.euler.z) &&
             ok3(s.angular_velocity.x, s.angular_velocity.y, s.angular_velocity.z) &&
-            ok3(s.orientation.x, s.orientation.y, s.orientation.z) && std::isfinite(s.orientation.w);
+            ok3(s.orientation.x, s.orientation.y, s.orientation.z) &&
+            std::isfinite(s.orientation.w);
   for (double w : s.rotor_speeds) ok = ok && std::isfinite(w) && w >= 0.0;
   for (double t : s.throttle) ok = ok && std::isfinite(t) && t >= 0.0 && t <= 1.0;
   return ok;
@@ -89,45 +94,68 @@ void publishThrottle(ros::Publisher& pub, std::uint64_t step, const std::vector<
 
 TEST(PlantBadInput, MotorCommandsAreRejectedOrClampedAndCounted) {
   ros::NodeHandle nh;
-  ros::Publisher disturbance = nh.advertise<geometry_msgs::WrenchStamped>("throttle/disturbance", 10, true);
+  ros::Publisher disturbance =
+      nh.advertise<geometry_msgs::WrenchStamped>("throttle/disturbance", 10, true);
   ros::Publisher fault = nh.advertise<hexa_msgs::RotorFault>("throttle/rotor_fault", 10, true);
   // Command of step k: 0.7 on every motor, except the scripted bad ones.
-  Driver<hexa_msgs::MotorCommand> driver(nh, "throttle", "motor_cmd", [&](std::uint64_t k, int n, ros::Publisher& pub) {
-    std::vector<double> good(n, 0.7);
-    std::vector<double> bad = good;
-    switch (k) {
-      case 50: bad[2] = kNaN; publishThrottle(pub, k, bad); break;           // rejected
-      case 51: bad[0] = kInf; publishThrottle(pub, k, bad); break;           // rejected
-      case 52: bad[4] = -kInf; publishThrottle(pub, k, bad); break;          // rejected
-      case 53: publishThrottle(pub, k, std::vector<double>(n - 1, 0.7)); break;  // rejected: length
-      case 54: publishThrottle(pub, k, std::vector<double>(n + 3, 0.7)); break;  // rejected: length
-      case 55: bad[1] = 1.5; bad[3] = -0.2; publishThrottle(pub, k, bad); break;  // clamped
-      case 56: bad[5] = 1e300; publishThrottle(pub, k, bad); break;           // clamped
-      case 57:
-        publishThrottle(pub, k + 1000, good);  // stale: a step not published yet
-        publishThrottle(pub, k - 10, good);    // stale: an old step
-        publishThrottle(pub, k, good);
-        break;
-      case 100: {
-        // Bad disturbances (rejected, the last good one stays) and bad rotor faults.
-        geometry_msgs::WrenchStamped w;
-        w.wrench.force.x = kNaN;
-        disturbance.publish(w);
-        w.wrench.force.x = 1e9;
-        disturbance.publish(w);
-        hexa_msgs::RotorFault f;
-        f.rotor = 0;
-        f.efficiency = 0.5;
-        fault.publish(f);
-        f.rotor = 1;
-        f.efficiency = kNaN;
-        fault.publish(f);
-        publishThrottle(pub, k, good);
-        break;
-      }
-      default: publishThrottle(pub, k, good);
-    }
-  });
+  Driver<hexa_msgs::MotorCommand> driver(
+      nh, "throttle", "motor_cmd", [&](std::uint64_t k, int n, ros::Publisher& pub) {
+        std::vector<double> good(n, 0.7);
+        std::vector<double> bad = good;
+        switch (k) {
+          case 50:
+            bad[2] = kNaN;
+            publishThrottle(pub, k, bad);
+            break;  // rejected
+          case 51:
+            bad[0] = kInf;
+            publishThrottle(pub, k, bad);
+            break;  // rejected
+          case 52:
+            bad[4] = -kInf;
+            publishThrottle(pub, k, bad);
+            break;  // rejected
+          case 53:
+            publishThrottle(pub, k, std::vector<double>(n - 1, 0.7));
+            break;  // rejected: length
+          case 54:
+            publishThrottle(pub, k, std::vector<double>(n + 3, 0.7));
+            break;  // rejected: length
+          case 55:
+            bad[1] = 1.5;
+            bad[3] = -0.2;
+            publishThrottle(pub, k, bad);
+            break;  // clamped
+          case 56:
+            bad[5] = 1e300;
+            publishThrottle(pub, k, bad);
+            break;  // clamped
+          case 57:
+            publishThrottle(pub, k + 1000, good);  // stale: a step not published yet
+            publishThrottle(pub, k - 10, good);    // stale: an old step
+            publishThrottle(pub, k, good);
+            break;
+          case 100: {
+            // Bad disturbances (rejected, the last good one stays) and bad rotor faults.
+            geometry_msgs::WrenchStamped w;
+            w.wrench.force.x = kNaN;
+            disturbance.publish(w);
+            w.wrench.force.x = 1e9;
+            disturbance.publish(w);
+            hexa_msgs::RotorFault f;
+            f.rotor = 0;
+            f.efficiency = 0.5;
+            fault.publish(f);
+            f.rotor = 1;
+            f.efficiency = kNaN;
+            fault.publish(f);
+            publishThrottle(pub, k, good);
+            break;
+          }
+          default:
+            publishThrottle(pub, k, good);
+        }
+      });
   spinUntilDone(driver);
   ASSERT_TRUE(driver.done()) << "reached " << driver.states().size() << " states";
   ASSERT_EQ(driver.states().size(), kLastStep + 1);
@@ -154,16 +182,17 @@ TEST(PlantBadInput, MotorCommandsAreRejectedOrClampedAndCounted) {
 TEST(PlantBadInput, RotorSpeedBypassFollowsAndRejectsBadSpeeds) {
   ros::NodeHandle nh;
   const double hover = 3795.6496837483742;  // sqrt(m g / (6 c_T)) of hexa_x_paper
-  Driver<hexa_msgs::RotorSpeeds> driver(nh, "speed", "rotor_speed_cmd", [&](std::uint64_t k, int n, ros::Publisher& pub) {
-    auto m = boost::make_shared<hexa_msgs::RotorSpeeds>();
-    m->step = k;
-    m->speeds.assign(n, hover);
-    if (k == 20) m->speeds[1] = kNaN;     // rejected
-    if (k == 21) m->speeds.resize(3);     // rejected
-    if (k == 22) m->speeds[0] = -50.0;    // clamped to omega_b (what throttle 0 reaches)
-    if (k == 23) m->speeds[0] = 1e7;      // clamped to omega_b + C_R
-    pub.publish(m);
-  });
+  Driver<hexa_msgs::RotorSpeeds> driver(
+      nh, "speed", "rotor_speed_cmd", [&](std::uint64_t k, int n, ros::Publisher& pub) {
+        auto m = boost::make_shared<hexa_msgs::RotorSpeeds>();
+        m->step = k;
+        m->speeds.assign(n, hover);
+        if (k == 20) m->speeds[1] = kNaN;   // rejected
+        if (k == 21) m->speeds.resize(3);   // rejected
+        if (k == 22) m->speeds[0] = -50.0;  // clamped to omega_b (what throttle 0 reaches)
+        if (k == 23) m->speeds[0] = 1e7;    // clamped to omega_b + C_R
+        pub.publish(m);
+      });
   spinUntilDone(driver);
   ASSERT_TRUE(driver.done());
   for (const auto& s : driver.states()) ASSERT_TRUE(finite(*s.second)) << "step " << s.first;
@@ -173,8 +202,8 @@ TEST(PlantBadInput, RotorSpeedBypassFollowsAndRejectsBadSpeeds) {
   // Ideal motors (set in the launch file): the speeds are the command, exactly.
   EXPECT_EQ(driver.states().at(5)->rotor_speeds, std::vector<double>(6, hover));
   EXPECT_EQ(driver.states().at(21)->rotor_speeds, std::vector<double>(6, hover));  // held
-  EXPECT_EQ(driver.states().at(23)->rotor_speeds[0], 100.0);                        // omega_b
-  EXPECT_EQ(driver.states().at(24)->rotor_speeds[0], 6000.0);                       // omega_b + C_R
+  EXPECT_EQ(driver.states().at(23)->rotor_speeds[0], 100.0);                       // omega_b
+  EXPECT_EQ(driver.states().at(24)->rotor_speeds[0], 6000.0);                      // omega_b + C_R
   EXPECT_TRUE(driver.states().at(5)->throttle.empty());  // motors bypassed
 }
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include <boost/make_shared.hpp>
 #include <ros/ros.h>
+#include <boost/make_shared.hpp>
 
 #include <hexa_msgs/MotorCommand.h>
 #include <hexa_msgs/PlantState.h>
@@ -28,7 +28,8 @@ constexpr std::uint64_t kSteps = 1500;
 // The command answering state k: a function of k only, climbing and rolling the vehicle.
 std::vector<double> commandFor(std::uint64_t k, int n) {
   std::vector<double> throttle(n);
-  for (int i = 0; i < n; ++i) throttle[i] = 0.66 + 0.03 * std::sin(0.013 * static_cast<double>(k) + 1.1 * i);
+  for (int i = 0; i < n; ++i)
+    throttle[i] = 0.66 + 0.03 * std::sin(0.013 * static_cast<double>(k) + 1.1 * i);
   return throttle;
 }
 
@@ -36,7 +37,8 @@ class Driver {
  public:
   Driver(ros::NodeHandle& nh, const std::string& ns) {
     pub_ = nh.advertise<hexa_msgs::MotorCommand>(ns + "/motor_cmd", 10);
-    sub_ = nh.subscribe(ns + "/state", 100, &Driver::callback, this, ros::TransportHints().tcpNoDelay());
+    sub_ = nh.subscribe(ns + "/state", 100, &Driver::callback, this,
+                        ros::TransportHints().tcpNoDelay());
   }
   bool done() const { return states_.size() > kSteps; }
   const std::map<std::uint64_t, hexa_msgs::PlantState::ConstPtr>& states() const { return states_; }
@@ -66,7 +68,8 @@ class Driver {
   int republished_ = 0;
 };
 
-void expectSame(const geometry_msgs::Vector3& a, const geometry_msgs::Vector3& b, const char* what, std::uint64_t k) {
+void expectSame(const geometry_msgs::Vector3& a, const geometry_msgs::Vector3& b, const char* what,
+                std::uint64_t k) {
   EXPECT_TRUE(a.x == b.x && a.y == b.y && a.z == b.z) << what << " differs at step " << k;
 }
 
@@ -74,7 +77,8 @@ void expectSame(const geometry_msgs::Vector3& a, const geometry_msgs::Vector3& b
 void expectIdentical(const hexa_msgs::PlantState& a, const hexa_msgs::PlantState& b) {
   const std::uint64_t k = a.step;
   EXPECT_EQ(a.header.stamp, b.header.stamp) << k;
-  EXPECT_TRUE(a.position.x == b.position.x && a.position.y == b.position.y && a.position.z == b.position.z)
+  EXPECT_TRUE(a.position.x == b.position.x && a.position.y == b.position.y &&
+              a.position.z == b.position.z)
       << "position differs at step " << k;
   expectSame(a.velocity, b.velocity, "velocity", k);
   expectSame(a.velocity_body, b.velocity_body, "velocity_body", k);
@@ -109,7 +113,8 @@ TEST(PlantLockstep, SameCommandsGiveBitIdenticalStatesAtEveryPace) {
   ASSERT_EQ(fast.states().rbegin()->first, kSteps);
   ASSERT_EQ(paced.states().rbegin()->first, kSteps);
 
-  for (std::uint64_t k = 0; k <= kSteps; ++k) expectIdentical(*fast.states().at(k), *paced.states().at(k));
+  for (std::uint64_t k = 0; k <= kSteps; ++k)
+    expectIdentical(*fast.states().at(k), *paced.states().at(k));
 
   // The same commands through the library directly give the same states (the nodelet only
   // copies doubles).
@@ -128,9 +133,11 @@ TEST(PlantLockstep, SameCommandsGiveBitIdenticalStatesAtEveryPace) {
     plant.step();
     const hexa_msgs::PlantState& m = *fast.states().at(k + 1);
     const hexa_model::PlantState& s = plant.state();
-    ASSERT_TRUE(m.position.x == s.position.x() && m.position.y == s.position.y() && m.position.z == s.position.z())
+    ASSERT_TRUE(m.position.x == s.position.x() && m.position.y == s.position.y() &&
+                m.position.z == s.position.z())
         << "library and nodelet differ at step " << k + 1;
-    ASSERT_TRUE(m.angular_velocity.x == s.angular_velocity.x() && m.angular_velocity.y == s.angular_velocity.y() &&
+    ASSERT_TRUE(m.angular_velocity.x == s.angular_velocity.x() &&
+                m.angular_velocity.y == s.angular_velocity.y() &&
                 m.angular_velocity.z == s.angular_velocity.z());
     ASSERT_TRUE(m.orientation.w == s.orientation.w() && m.orientation.z == s.orientation.z());
     ASSERT_EQ(m.header.stamp, ros::Time(s.time));
@@ -140,7 +147,8 @@ TEST(PlantLockstep, SameCommandsGiveBitIdenticalStatesAtEveryPace) {
   const hexa_msgs::PlantState& last = *fast.states().at(kSteps);
   EXPECT_FALSE(last.on_ground);
   EXPECT_GT(last.position.z, 0.1);
-  EXPECT_GT(std::abs(last.angular_velocity.x) + std::abs(last.angular_velocity.y) + std::abs(last.angular_velocity.z),
+  EXPECT_GT(std::abs(last.angular_velocity.x) + std::abs(last.angular_velocity.y) +
+                std::abs(last.angular_velocity.z),
             1e-3);
   RecordProperty("republished_states_fast", fast.republished());
   RecordProperty("republished_states_paced", paced.republished());

@@ -24,11 +24,14 @@ TEST(Rotation, EulerRoundTripAndConvention) {
   const Eigen::Vector3d rpy(0.3, -0.4, 2.5);
   const Eigen::Quaterniond q = quaternionFromEulerZYX(rpy);
   EXPECT_TRUE(eulerZYXFromQuaternion(q).isApprox(rpy, 1e-14));
-  // ZYX: R = Rz(yaw) Ry(pitch) Rx(roll); body x axis of a pure-yaw rotation points at (cos, sin, 0).
-  const Eigen::Vector3d nose = quaternionFromEulerZYX({0.0, 0.0, M_PI / 2.0}) * Eigen::Vector3d::UnitX();
+  // ZYX: R = Rz(yaw) Ry(pitch) Rx(roll); body x axis of a pure-yaw rotation points at (cos, sin,
+  // 0).
+  const Eigen::Vector3d nose =
+      quaternionFromEulerZYX({0.0, 0.0, M_PI / 2.0}) * Eigen::Vector3d::UnitX();
   EXPECT_TRUE(nose.isApprox(Eigen::Vector3d::UnitY(), 1e-15));
   // FLU: positive pitch turns the nose down (body x towards world -z).
-  const Eigen::Vector3d nose_pitched = quaternionFromEulerZYX({0.0, 0.2, 0.0}) * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d nose_pitched =
+      quaternionFromEulerZYX({0.0, 0.2, 0.0}) * Eigen::Vector3d::UnitX();
   EXPECT_LT(nose_pitched.z(), 0.0);
   // Positive roll lifts the left side (body y towards world +z).
   EXPECT_GT((quaternionFromEulerZYX({0.2, 0.0, 0.0}) * Eigen::Vector3d::UnitY()).z(), 0.0);

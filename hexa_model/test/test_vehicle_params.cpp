@@ -68,8 +68,8 @@ TEST(VehicleParams, AllAirframesLoadAndValidate) {
 
 TEST(VehicleParams, MissingPhysicalParameterIsALoudError) {
   const std::string text = readFile(configPath("hexa_x_paper"));
-  for (const char* key : {"mass:", "rotor_inertia:", "thrust_coefficient:", "time_constant:",
-                          "zz:", "speed_max:", "linear_drag:"}) {
+  for (const char* key : {"mass:", "rotor_inertia:", "thrust_coefficient:", "time_constant:", "zz:",
+                          "speed_max:", "linear_drag:"}) {
     try {
       parseVehicleParams(withoutLine(text, key), "test");
       ADD_FAILURE() << "no error without " << key;

@@ -2,8 +2,8 @@
 
 #include <limits>
 
-#include "hexa_msgs/conversions.h"
 #include "hexa_msgs/PlantState.h"
+#include "hexa_msgs/conversions.h"
 
 using hexa_msgs::toEigen;
 
@@ -41,6 +41,7 @@ TEST(Conversions, AllFiniteDetectsNanAndInf) {
   v.y = 0;
   v.z = -std::numeric_limits<double>::infinity();
   EXPECT_FALSE(hexa_msgs::allFinite(v));
-  EXPECT_FALSE(hexa_msgs::allFinite(std::vector<double>{1.0, std::numeric_limits<double>::infinity()}));
+  EXPECT_FALSE(
+      hexa_msgs::allFinite(std::vector<double>{1.0, std::numeric_limits<double>::infinity()}));
   EXPECT_TRUE(hexa_msgs::allFinite(std::vector<double>{1.0, 2.0}));
 }

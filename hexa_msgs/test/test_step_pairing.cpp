@@ -35,7 +35,7 @@ TEST(StepPairing, LateAndDuplicateMessagesAreDroppedAndCounted) {
   EXPECT_FALSE(p.addA(msg(1)));
   EXPECT_FALSE(p.addA(msg(2)));
   ASSERT_TRUE(p.addB(msg(2)));
-  EXPECT_EQ(p.droppedA(), 1u);  // step 1 of A can never pair any more
+  EXPECT_EQ(p.droppedA(), 1u);   // step 1 of A can never pair any more
   EXPECT_FALSE(p.addB(msg(1)));  // out of order
   EXPECT_FALSE(p.addB(msg(2)));  // duplicate of a computed step
   EXPECT_EQ(p.droppedB(), 2u);

@@ -57,7 +57,8 @@ TEST(RotorColour, SpeedScaleBlueGreenYellow) {
   // Monotone: green rises on the first half, red rises on the second.
   double last_g = -1.0, last_r = -1.0;
   for (int k = 0; k <= 10; ++k) {
-    const Rgba c = hexa_rviz::rotorColour(lo + 0.05 * k * (hi - lo), RotorCondition::kNormal, lo, hi);
+    const Rgba c =
+        hexa_rviz::rotorColour(lo + 0.05 * k * (hi - lo), RotorCondition::kNormal, lo, hi);
     EXPECT_GE(c.g, last_g);
     last_g = c.g;
     const Rgba d =
@@ -70,8 +71,8 @@ TEST(RotorColour, SpeedScaleBlueGreenYellow) {
 TEST(RotorColour, SaturatedAndFailedAreDistinctFromEverySpeed) {
   const double lo = 200.0, hi = 6000.0;
   for (double w : {0.0, lo, 3000.0, hi, 1e5}) {
-    expectColour(colours::kSaturated,
-                 hexa_rviz::rotorColour(w, RotorCondition::kSaturated, lo, hi), "saturated");
+    expectColour(colours::kSaturated, hexa_rviz::rotorColour(w, RotorCondition::kSaturated, lo, hi),
+                 "saturated");
     expectColour(colours::kFailed, hexa_rviz::rotorColour(w, RotorCondition::kFailed, lo, hi),
                  "failed");
   }
@@ -91,7 +92,7 @@ TEST(VehicleGeometry, PaperHexacopterArmsFollowPaperNumbering) {
   ASSERT_EQ(g.numRotors(), 6);
   const double L = 0.5, c30 = L * std::cos(30.0 * kDeg), s30 = L * std::sin(30.0 * kDeg);
   // Paper / PX4 Hexa-X: 1 right, 2 left, 3 front-left, 4 rear-right, 5 front-right, 6 rear-left.
-  const Eigen::Vector3d expected[6] = {{0.0, -L, 0.0},   {0.0, L, 0.0},     {c30, s30, 0.0},
+  const Eigen::Vector3d expected[6] = {{0.0, -L, 0.0},    {0.0, L, 0.0},    {c30, s30, 0.0},
                                        {-c30, -s30, 0.0}, {c30, -s30, 0.0}, {-c30, s30, 0.0}};
   for (int i = 0; i < 6; ++i) {
     EXPECT_NEAR((g.hubsBody()[i] - expected[i]).norm(), 0.0, 1e-12) << "rotor " << i + 1;
@@ -179,9 +180,9 @@ TEST(VehicleGeometry, HealthSelectsFailedAndSaturatedRotors) {
   EXPECT_EQ(v.rotors[2].condition, RotorCondition::kNormal);
   expectColour(colours::kFailed, v.rotors[0].colour, "rotor 1");
   expectColour(colours::kSaturated, v.rotors[1].colour, "rotor 2");
-  expectColour(hexa_rviz::rotorColour(4000.0, RotorCondition::kNormal, p.motor.speed_min,
-                                      p.motor.speed_max),
-               v.rotors[2].colour, "rotor 3");
+  expectColour(
+      hexa_rviz::rotorColour(4000.0, RotorCondition::kNormal, p.motor.speed_min, p.motor.speed_max),
+      v.rotors[2].colour, "rotor 3");
   // A failed rotor delivers no thrust; a weakened one its share of c_T omega^2.
   EXPECT_EQ(v.rotors[0].thrust, 0.0);
   EXPECT_NEAR((v.rotors[0].thrust_tip - v.rotors[0].hub).norm(), 0.0, 1e-15);

@@ -240,9 +240,10 @@ TEST_F(MarkersNodeletTest, PublishesAtTheWallRateNotPerState) {
 
 TEST(MarkersNodeletStartup, MissingVehicleFileIsALoudError) {
   const std::string log = "/tmp/hexa_rviz_no_vehicle_file_" + std::to_string(::getpid()) + ".log";
-  const std::string cmd = "timeout 60 rosrun nodelet nodelet standalone hexa_rviz/Markers "
-                          "__name:=markers_without_vehicle_file __ns:=/startup_test > " +
-                          log + " 2>&1";
+  const std::string cmd =
+      "timeout 60 rosrun nodelet nodelet standalone hexa_rviz/Markers "
+      "__name:=markers_without_vehicle_file __ns:=/startup_test > " +
+      log + " 2>&1";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_NE(WEXITSTATUS(status), 0) << "the nodelet started without a vehicle file";

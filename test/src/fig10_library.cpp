@@ -52,7 +52,8 @@ double toDouble(const std::string& key, const std::string& v) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != v.size() || !std::isfinite(x)) throw UsageError(key + ": not a finite number: '" + v + "'");
+  if (used != v.size() || !std::isfinite(x))
+    throw UsageError(key + ": not a finite number: '" + v + "'");
   return x;
 }
 
@@ -67,7 +68,8 @@ using Settings = std::map<std::string, std::string>;
 
 void addSetting(Settings& s, const std::string& stage, const std::string& kv) {
   const size_t eq = kv.find('=');
-  if (eq == std::string::npos || eq == 0) throw UsageError("--" + stage + " needs KEY=VALUE, not '" + kv + "'");
+  if (eq == std::string::npos || eq == 0)
+    throw UsageError("--" + stage + " needs KEY=VALUE, not '" + kv + "'");
   if (!s.emplace(kv.substr(0, eq), kv.substr(eq + 1)).second)
     throw UsageError("--" + stage + " " + kv.substr(0, eq) + " given twice");
 }
@@ -78,31 +80,55 @@ void applyAttitude(const Settings& s, const hexa_model::VehicleParams& vehicle, 
                    std::string& controller) {
   for (const auto& [key, v] : s) {
     const std::string k = "attitude " + key;
-    if (key == "controller") controller = v;
-    else if (key == "bumpless_time") (void)toDouble(k, v);  // fades run-time gain changes only
-    else if (key == "K_phi") o.attitude_di.bandwidth(0) = toDouble(k, v);
-    else if (key == "K_theta") o.attitude_di.bandwidth(1) = toDouble(k, v);
-    else if (key == "K_psi") o.attitude_di.bandwidth(2) = toDouble(k, v);
-    else if (key == "euler_rate_feedforward") o.attitude_di.euler_rate_feedforward = toBool(k, v);
-    else if (key == "pid_K_phi") o.attitude_pid.k_theta(0) = toDouble(k, v);
-    else if (key == "pid_K_theta") o.attitude_pid.k_theta(1) = toDouble(k, v);
-    else if (key == "pid_K_psi") o.attitude_pid.k_theta(2) = toDouble(k, v);
-    else if (key == "pid_euler_rate_feedforward") o.attitude_pid.euler_rate_feedforward = toBool(k, v);
-    else if (key == "rate_limit_roll") o.attitude_di.rate_limit(0) = o.attitude_pid.rate_limit(0) = toDouble(k, v);
-    else if (key == "rate_limit_pitch") o.attitude_di.rate_limit(1) = o.attitude_pid.rate_limit(1) = toDouble(k, v);
-    else if (key == "rate_limit_yaw") o.attitude_di.rate_limit(2) = o.attitude_pid.rate_limit(2) = toDouble(k, v);
-    else if (key == "altitude_K_p") o.altitude.kp = toDouble(k, v);
-    else if (key == "altitude_K_i") o.altitude.ki = toDouble(k, v);
-    else if (key == "altitude_K_d") o.altitude.kd = toDouble(k, v);
-    else if (key == "altitude_integral_limit") o.altitude.integral_limit = toDouble(k, v);
-    else if (key == "max_climb_acceleration") o.altitude.max_climb_acceleration = toDouble(k, v);
-    else if (key == "max_descent_acceleration") o.altitude.max_descent_acceleration = toDouble(k, v);
-    else if (key == "min_tilt_cosine") o.altitude.min_tilt_cosine = toDouble(k, v);
-    else if (key == "thrust_min") o.altitude.thrust_min = toDouble(k, v);
+    if (key == "controller")
+      controller = v;
+    else if (key == "bumpless_time")
+      (void)toDouble(k, v);  // fades run-time gain changes only
+    else if (key == "K_phi")
+      o.attitude_di.bandwidth(0) = toDouble(k, v);
+    else if (key == "K_theta")
+      o.attitude_di.bandwidth(1) = toDouble(k, v);
+    else if (key == "K_psi")
+      o.attitude_di.bandwidth(2) = toDouble(k, v);
+    else if (key == "euler_rate_feedforward")
+      o.attitude_di.euler_rate_feedforward = toBool(k, v);
+    else if (key == "pid_K_phi")
+      o.attitude_pid.k_theta(0) = toDouble(k, v);
+    else if (key == "pid_K_theta")
+      o.attitude_pid.k_theta(1) = toDouble(k, v);
+    else if (key == "pid_K_psi")
+      o.attitude_pid.k_theta(2) = toDouble(k, v);
+    else if (key == "pid_euler_rate_feedforward")
+      o.attitude_pid.euler_rate_feedforward = toBool(k, v);
+    else if (key == "rate_limit_roll")
+      o.attitude_di.rate_limit(0) = o.attitude_pid.rate_limit(0) = toDouble(k, v);
+    else if (key == "rate_limit_pitch")
+      o.attitude_di.rate_limit(1) = o.attitude_pid.rate_limit(1) = toDouble(k, v);
+    else if (key == "rate_limit_yaw")
+      o.attitude_di.rate_limit(2) = o.attitude_pid.rate_limit(2) = toDouble(k, v);
+    else if (key == "altitude_K_p")
+      o.altitude.kp = toDouble(k, v);
+    else if (key == "altitude_K_i")
+      o.altitude.ki = toDouble(k, v);
+    else if (key == "altitude_K_d")
+      o.altitude.kd = toDouble(k, v);
+    else if (key == "altitude_integral_limit")
+      o.altitude.integral_limit = toDouble(k, v);
+    else if (key == "max_climb_acceleration")
+      o.altitude.max_climb_acceleration = toDouble(k, v);
+    else if (key == "max_descent_acceleration")
+      o.altitude.max_descent_acceleration = toDouble(k, v);
+    else if (key == "min_tilt_cosine")
+      o.altitude.min_tilt_cosine = toDouble(k, v);
+    else if (key == "thrust_min")
+      o.altitude.thrust_min = toDouble(k, v);
     else if (key == "thrust_max_fraction")
       o.altitude.thrust_max = toDouble(k, v) * hexa_control::maxTotalThrust(vehicle);
-    else if (key == "max_dt") o.altitude.max_dt = toDouble(k, v);
-    else throw UsageError("unknown attitude-stage parameter '" + key + "' (not flown by the library loop)");
+    else if (key == "max_dt")
+      o.altitude.max_dt = toDouble(k, v);
+    else
+      throw UsageError("unknown attitude-stage parameter '" + key +
+                       "' (not flown by the library loop)");
   }
 }
 
@@ -110,8 +136,11 @@ void applyAttitude(const Settings& s, const hexa_model::VehicleParams& vehicle, 
 // attitude mode the thrust comes with the streamed rate_setpoint), so those keys are ignored.
 void applyRate(const Settings& s, LoopOptions& o, std::string& controller, bool& adaptive) {
   static const std::set<std::string> kRateModeOnly = {
-      "altitude_K_p", "altitude_K_i", "altitude_K_d", "altitude_integral_limit", "max_climb_acceleration",
-      "max_descent_acceleration", "min_tilt_cosine", "thrust_min", "thrust_max_fraction"};
+      "altitude_K_p",           "altitude_K_i",
+      "altitude_K_d",           "altitude_integral_limit",
+      "max_climb_acceleration", "max_descent_acceleration",
+      "min_tilt_cosine",        "thrust_min",
+      "thrust_max_fraction"};
   const char* axes[] = {"roll", "pitch", "yaw"};
   for (const auto& [key, v] : s) {
     const std::string k = "rate " + key;
@@ -125,69 +154,101 @@ void applyRate(const Settings& s, LoopOptions& o, std::string& controller, bool&
       continue;
     }
     if (key == "reset_adaptive") {
-      if (toBool(k, v)) throw UsageError("rate reset_adaptive=true: a run-time button, not a configuration");
+      if (toBool(k, v))
+        throw UsageError("rate reset_adaptive=true: a run-time button, not a configuration");
       continue;
     }
     bool known = true;
-    if (key == "derivative_filter") o.rate_di.derivative_filter_time_constant = toDouble(k, v);
-    else if (key == "gyro_compensation") o.rate_di.gyro_compensation = toBool(k, v);
-    else if (key == "adaptive") adaptive = toBool(k, v);
+    if (key == "derivative_filter")
+      o.rate_di.derivative_filter_time_constant = toDouble(k, v);
+    else if (key == "gyro_compensation")
+      o.rate_di.gyro_compensation = toBool(k, v);
+    else if (key == "adaptive")
+      adaptive = toBool(k, v);
     else if (key == "adaptation_law") {
-      if (v != "stable" && v != "printed") throw UsageError(k + ": stable or printed, not '" + v + "'");
+      if (v != "stable" && v != "printed")
+        throw UsageError(k + ": stable or printed, not '" + v + "'");
       o.rate_di.adaptation_law = v == "printed" ? AdaptationLaw::kPrinted : AdaptationLaw::kStable;
     } else if (key == "adaptation_error") {
       if (v != "reference_model" && v != "tracking_error")
         throw UsageError(k + ": reference_model or tracking_error, not '" + v + "'");
-      o.rate_di.adaptation_error =
-          v == "tracking_error" ? AdaptationError::kTrackingError : AdaptationError::kReferenceModel;
-    } else if (key == "pid_derivative_filter") o.rate_pid.derivative_filter_time_constant = toDouble(k, v);
-    else if (key == "max_dt") o.rate_di.max_dt = o.rate_pid.max_dt = toDouble(k, v);
-    else known = false;
+      o.rate_di.adaptation_error = v == "tracking_error" ? AdaptationError::kTrackingError
+                                                         : AdaptationError::kReferenceModel;
+    } else if (key == "pid_derivative_filter")
+      o.rate_pid.derivative_filter_time_constant = toDouble(k, v);
+    else if (key == "max_dt")
+      o.rate_di.max_dt = o.rate_pid.max_dt = toDouble(k, v);
+    else
+      known = false;
     for (int a = 0; a < 3 && !known; ++a) {
       const std::string ax = axes[a];
       known = true;
-      if (key == "K_p_" + ax) o.rate_di.kp(a) = toDouble(k, v);
-      else if (key == "K_d_" + ax) o.rate_di.kd(a) = toDouble(k, v);
-      else if (key == "gamma_" + ax) o.rate_di.gamma(a) = toDouble(k, v);
-      else if (key == "v_ad_limit_" + ax) o.rate_di.v_ad_limit(a) = toDouble(k, v);
-      else if (key == "pid_K_p_" + ax) o.rate_pid.kp(a) = toDouble(k, v);
-      else if (key == "pid_K_i_" + ax) o.rate_pid.ki(a) = toDouble(k, v);
-      else if (key == "pid_K_d_" + ax) o.rate_pid.kd(a) = toDouble(k, v);
-      else if (key == "pid_integral_limit_" + ax) o.rate_pid.integral_limit(a) = toDouble(k, v);
-      else known = false;
+      if (key == "K_p_" + ax)
+        o.rate_di.kp(a) = toDouble(k, v);
+      else if (key == "K_d_" + ax)
+        o.rate_di.kd(a) = toDouble(k, v);
+      else if (key == "gamma_" + ax)
+        o.rate_di.gamma(a) = toDouble(k, v);
+      else if (key == "v_ad_limit_" + ax)
+        o.rate_di.v_ad_limit(a) = toDouble(k, v);
+      else if (key == "pid_K_p_" + ax)
+        o.rate_pid.kp(a) = toDouble(k, v);
+      else if (key == "pid_K_i_" + ax)
+        o.rate_pid.ki(a) = toDouble(k, v);
+      else if (key == "pid_K_d_" + ax)
+        o.rate_pid.kd(a) = toDouble(k, v);
+      else if (key == "pid_integral_limit_" + ax)
+        o.rate_pid.integral_limit(a) = toDouble(k, v);
+      else
+        known = false;
     }
-    if (!known) throw UsageError("unknown rate-stage parameter '" + key + "' (not flown by the library loop)");
+    if (!known)
+      throw UsageError("unknown rate-stage parameter '" + key +
+                       "' (not flown by the library loop)");
   }
 }
 
 void applyPlant(const Settings& s, LoopOptions& o) {
   for (const auto& [key, v] : s) {
     const std::string k = "plant " + key;
-    if (key == "rotor_acceleration_torque") o.rotor_acceleration_torque = toBool(k, v);
-    else if (key == "drag") o.plant_drag = toBool(k, v);
+    if (key == "rotor_acceleration_torque")
+      o.rotor_acceleration_torque = toBool(k, v);
+    else if (key == "drag")
+      o.plant_drag = toBool(k, v);
     else if (key == "ideal_motors") {
       if (toBool(k, v)) o.motor = MotorMode::kIdeal;
-    } else throw UsageError("unknown plant option '" + key + "' (not flown by the library loop)");
+    } else
+      throw UsageError("unknown plant option '" + key + "' (not flown by the library loop)");
   }
 }
 
 void printConfig(const LoopOptions& o, const Scenario& sc, const std::string& vehicle_file) {
-  const char* motor = o.motor == MotorMode::kBypass ? "bypass" : o.motor == MotorMode::kSpeedPid ? "pid" : "ideal";
-  std::printf("# vehicle %s, dt %g s, start z %g m (hover trim), controller %s, motor %s, allocator %s\n",
-              vehicle_file.c_str(), o.dt, sc.initial_altitude, label(o.controller).c_str(), motor, o.allocator.c_str());
-  std::printf("# plant: rotor_acceleration_torque %d, drag %d\n", o.rotor_acceleration_torque, o.plant_drag);
+  const char* motor = o.motor == MotorMode::kBypass     ? "bypass"
+                      : o.motor == MotorMode::kSpeedPid ? "pid"
+                                                        : "ideal";
+  std::printf(
+      "# vehicle %s, dt %g s, start z %g m (hover trim), controller %s, motor %s, allocator %s\n",
+      vehicle_file.c_str(), o.dt, sc.initial_altitude, label(o.controller).c_str(), motor,
+      o.allocator.c_str());
+  std::printf("# plant: rotor_acceleration_torque %d, drag %d\n", o.rotor_acceleration_torque,
+              o.plant_drag);
   std::printf("# attitude DI: K %g %g %g, rate_limit %g %g %g, euler_rate_feedforward %d\n",
               o.attitude_di.bandwidth(0), o.attitude_di.bandwidth(1), o.attitude_di.bandwidth(2),
               o.attitude_di.rate_limit(0), o.attitude_di.rate_limit(1), o.attitude_di.rate_limit(2),
               o.attitude_di.euler_rate_feedforward);
-  std::printf("# rate DI: K_p %g %g %g, K_d %g %g %g, T_f %g, gamma %g %g %g, v_ad_limit %g %g %g, gyro %d\n",
-              o.rate_di.kp(0), o.rate_di.kp(1), o.rate_di.kp(2), o.rate_di.kd(0), o.rate_di.kd(1), o.rate_di.kd(2),
-              o.rate_di.derivative_filter_time_constant, o.rate_di.gamma(0), o.rate_di.gamma(1), o.rate_di.gamma(2),
-              o.rate_di.v_ad_limit(0), o.rate_di.v_ad_limit(1), o.rate_di.v_ad_limit(2), o.rate_di.gyro_compensation);
-  std::printf("# altitude: K_p %g K_i %g K_d %g, integral_limit %g, accel %g/%g, min_tilt_cosine %g, thrust %g..%g N\n",
-              o.altitude.kp, o.altitude.ki, o.altitude.kd, o.altitude.integral_limit, o.altitude.max_climb_acceleration,
-              o.altitude.max_descent_acceleration, o.altitude.min_tilt_cosine, o.altitude.thrust_min,
-              o.altitude.thrust_max);
+  std::printf(
+      "# rate DI: K_p %g %g %g, K_d %g %g %g, T_f %g, gamma %g %g %g, v_ad_limit %g %g %g, gyro "
+      "%d\n",
+      o.rate_di.kp(0), o.rate_di.kp(1), o.rate_di.kp(2), o.rate_di.kd(0), o.rate_di.kd(1),
+      o.rate_di.kd(2), o.rate_di.derivative_filter_time_constant, o.rate_di.gamma(0),
+      o.rate_di.gamma(1), o.rate_di.gamma(2), o.rate_di.v_ad_limit(0), o.rate_di.v_ad_limit(1),
+      o.rate_di.v_ad_limit(2), o.rate_di.gyro_compensation);
+  std::printf(
+      "# altitude: K_p %g K_i %g K_d %g, integral_limit %g, accel %g/%g, min_tilt_cosine %g, "
+      "thrust %g..%g N\n",
+      o.altitude.kp, o.altitude.ki, o.altitude.kd, o.altitude.integral_limit,
+      o.altitude.max_climb_acceleration, o.altitude.max_descent_acceleration,
+      o.altitude.min_tilt_cosine, o.altitude.thrust_min, o.altitude.thrust_max);
 }
 
 }  // namespace
@@ -199,7 +260,8 @@ int main(int argc, char** argv) {
   bool print_config = false;
   Settings attitude_settings, rate_settings, plant_settings;
   LoopOptions o;
-  o.motor = MotorMode::kBypass;  // sim.launch default motor_control:=open_loop (speed target = command)
+  o.motor =
+      MotorMode::kBypass;  // sim.launch default motor_control:=open_loop (speed target = command)
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
@@ -209,22 +271,36 @@ int main(int argc, char** argv) {
       }
       if (i + 1 >= argc) throw UsageError(a + " needs a value");
       const std::string v = argv[++i];
-      if (a == "--trace") trace_path = v;
-      else if (a == "--altitude") altitude = toDouble(a, v);
-      else if (a == "--duration") duration = toDouble(a, v);
-      else if (a == "--t-roll-pitch") t_rp = toDouble(a, v);
-      else if (a == "--t-yaw") t_yaw = toDouble(a, v);
-      else if (a == "--t-altitude") t_z = toDouble(a, v);
-      else if (a == "--vehicle-file") vehicle_file = v;
-      else if (a == "--dt") o.dt = toDouble(a, v);
-      else if (a == "--initial-altitude") initial_altitude = toDouble(a, v);
-      else if (a == "--strategy") o.allocator = v;
-      else if (a == "--attitude") addSetting(attitude_settings, "attitude", v);
-      else if (a == "--rate") addSetting(rate_settings, "rate", v);
-      else if (a == "--plant") addSetting(plant_settings, "plant", v);
+      if (a == "--trace")
+        trace_path = v;
+      else if (a == "--altitude")
+        altitude = toDouble(a, v);
+      else if (a == "--duration")
+        duration = toDouble(a, v);
+      else if (a == "--t-roll-pitch")
+        t_rp = toDouble(a, v);
+      else if (a == "--t-yaw")
+        t_yaw = toDouble(a, v);
+      else if (a == "--t-altitude")
+        t_z = toDouble(a, v);
+      else if (a == "--vehicle-file")
+        vehicle_file = v;
+      else if (a == "--dt")
+        o.dt = toDouble(a, v);
+      else if (a == "--initial-altitude")
+        initial_altitude = toDouble(a, v);
+      else if (a == "--strategy")
+        o.allocator = v;
+      else if (a == "--attitude")
+        addSetting(attitude_settings, "attitude", v);
+      else if (a == "--rate")
+        addSetting(rate_settings, "rate", v);
+      else if (a == "--plant")
+        addSetting(plant_settings, "plant", v);
       else if (a == "--motor" && (v == "pid" || v == "bypass"))
         o.motor = v == "pid" ? MotorMode::kSpeedPid : MotorMode::kBypass;
-      else throw UsageError("unknown argument " + a + " " + v);
+      else
+        throw UsageError("unknown argument " + a + " " + v);
     }
     if (!(o.dt > 0.0)) throw UsageError("--dt must be > 0");
   } catch (const UsageError& e) {
@@ -233,16 +309,18 @@ int main(int argc, char** argv) {
   }
   try {
     const hexa_model::VehicleParams vehicle = hexa_model::loadVehicleParams(vehicle_file);
-    o.altitude.thrust_max = hexa_control::maxTotalThrust(vehicle);  // thrust_max_fraction 1 (cfg default)
+    o.altitude.thrust_max =
+        hexa_control::maxTotalThrust(vehicle);  // thrust_max_fraction 1 (cfg default)
     std::string attitude_controller = "di", rate_controller = "di";
     bool adaptive = true;
     applyAttitude(attitude_settings, vehicle, o, attitude_controller);
     applyRate(rate_settings, o, rate_controller, adaptive);
     applyPlant(plant_settings, o);
     // One controller family for both stages (the harness has no DI/PID mix).
-    if (attitude_controller != rate_controller || (rate_controller != "di" && rate_controller != "pid"))
-      throw UsageError("controllers attitude '" + attitude_controller + "' / rate '" + rate_controller +
-                       "': the library loop flies di/di or pid/pid");
+    if (attitude_controller != rate_controller ||
+        (rate_controller != "di" && rate_controller != "pid"))
+      throw UsageError("controllers attitude '" + attitude_controller + "' / rate '" +
+                       rate_controller + "': the library loop flies di/di or pid/pid");
     o.controller = rate_controller == "pid" ? ControllerKind::kPid : ControllerKind::kDi;
     o.rate_di.adaptive_enabled = adaptive;
 
@@ -260,8 +338,8 @@ int main(int argc, char** argv) {
       f.precision(17);
       f << "t,roll,pitch,yaw,z\n";
       for (size_t k = 0; k < tr.t.size(); ++k)
-        f << tr.t[k] << ',' << tr.euler[k](0) << ',' << tr.euler[k](1) << ',' << tr.euler[k](2) << ','
-          << tr.z[k] << '\n';
+        f << tr.t[k] << ',' << tr.euler[k](0) << ',' << tr.euler[k](1) << ',' << tr.euler[k](2)
+          << ',' << tr.z[k] << '\n';
     }
     for (const Metric& m : fig10Metrics(sc, tr))
       std::printf("%s,%.6g,%s\n", m.name.c_str(), m.value, m.unit.c_str());

@@ -63,8 +63,8 @@ class AllocationNodelet : public nodelet::Nodelet {
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     demand_sub_ = nh.subscribe(hexa_msgs::topics::kTorqueThrust, 10,
                                &AllocationNodelet::onTorqueThrust, this, hints);
-    fault_sub_ =
-        nh.subscribe(hexa_msgs::topics::kRotorFault, 10, &AllocationNodelet::onRotorFault, this, hints);
+    fault_sub_ = nh.subscribe(hexa_msgs::topics::kRotorFault, 10, &AllocationNodelet::onRotorFault,
+                              this, hints);
 
     // The server reads ~strategy / ~yaw_margin itself; the callback validates and applies.
     reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh);

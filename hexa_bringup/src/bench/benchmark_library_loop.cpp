@@ -38,14 +38,16 @@ int main(int argc, char** argv) {
   hexa_model::MultirotorPlant plant(vehicle, po);
   hexa_model::PlantState init;
   init.position = Eigen::Vector3d(0.0, 0.0, 1.0);
-  init.rotor_speeds = Eigen::VectorXd::Constant(vehicle.numRotors(), hexa_model::hoverRotorSpeed(vehicle));
+  init.rotor_speeds =
+      Eigen::VectorXd::Constant(vehicle.numRotors(), hexa_model::hoverRotorSpeed(vehicle));
   plant.reset(init);
 
   auto allocator = hexa_allocation::makeAllocator("pseudo_inverse", vehicle);
   hexa_allocation::MotorSpeedController motor(vehicle.motor, vehicle.numRotors(),
                                               hexa_allocation::MotorControlMode::kClosedLoopPid);
   hexa_control::AttitudeDi attitude{hexa_control::AttitudeDiGains()};
-  hexa_control::RateDi rate(hexa_control::rateModelFromVehicle(vehicle), hexa_control::RateDiGains());
+  hexa_control::RateDi rate(hexa_control::rateModelFromVehicle(vehicle),
+                            hexa_control::RateDiGains());
   hexa_control::AltitudeGains ag;
   ag.thrust_max = std::min(ag.thrust_max, hexa_control::maxTotalThrust(vehicle));
   hexa_control::AltitudePid altitude(hexa_control::altitudeModelFromVehicle(vehicle), ag);
@@ -84,11 +86,13 @@ int main(int argc, char** argv) {
     const hexa_control::RateOutput ro = rate.update(ri, step_dt);
     const hexa_allocation::AllocationResult ar =
         allocator->allocate(Eigen::Vector4d(alt.thrust, ro.torque(0), ro.torque(1), ro.torque(2)));
-    saturated = {{ar.axis_saturated[hexa_allocation::kRoll], ar.axis_saturated[hexa_allocation::kPitch],
+    saturated = {{ar.axis_saturated[hexa_allocation::kRoll],
+                  ar.axis_saturated[hexa_allocation::kPitch],
                   ar.axis_saturated[hexa_allocation::kYaw]}};
     const Eigen::VectorXd throttle = motor.throttle(ar.rotor_speeds, s.rotor_speeds, dt);
     const auto t1 = Clock::now();
-    if (k >= warmup) compute_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    if (k >= warmup)
+      compute_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     checksum += throttle.sum();
     plant.setThrottle(throttle);
     plant.step();
@@ -100,9 +104,10 @@ int main(int argc, char** argv) {
     return compute_us[std::min(compute_us.size() - 1,
                                static_cast<size_t>(p / 100.0 * (compute_us.size() - 1) + 0.5))];
   };
-  std::printf("{\"steps_per_s\": %.1f, \"latency_p50_us\": %.2f, \"latency_p99_us\": %.2f, "
-              "\"samples\": %zu, \"final_altitude\": %.4f, \"checksum\": %.6g}\n",
-              span > 0 ? steps / span : 0.0, pct(50), pct(99), compute_us.size(),
-              plant.state().position.z(), checksum);
+  std::printf(
+      "{\"steps_per_s\": %.1f, \"latency_p50_us\": %.2f, \"latency_p99_us\": %.2f, "
+      "\"samples\": %zu, \"final_altitude\": %.4f, \"checksum\": %.6g}\n",
+      span > 0 ? steps / span : 0.0, pct(50), pct(99), compute_us.size(),
+      plant.state().position.z(), checksum);
   return 0;
 }

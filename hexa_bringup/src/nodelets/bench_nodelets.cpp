@@ -21,9 +21,9 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <mutex>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,9 +37,9 @@
 #include <hexa_msgs/step_pairing.h>
 #include <hexa_msgs/topics.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
+#include <pluginlib/class_list_macros.hpp>
 
 namespace hexa_bringup {
 
@@ -70,7 +70,8 @@ class BenchPlant : public nodelet::Nodelet {
     state_pub_ = nh.advertise<hexa_msgs::PlantState>(hexa_msgs::topics::kState, 10);
     // As hexa_model/Plant: /clock on a handle without the loader's remappings (vehicle.launch and
     // benchmark_graph remap /clock away from the loader processes).
-    if (publish_clock_) clock_pub_ = ros::NodeHandle().advertise<rosgraph_msgs::Clock>("/clock", 10);
+    if (publish_clock_)
+      clock_pub_ = ros::NodeHandle().advertise<rosgraph_msgs::Clock>("/clock", 10);
     cmd_sub_ = nh.subscribe(hexa_msgs::topics::kMotorCmd, 10, &BenchPlant::onCommand, this,
                             ros::TransportHints().tcpNoDelay());
     // Republishes the awaited state while nobody answers (start-up: subscribers connect late).
@@ -135,8 +136,10 @@ class BenchRelay : public nodelet::Nodelet {
     input_type = pnh.param<std::string>("input_type", input);
     output_type = pnh.param<std::string>("output_type", output);
     if (!advertise(output_type, output) || !subscribe(input_type, input)) {
-      NODELET_FATAL("types must be one of state, rate_setpoint, torque_thrust, rotor_speed_cmd, "
-                    "motor_cmd (input '%s', output '%s')", input_type.c_str(), output_type.c_str());
+      NODELET_FATAL(
+          "types must be one of state, rate_setpoint, torque_thrust, rotor_speed_cmd, "
+          "motor_cmd (input '%s', output '%s')",
+          input_type.c_str(), output_type.c_str());
       throw std::runtime_error("hexa_bringup/BenchRelay: unknown message type");
     }
     ros::NodeHandle& nh = getNodeHandle();
@@ -145,9 +148,11 @@ class BenchRelay : public nodelet::Nodelet {
       state_sub_ = nh.subscribe(hexa_msgs::topics::kState, 10, &BenchRelay::onState, this, hints);
     }
     const std::string feedback = pnh.param<std::string>("feedback", "");
-    if (!feedback.empty()) feedback_sub_ = nh.subscribe(feedback, 10, &BenchRelay::onFeedback, this, hints);
+    if (!feedback.empty())
+      feedback_sub_ = nh.subscribe(feedback, 10, &BenchRelay::onFeedback, this, hints);
     const std::string feedback_output = pnh.param<std::string>("feedback_output", "");
-    if (!feedback_output.empty()) feedback_pub_ = nh.advertise<hexa_msgs::AllocationStatus>(feedback_output, 10);
+    if (!feedback_output.empty())
+      feedback_pub_ = nh.advertise<hexa_msgs::AllocationStatus>(feedback_output, 10);
   }
 
   // What the pairing keeps of a message: its step and header (no payload is needed).
@@ -170,7 +175,8 @@ class BenchRelay : public nodelet::Nodelet {
 
   void onState(const hexa_msgs::PlantState::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (auto pair = pairing_.addA(std::make_shared<const StepHeader>(StepHeader{m->step, m->header}))) {
+    if (auto pair =
+            pairing_.addA(std::make_shared<const StepHeader>(StepHeader{m->step, m->header}))) {
       candidate(pair->second->step, pair->second->header);
     }
   }
@@ -220,12 +226,18 @@ class BenchRelay : public nodelet::Nodelet {
     };
   }
   bool advertise(const std::string& type, const std::string& topic) {
-    if (type == "state") advertiseAs<hexa_msgs::PlantState>(topic);
-    else if (type == "rate_setpoint") advertiseAs<hexa_msgs::RateSetpoint>(topic);
-    else if (type == "torque_thrust") advertiseAs<hexa_msgs::TorqueThrust>(topic);
-    else if (type == "rotor_speed_cmd") advertiseAs<hexa_msgs::RotorSpeeds>(topic);
-    else if (type == "motor_cmd") advertiseAs<hexa_msgs::MotorCommand>(topic);
-    else return false;
+    if (type == "state")
+      advertiseAs<hexa_msgs::PlantState>(topic);
+    else if (type == "rate_setpoint")
+      advertiseAs<hexa_msgs::RateSetpoint>(topic);
+    else if (type == "torque_thrust")
+      advertiseAs<hexa_msgs::TorqueThrust>(topic);
+    else if (type == "rotor_speed_cmd")
+      advertiseAs<hexa_msgs::RotorSpeeds>(topic);
+    else if (type == "motor_cmd")
+      advertiseAs<hexa_msgs::MotorCommand>(topic);
+    else
+      return false;
     return true;
   }
 
@@ -240,12 +252,18 @@ class BenchRelay : public nodelet::Nodelet {
         ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   }
   bool subscribe(const std::string& type, const std::string& topic) {
-    if (type == "state") subscribeAs<hexa_msgs::PlantState>(topic);
-    else if (type == "rate_setpoint") subscribeAs<hexa_msgs::RateSetpoint>(topic);
-    else if (type == "torque_thrust") subscribeAs<hexa_msgs::TorqueThrust>(topic);
-    else if (type == "rotor_speed_cmd") subscribeAs<hexa_msgs::RotorSpeeds>(topic);
-    else if (type == "motor_cmd") subscribeAs<hexa_msgs::MotorCommand>(topic);
-    else return false;
+    if (type == "state")
+      subscribeAs<hexa_msgs::PlantState>(topic);
+    else if (type == "rate_setpoint")
+      subscribeAs<hexa_msgs::RateSetpoint>(topic);
+    else if (type == "torque_thrust")
+      subscribeAs<hexa_msgs::TorqueThrust>(topic);
+    else if (type == "rotor_speed_cmd")
+      subscribeAs<hexa_msgs::RotorSpeeds>(topic);
+    else if (type == "motor_cmd")
+      subscribeAs<hexa_msgs::MotorCommand>(topic);
+    else
+      return false;
     return true;
   }
 
@@ -311,7 +329,8 @@ class LatencyProbe : public nodelet::Nodelet {
     latency_us.reserve(measure_);
     for (std::uint64_t i = 0; i < measure_; ++i) {
       if (state_time_[i] == Clock::time_point() || cmd_time_[i] == Clock::time_point()) continue;
-      latency_us.push_back(std::chrono::duration<double, std::micro>(cmd_time_[i] - state_time_[i]).count());
+      latency_us.push_back(
+          std::chrono::duration<double, std::micro>(cmd_time_[i] - state_time_[i]).count());
     }
     // Steps/s over the states received in the window (first to last arrival).
     std::size_t first = measure_, last = 0, received = 0;
@@ -321,22 +340,25 @@ class LatencyProbe : public nodelet::Nodelet {
       last = i;
       ++received;
     }
-    const double span = received > 1
-        ? std::chrono::duration<double>(state_time_[last] - state_time_[first]).count() : 0.0;
+    const double span =
+        received > 1 ? std::chrono::duration<double>(state_time_[last] - state_time_[first]).count()
+                     : 0.0;
     const double steps_per_s = span > 0.0 ? static_cast<double>(last - first) / span : 0.0;
     std::sort(latency_us.begin(), latency_us.end());
     auto pct = [&](double p) {
       if (latency_us.empty()) return 0.0;
-      const std::size_t k = std::min(latency_us.size() - 1,
-                                     static_cast<std::size_t>(p / 100.0 * (latency_us.size() - 1) + 0.5));
+      const std::size_t k =
+          std::min(latency_us.size() - 1,
+                   static_cast<std::size_t>(p / 100.0 * (latency_us.size() - 1) + 0.5));
       return latency_us[k];
     };
     char json[512];
-    std::snprintf(json, sizeof(json),
-                  "{\"steps_per_s\": %.1f, \"latency_p50_us\": %.1f, \"latency_p99_us\": %.1f, "
-                  "\"latency_max_us\": %.1f, \"samples\": %zu, \"states\": %zu, \"first_step\": %llu}\n",
-                  steps_per_s, pct(50.0), pct(99.0), latency_us.empty() ? 0.0 : latency_us.back(),
-                  latency_us.size(), received, static_cast<unsigned long long>(first_step_ + warmup_));
+    std::snprintf(
+        json, sizeof(json),
+        "{\"steps_per_s\": %.1f, \"latency_p50_us\": %.1f, \"latency_p99_us\": %.1f, "
+        "\"latency_max_us\": %.1f, \"samples\": %zu, \"states\": %zu, \"first_step\": %llu}\n",
+        steps_per_s, pct(50.0), pct(99.0), latency_us.empty() ? 0.0 : latency_us.back(),
+        latency_us.size(), received, static_cast<unsigned long long>(first_step_ + warmup_));
     NODELET_INFO("%s", json);
     if (!output_.empty()) {
       const std::string tmp = output_ + ".tmp";

@@ -42,11 +42,11 @@
 #include <hexa_msgs/topics.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <rosbag/bag.h>
 #include <rosbag/exceptions.h>
 #include <topic_tools/shape_shifter.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include "hexa_bringup/write_queue.h"
 
@@ -69,13 +69,18 @@ ros::Time bagTime(const M& msg) {
   return t;
 }
 
-const std::vector<std::string> kDefaultTopics = {
-    hexa_msgs::topics::kState,          hexa_msgs::topics::kRateSetpoint,
-    hexa_msgs::topics::kAttitudeSetpoint, hexa_msgs::topics::kTorqueThrust,
-    hexa_msgs::topics::kRotorSpeedCmd,  hexa_msgs::topics::kMotorCmd,
-    hexa_msgs::topics::kAllocationStatus, hexa_msgs::topics::kRateStatus,
-    hexa_msgs::topics::kAttitudeStatus, hexa_msgs::topics::kPlantStatus,
-    hexa_msgs::topics::kDisturbance,    hexa_msgs::topics::kRotorFault};
+const std::vector<std::string> kDefaultTopics = {hexa_msgs::topics::kState,
+                                                 hexa_msgs::topics::kRateSetpoint,
+                                                 hexa_msgs::topics::kAttitudeSetpoint,
+                                                 hexa_msgs::topics::kTorqueThrust,
+                                                 hexa_msgs::topics::kRotorSpeedCmd,
+                                                 hexa_msgs::topics::kMotorCmd,
+                                                 hexa_msgs::topics::kAllocationStatus,
+                                                 hexa_msgs::topics::kRateStatus,
+                                                 hexa_msgs::topics::kAttitudeStatus,
+                                                 hexa_msgs::topics::kPlantStatus,
+                                                 hexa_msgs::topics::kDisturbance,
+                                                 hexa_msgs::topics::kRotorFault};
 
 std::string baseName(const std::string& topic) {
   const auto slash = topic.find_last_of('/');
@@ -98,7 +103,7 @@ class Recorder : public nodelet::Nodelet {
   using WriteFn = void (*)(rosbag::Bag&, const std::string&, const ros::Time&,
                            const boost::shared_ptr<void const>&);
   struct Topic {
-    std::string name;      // resolved, as written into the bag
+    std::string name;  // resolved, as written into the bag
     WriteFn write = nullptr;
     std::uint64_t received = 0;  // callback thread only
     std::uint64_t written = 0;   // writer thread only
@@ -244,10 +249,11 @@ class Recorder : public nodelet::Nodelet {
       total += t.written;
     }
     // ROS_INFO, not NODELET_INFO: the nodelet is being destroyed.
-    ROS_INFO("hexa_bringup/Recorder: %s closed, %llu messages written (peak backlog %zu, %llu "
-             "failed writes):%s",
-             bag_path_.c_str(), static_cast<unsigned long long>(total), queue_.peakBacklog(),
-             static_cast<unsigned long long>(write_errors_.load()), counts.str().c_str());
+    ROS_INFO(
+        "hexa_bringup/Recorder: %s closed, %llu messages written (peak backlog %zu, %llu "
+        "failed writes):%s",
+        bag_path_.c_str(), static_cast<unsigned long long>(total), queue_.peakBacklog(),
+        static_cast<unsigned long long>(write_errors_.load()), counts.str().c_str());
   }
 
   rosbag::Bag bag_;

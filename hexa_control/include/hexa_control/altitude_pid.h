@@ -25,18 +25,18 @@ struct AltitudeModel {
 };
 
 struct AltitudeGains {
-  double kp = 4.0;   // 1/s^2. Closed-loop tuned, see README.md "Gains".
-  double ki = 0.3;   // 1/s^3
-  double kd = 4.0;   // 1/s
+  double kp = 4.0;  // 1/s^2. Closed-loop tuned, see README.md "Gains".
+  double ki = 0.3;  // 1/s^3
+  double kd = 4.0;  // 1/s
   // m/s^2, bound of |K_i integral(e_z)| (3 % of g: covers a 3 % thrust/mass model error; larger
   // bounds wind up during the 4 m climb of Fig. 10 and overshoot, README.md).
   double integral_limit = 0.3;
-  double max_climb_acceleration = 6.0;     // m/s^2 (> 0)
-  double max_descent_acceleration = 6.0;   // m/s^2 (> 0, < g keeps thrust positive)
-  double min_tilt_cosine = 0.5;            // floor of cos(phi) cos(theta) (0, 1]
-  double thrust_min = 0.0;                 // N
-  double thrust_max = 1e9;                 // N; set from the airframe (e.g. 0.9 * n c_T w_max^2)
-  double max_dt = kDefaultMaxDt;           // s
+  double max_climb_acceleration = 6.0;    // m/s^2 (> 0)
+  double max_descent_acceleration = 6.0;  // m/s^2 (> 0, < g keeps thrust positive)
+  double min_tilt_cosine = 0.5;           // floor of cos(phi) cos(theta) (0, 1]
+  double thrust_min = 0.0;                // N
+  double thrust_max = 1e9;                // N; set from the airframe (e.g. 0.9 * n c_T w_max^2)
+  double max_dt = kDefaultMaxDt;          // s
 };
 
 struct AltitudeInput {

@@ -43,15 +43,18 @@ enum Axis { kRoll = 0, kPitch = 1, kYaw = 2 };
 // Outer (attitude) loop: Euler angle command -> body-rate command.
 // ---------------------------------------------------------------------------------------
 struct AttitudeInput {
-  Eigen::Vector3d euler_cmd = Eigen::Vector3d::Zero();        // rad, (phi_c, theta_c, psi_c)
-  Eigen::Vector3d euler_rate_cmd = Eigen::Vector3d::Zero();   // rad/s, feed-forward r_dot (eq. 14)
-  Eigen::Vector3d euler = Eigen::Vector3d::Zero();            // rad, measured (phi, theta, psi)
+  Eigen::Vector3d euler_cmd = Eigen::Vector3d::Zero();       // rad, (phi_c, theta_c, psi_c)
+  Eigen::Vector3d euler_rate_cmd = Eigen::Vector3d::Zero();  // rad/s, feed-forward r_dot (eq. 14)
+  Eigen::Vector3d euler = Eigen::Vector3d::Zero();           // rad, measured (phi, theta, psi)
 };
 
 struct AttitudeOutput {
-  Eigen::Vector3d euler_error = Eigen::Vector3d::Zero();  // rad, command - measured, yaw wrapped to (-pi, pi]
-  Eigen::Vector3d rate_cmd = Eigen::Vector3d::Zero();     // rad/s, body-rate command (P_c, Q_c, R_c), after limits
-  std::array<bool, 3> rate_limited{{false, false, false}};  // per axis: rate_cmd was clipped by the rate limit
+  Eigen::Vector3d euler_error =
+      Eigen::Vector3d::Zero();  // rad, command - measured, yaw wrapped to (-pi, pi]
+  Eigen::Vector3d rate_cmd =
+      Eigen::Vector3d::Zero();  // rad/s, body-rate command (P_c, Q_c, R_c), after limits
+  std::array<bool, 3> rate_limited{
+      {false, false, false}};  // per axis: rate_cmd was clipped by the rate limit
 };
 
 class AttitudeController {
@@ -81,8 +84,8 @@ struct RateInput {
 };
 
 struct RateOutput {
-  Eigen::Vector3d torque = Eigen::Vector3d::Zero();      // N m, body FLU torque demand
-  Eigen::Vector3d rate_error = Eigen::Vector3d::Zero();  // rad/s, e2 = rate_cmd - rate
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();                 // N m, body FLU torque demand
+  Eigen::Vector3d rate_error = Eigen::Vector3d::Zero();             // rad/s, e2 = rate_cmd - rate
   Eigen::Vector3d rate_error_derivative = Eigen::Vector3d::Zero();  // rad/s^2, filtered e2_dot used
   Eigen::Vector3d v_pd = Eigen::Vector3d::Zero();  // rad/s^2, PD pseudo-control (eq. 19); PID: zero
   Eigen::Vector3d v_ad = Eigen::Vector3d::Zero();  // rad/s^2, adaptive vector (eq. 22); PID: zero

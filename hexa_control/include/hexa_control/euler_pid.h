@@ -22,8 +22,8 @@
 namespace hexa_control {
 
 struct EulerPidAttitudeGains {
-  Eigen::Vector3d k_theta{8.0, 8.0, 8.0};  // 1/s, diagonal of K_Theta. Closed-loop tuned.
-  bool euler_rate_feedforward = false;     // add Theta_dot_d to omega_d (not in the lecture)
+  Eigen::Vector3d k_theta{8.0, 8.0, 8.0};     // 1/s, diagonal of K_Theta. Closed-loop tuned.
+  bool euler_rate_feedforward = false;        // add Theta_dot_d to omega_d (not in the lecture)
   Eigen::Vector3d rate_limit{3.5, 3.5, 2.0};  // rad/s (> 0)
 };
 
@@ -47,10 +47,10 @@ struct RatePidGains {
   // N m/rad, K_wi: a compromise between the disturbance rejection and the overshoot it causes
   // on rate steps (measured trade-off in README.md).
   Eigen::Vector3d ki{15.0, 15.0, 15.0};
-  Eigen::Vector3d kd{0.1486, 0.14605, 0.0};  // N m s^2/rad, K_wd (yaw 0: see rate_di.h)
-  double derivative_filter_time_constant = 0.0;  // s (>= 0)
+  Eigen::Vector3d kd{0.1486, 0.14605, 0.0};       // N m s^2/rad, K_wd (yaw 0: see rate_di.h)
+  double derivative_filter_time_constant = 0.0;   // s (>= 0)
   Eigen::Vector3d integral_limit{2.0, 2.0, 1.0};  // N m, bound of |K_wi integral(e_w)|
-  double max_dt = kDefaultMaxDt;  // s
+  double max_dt = kDefaultMaxDt;                  // s
 };
 
 class RatePid : public RateController {

@@ -98,7 +98,7 @@ struct EulerAttitudeCommand {
 
 // Output of the rotation-matrix controller.
 struct RotationCommand {
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // R_d, body FLU -> world ENU
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();       // R_d, body FLU -> world ENU
   Eigen::Vector3d thrust_direction = Eigen::Vector3d::UnitZ();  // r3_d = R_d e3
   double roll = 0.0, pitch = 0.0, yaw = 0.0;  // rad, ZYX angles of R_d (for Euler attitude loops)
   double thrust = 0.0;                        // N
@@ -131,7 +131,7 @@ struct CascadeGains {
   Eigen::Vector3d velocity_p = Eigen::Vector3d(2.5, 2.5, 3.0);  // 1/s
   Eigen::Vector3d velocity_i = Eigen::Vector3d(0.6, 0.6, 1.0);  // 1/s^2
   Eigen::Vector3d velocity_d = Eigen::Vector3d::Zero();         // 1 (acceleration per m/s^2)
-  double integral_limit = 2.0;      // m (per-axis bound of int(e_v))
+  double integral_limit = 2.0;                                  // m (per-axis bound of int(e_v))
   double derivative_cutoff = 20.0;  // Hz, low-pass of d(e_v)/dt (<= 0: unfiltered)
   bool tilt_compensation = true;    // off = the lecture's form f_d = m (g + a_z)
 };
@@ -157,9 +157,9 @@ class VelocityCascade {
   void reset();
 
   struct Output {
-    Eigen::Vector3d velocity_d = Eigen::Vector3d::Zero();        // m/s
-    Eigen::Vector3d velocity_error = Eigen::Vector3d::Zero();    // m/s, e_v after saturation
-    Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();      // m/s^2, a (unsaturated)
+    Eigen::Vector3d velocity_d = Eigen::Vector3d::Zero();      // m/s
+    Eigen::Vector3d velocity_error = Eigen::Vector3d::Zero();  // m/s, e_v after saturation
+    Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();    // m/s^2, a (unsaturated)
     bool velocity_error_saturated = false;
   };
   // freeze_horizontal / freeze_vertical: the caller's output saturated at the last step, so the
@@ -220,17 +220,16 @@ enum class RotationConstruction {
 };
 
 enum class BranchSelection {
-  kHeading,         // body x along psi_d (cos(theta_d) >= 0); default
-  kClosestToCurrent // smallest rotation from the measured attitude
+  kHeading,          // body x along psi_d (cos(theta_d) >= 0); default
+  kClosestToCurrent  // smallest rotation from the measured attitude
 };
 
 class RotationMatrixPositionController {
  public:
-  RotationMatrixPositionController(const PositionPlantConstants& plant, const CascadeGains& gains,
-                                   const PositionLimits& limits,
-                                   RotationConstruction construction =
-                                       RotationConstruction::kLargeAngleEuler,
-                                   BranchSelection selection = BranchSelection::kHeading);
+  RotationMatrixPositionController(
+      const PositionPlantConstants& plant, const CascadeGains& gains, const PositionLimits& limits,
+      RotationConstruction construction = RotationConstruction::kLargeAngleEuler,
+      BranchSelection selection = BranchSelection::kHeading);
   void setGains(const CascadeGains& gains);
   void setLimits(const PositionLimits& limits);
   void setConstruction(RotationConstruction c) { construction_ = c; }

@@ -144,7 +144,7 @@ class RateDi : public RateController {
   Eigen::Vector3d v_ad_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d previous_rate_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d rate_derivative_ = Eigen::Vector3d::Zero();  // filtered d(omega)/dt
-  Eigen::Vector3d reference_rate_ = Eigen::Vector3d::Zero();       // omega_ref
+  Eigen::Vector3d reference_rate_ = Eigen::Vector3d::Zero();   // omega_ref
   Eigen::Vector3d reference_previous_rate_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d reference_acceleration_ = Eigen::Vector3d::Zero();  // omega_ref'
   Eigen::Vector3d previous_rate_cmd_ = Eigen::Vector3d::Zero();

@@ -74,9 +74,9 @@ Eigen::Vector3d thrustDirectionEnu(const Eigen::Vector3d& accel_d, double gravit
 Eigen::Matrix3d desiredRotationSmallAngle(const Eigen::Vector3d& r3_d, double yaw_d);
 
 struct EulerSolution {
-  double roll = 0.0;   // rad, phi_d
-  double pitch = 0.0;  // rad, theta_d
-  double yaw = 0.0;    // rad, psi_d (input, wrapped)
+  double roll = 0.0;                                       // rad, phi_d
+  double pitch = 0.0;                                      // rad, theta_d
+  double yaw = 0.0;                                        // rad, psi_d (input, wrapped)
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // Rz Ry Rx of the three angles
 };
 

@@ -24,22 +24,23 @@
 namespace hexa_control {
 
 struct StepMetrics {
-  double initial = std::numeric_limits<double>::quiet_NaN();   // y0
-  double target = std::numeric_limits<double>::quiet_NaN();    // y1
+  double initial = std::numeric_limits<double>::quiet_NaN();    // y0
+  double target = std::numeric_limits<double>::quiet_NaN();     // y1
   double rise_time = std::numeric_limits<double>::quiet_NaN();  // s, 10-90 %
   double overshoot_percent = std::numeric_limits<double>::quiet_NaN();
   double settling_time = std::numeric_limits<double>::quiet_NaN();  // s after t_step
-  double steady_state_error = std::numeric_limits<double>::quiet_NaN();  // signal units, y1 - mean(y)
+  double steady_state_error =
+      std::numeric_limits<double>::quiet_NaN();  // signal units, y1 - mean(y)
   double steady_state_error_percent = std::numeric_limits<double>::quiet_NaN();  // of |A|
   double steady_state_max_abs_error = std::numeric_limits<double>::quiet_NaN();  // signal units
 };
 
 struct StepWindow {
-  double t_step = 0.0;     // s, time of the step command
-  double t_end = 0.0;      // s, end of the evaluation window (exclusive of later steps)
-  double target = 0.0;     // y1, the commanded value after the step
+  double t_step = 0.0;          // s, time of the step command
+  double t_end = 0.0;           // s, end of the evaluation window (exclusive of later steps)
+  double target = 0.0;          // y1, the commanded value after the step
   double settling_band = 0.02;  // fraction of |A|
-  double ss_window = 0.1;  // s, averaging window for the steady-state error, ending at t_end
+  double ss_window = 0.1;       // s, averaging window for the steady-state error, ending at t_end
   // y0: NaN = take the sample at or just before t_step.
   double initial = std::numeric_limits<double>::quiet_NaN();
 };
@@ -56,7 +57,7 @@ CouplingMetrics computeCoupling(const std::vector<double>& t, const std::vector<
                                 double t_step, double t_end, double y_ref, double recovery_band);
 
 // Max |y - y_ref| over [t0, t1].
-double maxDeviation(const std::vector<double>& t, const std::vector<double>& y, double t0, double t1,
-                    double y_ref);
+double maxDeviation(const std::vector<double>& t, const std::vector<double>& y, double t0,
+                    double t1, double y_ref);
 
 }  // namespace hexa_control

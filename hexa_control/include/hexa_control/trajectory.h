@@ -55,7 +55,8 @@ class SetpointTrajectory : public Trajectory {
 // for speed > 0 (clockwise for speed < 0). The tangential speed ramps linearly from 0 to
 // `speed` over `ramp_time` (0 = start at full speed), so the reference starts at rest:
 //   phase(t) = phase0 + w t^2 / (2 T)  (t < T),   phase0 + w (t - T/2)  (t >= T),  w = speed / r.
-// Feed-forward: v = r phase' (-sin, cos, 0), a = r phase'' (-sin, cos, 0) - r phase'^2 (cos, sin, 0).
+// Feed-forward: v = r phase' (-sin, cos, 0), a = r phase'' (-sin, cos, 0) - r phase'^2 (cos, sin,
+// 0).
 class CircleTrajectory : public Trajectory {
  public:
   CircleTrajectory(const Eigen::Vector3d& center, double radius, double speed, double phase0,

@@ -30,7 +30,8 @@ void AltitudePid::setGains(const AltitudeGains& g) {
           "acceleration limits must be finite and > 0");
   require(std::isfinite(g.min_tilt_cosine) && g.min_tilt_cosine > 0.0 && g.min_tilt_cosine <= 1.0,
           "min_tilt_cosine must be in (0, 1]");
-  require(finiteNonNegative(g.thrust_min) && finitePositive(g.thrust_max) && g.thrust_min < g.thrust_max,
+  require(finiteNonNegative(g.thrust_min) && finitePositive(g.thrust_max) &&
+              g.thrust_min < g.thrust_max,
           "thrust limits must satisfy 0 <= thrust_min < thrust_max");
   require(finitePositive(g.max_dt), "max_dt must be finite and > 0");
   gains_ = g;
@@ -54,7 +55,8 @@ AltitudeOutput AltitudePid::evaluate(const AltitudeInput& in, double integral) c
   out.error = in.altitude_cmd - in.altitude;
   const double a = gains_.kp * out.error + gains_.ki * integral - gains_.kd * in.vertical_velocity;
   out.acceleration = std::clamp(a, -gains_.max_descent_acceleration, gains_.max_climb_acceleration);
-  const double thrust = model_.mass * (model_.gravity + out.acceleration) / tiltCosine(in.roll, in.pitch);
+  const double thrust =
+      model_.mass * (model_.gravity + out.acceleration) / tiltCosine(in.roll, in.pitch);
   out.thrust = std::clamp(thrust, gains_.thrust_min, gains_.thrust_max);
   out.saturated = out.acceleration != a || out.thrust != thrust;
   return out;
@@ -62,7 +64,8 @@ AltitudeOutput AltitudePid::evaluate(const AltitudeInput& in, double integral) c
 
 AltitudeOutput AltitudePid::update(const AltitudeInput& in, double dt) {
   require(std::isfinite(in.altitude_cmd) && std::isfinite(in.altitude) &&
-              std::isfinite(in.vertical_velocity) && std::isfinite(in.roll) && std::isfinite(in.pitch),
+              std::isfinite(in.vertical_velocity) && std::isfinite(in.roll) &&
+              std::isfinite(in.pitch),
           "inputs must be finite");
   const bool advance = usableDt(dt, gains_.max_dt) && !in.state_stale;
   if (advance && gains_.ki > 0.0) {
@@ -70,10 +73,14 @@ AltitudeOutput AltitudePid::update(const AltitudeInput& in, double dt) {
     // the error pushes it (anti-windup).
     const AltitudeOutput before = evaluate(in, integral_);
     const bool pushes_up = before.error > 0.0;
-    const double a_raw = gains_.kp * before.error + gains_.ki * integral_ - gains_.kd * in.vertical_velocity;
-    const double thrust_raw = model_.mass * (model_.gravity + before.acceleration) / tiltCosine(in.roll, in.pitch);
-    const bool clipped_high = a_raw > gains_.max_climb_acceleration || thrust_raw > gains_.thrust_max;
-    const bool clipped_low = a_raw < -gains_.max_descent_acceleration || thrust_raw < gains_.thrust_min;
+    const double a_raw =
+        gains_.kp * before.error + gains_.ki * integral_ - gains_.kd * in.vertical_velocity;
+    const double thrust_raw =
+        model_.mass * (model_.gravity + before.acceleration) / tiltCosine(in.roll, in.pitch);
+    const bool clipped_high =
+        a_raw > gains_.max_climb_acceleration || thrust_raw > gains_.thrust_max;
+    const bool clipped_low =
+        a_raw < -gains_.max_descent_acceleration || thrust_raw < gains_.thrust_min;
     if (!((clipped_high && pushes_up) || (clipped_low && !pushes_up)))
       integral_ = clampIntegral(integral_ + before.error * dt);
   }
@@ -81,7 +88,8 @@ AltitudeOutput AltitudePid::update(const AltitudeInput& in, double dt) {
 }
 
 void AltitudePid::initializeFromThrust(double thrust, double roll, double pitch) {
-  require(std::isfinite(thrust) && std::isfinite(roll) && std::isfinite(pitch), "inputs must be finite");
+  require(std::isfinite(thrust) && std::isfinite(roll) && std::isfinite(pitch),
+          "inputs must be finite");
   if (gains_.ki <= 0.0) return;
   const double a = thrust * tiltCosine(roll, pitch) / model_.mass - model_.gravity;
   integral_ = clampIntegral(a / gains_.ki);

@@ -33,8 +33,8 @@ Eigen::Matrix3d bodyRatesFromEulerRates(double roll, double pitch) {
   const double sp = std::sin(roll), cp = std::cos(roll);
   const double st = std::sin(pitch), ct = std::cos(pitch);
   Eigen::Matrix3d w;
-  w << 1.0, 0.0, -st,      //
-      0.0, cp, ct * sp,    //
+  w << 1.0, 0.0, -st,    //
+      0.0, cp, ct * sp,  //
       0.0, -sp, ct * cp;
   return w;
 }

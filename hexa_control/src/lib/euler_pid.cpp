@@ -27,7 +27,7 @@ void EulerPidAttitude::setGains(const EulerPidAttitudeGains& g) {
 
 AttitudeOutput EulerPidAttitude::update(const AttitudeInput& in, double /*dt*/) {
   AttitudeOutput out;
-  out.euler_error = eulerError(in.euler_cmd, in.euler);  // = -e_Theta of the lecture
+  out.euler_error = eulerError(in.euler_cmd, in.euler);         // = -e_Theta of the lecture
   out.rate_cmd = gains_.k_theta.cwiseProduct(out.euler_error);  // omega_d = -K_Theta e_Theta
   if (gains_.euler_rate_feedforward) out.rate_cmd += in.euler_rate_cmd;
   for (int i = 0; i < 3; ++i) {
@@ -44,8 +44,9 @@ void RatePid::setGains(const RatePidGains& g) {
   require(positive(g.kp), "RatePid: kp must be finite and > 0");
   require(nonNegative(g.ki), "RatePid: ki must be finite and >= 0");
   require(nonNegative(g.kd), "RatePid: kd must be finite and >= 0");
-  require(std::isfinite(g.derivative_filter_time_constant) && g.derivative_filter_time_constant >= 0.0,
-          "RatePid: derivative_filter_time_constant must be finite and >= 0");
+  require(
+      std::isfinite(g.derivative_filter_time_constant) && g.derivative_filter_time_constant >= 0.0,
+      "RatePid: derivative_filter_time_constant must be finite and >= 0");
   require(nonNegative(g.integral_limit), "RatePid: integral_limit must be finite and >= 0");
   require(std::isfinite(g.max_dt) && g.max_dt > 0.0, "RatePid: max_dt must be finite and > 0");
   gains_ = g;
@@ -59,7 +60,8 @@ void RatePid::reset() {
 }
 
 RateOutput RatePid::update(const RateInput& in, double dt) {
-  require(in.rate_cmd.allFinite() && in.rate.allFinite(), "RatePid: rate_cmd and rate must be finite");
+  require(in.rate_cmd.allFinite() && in.rate.allFinite(),
+          "RatePid: rate_cmd and rate must be finite");
   RateOutput out;
   const bool advance = usableDt(dt, gains_.max_dt) && !in.state_stale;
   const bool gap = std::isfinite(dt) && dt > gains_.max_dt && !in.state_stale;

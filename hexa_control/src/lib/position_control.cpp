@@ -134,8 +134,8 @@ VelocityCascade::Output VelocityCascade::update(const PositionReference& ref,
   out.velocity_d = gains_.position_p.cwiseProduct(ref.position - meas.position) + ref.velocity;
   const Eigen::Vector3d raw_error = meas.velocity - out.velocity_d;
   Eigen::Vector3d e;
-  e.head<2>() = saturate(Eigen::Vector2d(raw_error.head<2>()), limits.horizontal_velocity_error,
-                         limits.mode);
+  e.head<2>() =
+      saturate(Eigen::Vector2d(raw_error.head<2>()), limits.horizontal_velocity_error, limits.mode);
   e.z() = sat(raw_error.z(), limits.vertical_velocity_error);
   out.velocity_error = e;
   out.velocity_error_saturated = (e - raw_error).norm() > 1e-12;
@@ -326,8 +326,7 @@ RotationCommand RotationMatrixPositionController::fromAcceleration(
 }
 
 RotationCommand RotationMatrixPositionController::update(const PositionReference& ref,
-                                                         const PositionMeasurement& meas,
-                                                         double dt,
+                                                         const PositionMeasurement& meas, double dt,
                                                          const Eigen::Matrix3d& current_attitude) {
   if (!inputsFinite(ref, meas) || !current_attitude.allFinite()) {
     RotationCommand c;

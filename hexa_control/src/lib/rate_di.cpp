@@ -26,7 +26,8 @@ void RateModel::validate() const {
           "inertia must be symmetric");
   Eigen::LLT<Eigen::Matrix3d> llt(inertia);
   require(llt.info() == Eigen::Success, "inertia must be positive definite");
-  require(std::isfinite(rotor_inertia) && rotor_inertia >= 0.0, "rotor_inertia must be finite and >= 0");
+  require(std::isfinite(rotor_inertia) && rotor_inertia >= 0.0,
+          "rotor_inertia must be finite and >= 0");
   require(std::isfinite(actuator_time_constant) && actuator_time_constant >= 0.0,
           "actuator_time_constant must be finite and >= 0");
   for (int i = 0; i < spin.size(); ++i)
@@ -46,8 +47,9 @@ void RateDi::setModel(const RateModel& model) {
 void RateDi::setGains(const RateDiGains& g) {
   require(allFinite(g.kp) && (g.kp.array() > 0.0).all(), "kp must be finite and > 0");
   require(allFinite(g.kd) && (g.kd.array() >= 0.0).all(), "kd must be finite and >= 0");
-  require(std::isfinite(g.derivative_filter_time_constant) && g.derivative_filter_time_constant >= 0.0,
-          "derivative_filter_time_constant must be finite and >= 0");
+  require(
+      std::isfinite(g.derivative_filter_time_constant) && g.derivative_filter_time_constant >= 0.0,
+      "derivative_filter_time_constant must be finite and >= 0");
   require(allFinite(g.gamma) && (g.gamma.array() >= 0.0).all(), "gamma must be finite and >= 0");
   require(allFinite(g.v_ad_limit) && (g.v_ad_limit.array() > 0.0).all(),
           "v_ad_limit must be finite and > 0");

@@ -92,8 +92,8 @@ EulerBranches desiredEulerLargeAngle(const Eigen::Vector3d& r3_d, double yaw_d) 
   const double a11 = r3.x(), a12 = r3.y(), a13 = r3.z();
   const double psi = wrapToPi(yaw_d);
   const double c = std::cos(psi), s = std::sin(psi);
-  const double along = c * a11 + s * a12;    // sin(theta) cos(phi)
-  const double across = s * a11 - c * a12;   // sin(phi)
+  const double along = c * a11 + s * a12;   // sin(theta) cos(phi)
+  const double across = s * a11 - c * a12;  // sin(phi)
 
   EulerBranches out;
   const double phi0 = std::asin(std::clamp(across, -1.0, 1.0));

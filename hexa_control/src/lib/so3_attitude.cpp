@@ -37,8 +37,7 @@ bool isRotation(const Eigen::Matrix3d& r, double tolerance) {
   return orth <= tolerance && r.determinant() > 0.0;
 }
 
-So3AttitudeController::So3AttitudeController(const Eigen::Matrix3d& inertia,
-                                             const So3Gains& gains)
+So3AttitudeController::So3AttitudeController(const Eigen::Matrix3d& inertia, const So3Gains& gains)
     : inertia_(inertia) {
   if (!inertia.allFinite() || (inertia - inertia.transpose()).cwiseAbs().maxCoeff() > 1e-9 ||
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertia).eigenvalues().minCoeff() <= 0.0) {

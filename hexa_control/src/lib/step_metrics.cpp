@@ -23,8 +23,8 @@ double valueAt(const std::vector<double>& t, const std::vector<double>& y, doubl
 }
 
 // First time in [t0, t1] at which s(y - y0) >= level, linearly interpolated. NaN if never.
-double firstCrossing(const std::vector<double>& t, const std::vector<double>& y, double t0, double t1,
-                     double y0, double s, double level) {
+double firstCrossing(const std::vector<double>& t, const std::vector<double>& y, double t0,
+                     double t1, double y0, double s, double level) {
   for (size_t k = 1; k < t.size(); ++k) {
     if (t[k] < t0) continue;
     if (t[k] > t1) break;
@@ -78,8 +78,8 @@ StepMetrics computeStepMetrics(const std::vector<double>& t, const std::vector<d
   return m;
 }
 
-CouplingMetrics computeCoupling(const std::vector<double>& t, const std::vector<double>& y, double t_step,
-                                double t_end, double y_ref, double recovery_band) {
+CouplingMetrics computeCoupling(const std::vector<double>& t, const std::vector<double>& y,
+                                double t_step, double t_end, double y_ref, double recovery_band) {
   checkSeries(t, y);
   CouplingMetrics c;
   double peak = 0.0, last_outside = -1.0;
@@ -96,8 +96,8 @@ CouplingMetrics computeCoupling(const std::vector<double>& t, const std::vector<
   return c;
 }
 
-double maxDeviation(const std::vector<double>& t, const std::vector<double>& y, double t0, double t1,
-                    double y_ref) {
+double maxDeviation(const std::vector<double>& t, const std::vector<double>& y, double t0,
+                    double t1, double y_ref) {
   checkSeries(t, y);
   double d = 0.0;
   for (size_t k = 0; k < t.size(); ++k)

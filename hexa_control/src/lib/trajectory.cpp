@@ -226,9 +226,9 @@ TrajectorySample PathFollower::update(const Eigen::Vector3d& position) {
   gamma_ = std::max(gamma_, path_.project(position, gamma_, gamma_ + options_.search_window));
   const double gamma_ref = std::min(gamma_ + options_.lookahead, path_.length());
   const double v_next = path_.lastSegment(gamma_ref) ? 0.0 : options_.corner_speed;
-  const double speed =
-      std::min(options_.speed, std::sqrt(v_next * v_next + 2.0 * options_.deceleration *
-                                                               path_.distanceToNextWaypoint(gamma_ref)));
+  const double speed = std::min(
+      options_.speed, std::sqrt(v_next * v_next + 2.0 * options_.deceleration *
+                                                      path_.distanceToNextWaypoint(gamma_ref)));
   TrajectorySample s;
   s.position = path_.point(gamma_ref);
   s.velocity = speed * path_.tangent(gamma_ref);

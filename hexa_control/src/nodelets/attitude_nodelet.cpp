@@ -13,12 +13,12 @@
 #include <optional>
 #include <string>
 
-#include <boost/make_shared.hpp>
-#include <boost/thread/recursive_mutex.hpp>
 #include <dynamic_reconfigure/server.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <boost/make_shared.hpp>
+#include <boost/thread/recursive_mutex.hpp>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <hexa_msgs/AttitudeSetpoint.h>
 #include <hexa_msgs/ControllerStatus.h>
@@ -48,7 +48,9 @@ struct AttitudeSettings {
   AltitudeGains altitude;
   double thrust_max_fraction = 1.0;
 
-  const Eigen::Vector3d& rateLimit() const { return controller == "pid" ? pid.rate_limit : di.rate_limit; }
+  const Eigen::Vector3d& rateLimit() const {
+    return controller == "pid" ? pid.rate_limit : di.rate_limit;
+  }
 };
 
 // Controllers and the memory that goes with them (copyable for the bumpless transfer).
@@ -64,7 +66,8 @@ struct AttitudeStepOutput {
   std::optional<AltitudeOutput> altitude;  // when the altitude loop gave the thrust
 };
 
-static AttitudeStepOutput runStage(AttitudeStage& st, const AttitudeSettings& s, const hexa_msgs::AttitudeSetpoint& sp,
+static AttitudeStepOutput runStage(AttitudeStage& st, const AttitudeSettings& s,
+                                   const hexa_msgs::AttitudeSetpoint& sp,
                                    const hexa_msgs::PlantState& x, double dt) {
   AttitudeStepOutput out;
   AttitudeInput ai;
@@ -72,7 +75,8 @@ static AttitudeStepOutput runStage(AttitudeStage& st, const AttitudeSettings& s,
   ai.euler_rate_cmd = hexa_msgs::toEigen(sp.euler_rate);
   ai.euler = hexa_msgs::toEigen(x.euler);
   out.attitude = s.controller == "pid" ? st.pid.update(ai, dt) : st.di.update(ai, dt);
-  const double thrust = st.thrust.update(sp.thrust_mode, sp.thrust, sp.altitude, x, dt, out.altitude);
+  const double thrust =
+      st.thrust.update(sp.thrust_mode, sp.thrust, sp.altitude, x, dt, out.altitude);
   out.y << out.attitude.rate_cmd, thrust;
   return out;
 }
@@ -96,8 +100,8 @@ class AttitudeNodelet : public nodelet::Nodelet {
       max_dt_ = nc::readMaxDt(pnh);
       initial_altitude_ = nc::readInitialAltitude(pnh, limits_);
       body_frame_ = nc::readBodyFrame(pnh);
-      stage_ = std::make_unique<AttitudeStage>(
-          AttitudeStage{AttitudeDi(), EulerPidAttitude(), nc::ThrustLoop(altitudeModelFromVehicle(vehicle_))});
+      stage_ = std::make_unique<AttitudeStage>(AttitudeStage{
+          AttitudeDi(), EulerPidAttitude(), nc::ThrustLoop(altitudeModelFromVehicle(vehicle_))});
     } catch (const std::exception& e) {
       NODELET_FATAL("hexa_control/Attitude: %s", e.what());
       throw;
@@ -109,10 +113,11 @@ class AttitudeNodelet : public nodelet::Nodelet {
     // The server reads every tunable from the parameter server, clamps it to the .cfg bounds and
     // calls onReconfigure at once (the values in force from the first step; `dynparam get`).
     reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh);
-    reconfigure_->setCallback(boost::bind(&AttitudeNodelet::onReconfigure, this, boost::placeholders::_1,
-                                          boost::placeholders::_2));
+    reconfigure_->setCallback(boost::bind(&AttitudeNodelet::onReconfigure, this,
+                                          boost::placeholders::_1, boost::placeholders::_2));
     if (!in_force_) {
-      NODELET_FATAL("hexa_control/Attitude: the initial parameters were refused (see the error above)");
+      NODELET_FATAL(
+          "hexa_control/Attitude: the initial parameters were refused (see the error above)");
       throw std::invalid_argument("hexa_control/Attitude: invalid initial parameters");
     }
     {
@@ -122,9 +127,10 @@ class AttitudeNodelet : public nodelet::Nodelet {
     }
 
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-    state_sub_ = nh.subscribe(hexa_msgs::topics::kState, 10, &AttitudeNodelet::onState, this, hints);
-    setpoint_sub_ =
-        nh.subscribe(hexa_msgs::topics::kAttitudeSetpoint, 10, &AttitudeNodelet::onSetpoint, this, hints);
+    state_sub_ =
+        nh.subscribe(hexa_msgs::topics::kState, 10, &AttitudeNodelet::onState, this, hints);
+    setpoint_sub_ = nh.subscribe(hexa_msgs::topics::kAttitudeSetpoint, 10,
+                                 &AttitudeNodelet::onSetpoint, this, hints);
     NODELET_INFO("hexa_control/Attitude: %s, controller %s, %s setpoint, %s", vehicle_.name.c_str(),
                  in_force_->controller.c_str(), setpoint_stream_ ? "streamed" : "user (held)",
                  lockstep_ ? "lockstep" : "free-running");
@@ -161,7 +167,8 @@ class AttitudeNodelet : public nodelet::Nodelet {
     c.bumpless_time = s.bumpless_time;
     c.K_phi = s.di.bandwidth(0), c.K_theta = s.di.bandwidth(1), c.K_psi = s.di.bandwidth(2);
     c.euler_rate_feedforward = s.di.euler_rate_feedforward;
-    c.pid_K_phi = s.pid.k_theta(0), c.pid_K_theta = s.pid.k_theta(1), c.pid_K_psi = s.pid.k_theta(2);
+    c.pid_K_phi = s.pid.k_theta(0), c.pid_K_theta = s.pid.k_theta(1),
+    c.pid_K_psi = s.pid.k_theta(2);
     c.pid_euler_rate_feedforward = s.pid.euler_rate_feedforward;
     c.rate_limit_roll = s.di.rate_limit(0), c.rate_limit_pitch = s.di.rate_limit(1);
     c.rate_limit_yaw = s.di.rate_limit(2);
@@ -183,7 +190,8 @@ class AttitudeNodelet : public nodelet::Nodelet {
       EulerPidAttitude pid_check(s.pid);
       AltitudePid altitude_check(altitudeModelFromVehicle(vehicle_), s.altitude);
     } catch (const std::exception& e) {
-      NODELET_ERROR("hexa_control/Attitude: reconfigure refused, previous values stay in force: %s", e.what());
+      NODELET_ERROR("hexa_control/Attitude: reconfigure refused, previous values stay in force: %s",
+                    e.what());
       if (in_force_) configFromSettings(*in_force_, config);
       return;
     }
@@ -219,7 +227,8 @@ class AttitudeNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     std::string warning;
     const nc::StateGuard::Use use = guard_.triage(*msg, last_output_ != nullptr, warning);
-    if (use == nc::StateGuard::Use::kResendAnswer) rate_pub_.publish(last_output_);  // not recomputed
+    if (use == nc::StateGuard::Use::kResendAnswer)
+      rate_pub_.publish(last_output_);  // not recomputed
     if (use == nc::StateGuard::Use::kDrop) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
     if (use != nc::StateGuard::Use::kCompute) return;
     if (setpoint_stream_ && lockstep_) {
@@ -238,9 +247,9 @@ class AttitudeNodelet : public nodelet::Nodelet {
       return;
     }
     ++rejected_setpoints_;
-    NODELET_WARN_THROTTLE(1.0,
-                          "attitude_setpoint refused (%s): holding the last valid setpoint (%lu refused so far)",
-                          bad.c_str(), static_cast<unsigned long>(rejected_setpoints_));
+    NODELET_WARN_THROTTLE(
+        1.0, "attitude_setpoint refused (%s): holding the last valid setpoint (%lu refused so far)",
+        bad.c_str(), static_cast<unsigned long>(rejected_setpoints_));
   }
 
   // ---------------------------------------------------------------- one step (under mutex_)
@@ -262,18 +271,21 @@ class AttitudeNodelet : public nodelet::Nodelet {
       NODELET_WARN_THROTTLE(1.0, "%s", timing_.lateMessage("attitude_setpoint", x).c_str());
 
     std::string error;
-    auto previous = nc::applyPending(pending_, *stage_, active_, [this](const AttitudeSettings& s) { applySettings(s); },
-                                     error);
-    if (!error.empty()) NODELET_ERROR("hexa_control/Attitude: settings not applied: %s", error.c_str());
+    auto previous = nc::applyPending(
+        pending_, *stage_, active_, [this](const AttitudeSettings& s) { applySettings(s); }, error);
+    if (!error.empty())
+      NODELET_ERROR("hexa_control/Attitude: settings not applied: %s", error.c_str());
     const AttitudeStepOutput out = runStage(*stage_, active_, held_, x, dt);
-    if (previous) fade_.addJump(runStage(previous->stage, previous->settings, held_, x, dt).y - out.y);
+    if (previous)
+      fade_.addJump(runStage(previous->stage, previous->settings, held_, x, dt).y - out.y);
     Eigen::Vector4d y = out.y + fade_.take(dt, active_.bumpless_time);
     const Eigen::Vector3d& limit = active_.rateLimit();
     for (int i = 0; i < 3; ++i) y(i) = std::clamp(y(i), -limit(i), limit(i));
     y(3) = std::clamp(y(3), 0.0, max_total_thrust_);
     if (!y.allFinite()) {  // cannot happen with finite inputs; never publish it
-      NODELET_ERROR_THROTTLE(1.0, "non-finite rate command at step %lu replaced by zero rates and hover thrust",
-                             static_cast<unsigned long>(x.step));
+      NODELET_ERROR_THROTTLE(
+          1.0, "non-finite rate command at step %lu replaced by zero rates and hover thrust",
+          static_cast<unsigned long>(x.step));
       y << 0.0, 0.0, 0.0, vehicle_.mass * vehicle_.gravity;
     }
 
@@ -296,7 +308,8 @@ class AttitudeNodelet : public nodelet::Nodelet {
     status->stage = "attitude";
     status->attitude_error = hexa_msgs::toVector3Msg(out.attitude.euler_error);
     status->rate_command = cmd->body_rate;
-    status->rate_error = hexa_msgs::toVector3Msg(y.head<3>() - hexa_msgs::toEigen(x.angular_velocity));
+    status->rate_error =
+        hexa_msgs::toVector3Msg(y.head<3>() - hexa_msgs::toEigen(x.angular_velocity));
     status->altitude_error = out.altitude ? out.altitude->error : 0.0;
     status->thrust = y(3);
     status->rejected_setpoints = rejected_setpoints_;
@@ -320,7 +333,8 @@ class AttitudeNodelet : public nodelet::Nodelet {
   std::optional<AttitudeSettings> in_force_;
   nc::BumplessFade<4> fade_;
   nc::StateGuard guard_;
-  hexa_msgs::RateSetpoint::ConstPtr last_output_;  // answer of the last computed step (re-sent on a republish)
+  hexa_msgs::RateSetpoint::ConstPtr
+      last_output_;  // answer of the last computed step (re-sent on a republish)
   hexa_msgs::StepPairing<StatePtr, SetpointPtr> pairing_;
   hexa_msgs::AttitudeSetpoint held_;
   nc::SetpointTiming timing_;

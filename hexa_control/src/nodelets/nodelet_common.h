@@ -14,8 +14,8 @@
 #include <string>
 #include <utility>
 
-#include <Eigen/Core>
 #include <ros/ros.h>
+#include <Eigen/Core>
 
 #include <hexa_model/ros/vehicle_param.h>
 #include <hexa_model/vehicle_params.h>
@@ -40,7 +40,8 @@ constexpr double kReactivationDt = 1e9;
 inline double readMaxDt(ros::NodeHandle& pnh) {
   double max_dt = kDefaultMaxDt;
   pnh.param("max_dt", max_dt, kDefaultMaxDt);
-  if (!(std::isfinite(max_dt) && max_dt > 0.0)) throw std::invalid_argument("~max_dt must be > 0 s");
+  if (!(std::isfinite(max_dt) && max_dt > 0.0))
+    throw std::invalid_argument("~max_dt must be > 0 s");
   return max_dt;
 }
 
@@ -55,12 +56,12 @@ inline std::string readBodyFrame(ros::NodeHandle& pnh) {
 // sanity bounds, not flight envelopes: the controllers' own limits (rate limits, thrust
 // limits) still apply to every accepted setpoint.
 struct SetpointLimits {
-  double max_tilt = M_PI / 3.0;      // rad, |roll|, |pitch| of an attitude setpoint
-  double max_yaw = 2.0 * M_PI;       // rad, |yaw| (it is wrapped; more is most likely degrees)
-  double max_rate = 10.0;            // rad/s, |P|, |Q|, |R| and |Euler-rate feed-forward|
-  double min_altitude = -1.0;        // m, world ENU z
-  double max_altitude = 1000.0;      // m
-  double max_thrust = 0.0;           // N, direct thrust (set to n c_T w_max^2 of the airframe)
+  double max_tilt = M_PI / 3.0;  // rad, |roll|, |pitch| of an attitude setpoint
+  double max_yaw = 2.0 * M_PI;   // rad, |yaw| (it is wrapped; more is most likely degrees)
+  double max_rate = 10.0;        // rad/s, |P|, |Q|, |R| and |Euler-rate feed-forward|
+  double min_altitude = -1.0;    // m, world ENU z
+  double max_altitude = 1000.0;  // m
+  double max_thrust = 0.0;       // N, direct thrust (set to n c_T w_max^2 of the airframe)
 };
 
 // Reads ~max_tilt_setpoint, ~max_rate_setpoint, ~min_altitude_setpoint, ~max_altitude_setpoint.
@@ -76,7 +77,8 @@ inline SetpointLimits readSetpointLimits(ros::NodeHandle& pnh, double max_thrust
     throw std::invalid_argument("~max_tilt_setpoint must be in (0, pi/2) rad");
   if (!(l.max_rate > 0.0 && std::isfinite(l.max_rate)))
     throw std::invalid_argument("~max_rate_setpoint must be finite and > 0 rad/s");
-  if (!(std::isfinite(l.min_altitude) && std::isfinite(l.max_altitude) && l.min_altitude < l.max_altitude))
+  if (!(std::isfinite(l.min_altitude) && std::isfinite(l.max_altitude) &&
+        l.min_altitude < l.max_altitude))
     throw std::invalid_argument("~min_altitude_setpoint < ~max_altitude_setpoint (m) required");
   if (!(l.max_thrust > 0.0 && std::isfinite(l.max_thrust)))
     throw std::invalid_argument("the airframe's maximum thrust must be finite and > 0");
@@ -96,7 +98,8 @@ inline std::optional<double> readInitialAltitude(ros::NodeHandle& pnh, const Set
   double z = 0.0;
   pnh.getParam("initial_altitude", z);
   if (!std::isfinite(z) || z < l.min_altitude || z > l.max_altitude)
-    throw std::invalid_argument(outside("~initial_altitude (m)", z, l.min_altitude, l.max_altitude));
+    throw std::invalid_argument(
+        outside("~initial_altitude (m)", z, l.min_altitude, l.max_altitude));
   return z;
 }
 
@@ -111,23 +114,28 @@ inline std::string checkThrustSource(std::uint8_t mode, double altitude, double 
   }
   if (mode == hexa_msgs::RateSetpoint::THRUST_DIRECT) {
     if (!std::isfinite(thrust)) return "thrust is not finite";
-    if (thrust < 0.0 || thrust > l.max_thrust) return outside("thrust (N)", thrust, 0.0, l.max_thrust);
+    if (thrust < 0.0 || thrust > l.max_thrust)
+      return outside("thrust (N)", thrust, 0.0, l.max_thrust);
     return "";
   }
-  return "thrust_mode " + std::to_string(mode) + " is neither THRUST_FROM_ALTITUDE (0) nor THRUST_DIRECT (1)";
+  return "thrust_mode " + std::to_string(mode) +
+         " is neither THRUST_FROM_ALTITUDE (0) nor THRUST_DIRECT (1)";
 }
 
 // Empty when the attitude setpoint is acceptable, else the reason.
-inline std::string checkAttitudeSetpoint(const hexa_msgs::AttitudeSetpoint& m, const SetpointLimits& l) {
+inline std::string checkAttitudeSetpoint(const hexa_msgs::AttitudeSetpoint& m,
+                                         const SetpointLimits& l) {
   if (!std::isfinite(m.roll) || !std::isfinite(m.pitch) || !std::isfinite(m.yaw))
     return "roll/pitch/yaw not finite";
   if (std::abs(m.roll) > l.max_tilt) return outside("roll (rad)", m.roll, -l.max_tilt, l.max_tilt);
-  if (std::abs(m.pitch) > l.max_tilt) return outside("pitch (rad)", m.pitch, -l.max_tilt, l.max_tilt);
+  if (std::abs(m.pitch) > l.max_tilt)
+    return outside("pitch (rad)", m.pitch, -l.max_tilt, l.max_tilt);
   if (std::abs(m.yaw) > l.max_yaw) return outside("yaw (rad)", m.yaw, -l.max_yaw, l.max_yaw);
   if (!hexa_msgs::allFinite(m.euler_rate)) return "euler_rate not finite";
   const Eigen::Vector3d r = hexa_msgs::toEigen(m.euler_rate);
   if (r.cwiseAbs().maxCoeff() > l.max_rate)
-    return outside("euler_rate component (rad/s)", r.cwiseAbs().maxCoeff(), -l.max_rate, l.max_rate);
+    return outside("euler_rate component (rad/s)", r.cwiseAbs().maxCoeff(), -l.max_rate,
+                   l.max_rate);
   return checkThrustSource(m.thrust_mode, m.altitude, m.thrust, l);
 }
 
@@ -204,19 +212,21 @@ class StateGuard {
   // `warning` says why (the caller logs it, throttled). Counts every state that is not kCompute.
   Use triage(const hexa_msgs::PlantState& s, bool have_answer, std::string& warning) {
     std::string bad = checkState(s);
-    if (bad.empty() && reads_orientation_ && !hexa_msgs::allFinite(s.orientation)) bad = "orientation not finite";
+    if (bad.empty() && reads_orientation_ && !hexa_msgs::allFinite(s.orientation))
+      bad = "orientation not finite";
     if (!bad.empty()) {
       ++not_used_;
-      warning = "state step " + std::to_string(s.step) + " not used (" + bad + "); " + std::to_string(not_used_) +
-                " states not used so far";
+      warning = "state step " + std::to_string(s.step) + " not used (" + bad + "); " +
+                std::to_string(not_used_) + " states not used so far";
       return Use::kDrop;
     }
     const Verdict verdict = check(s);
     if (verdict == Verdict::kFresh) return Use::kCompute;
     ++not_used_;
     if (have_answer && isRepeatOfLast(s)) return Use::kResendAnswer;
-    warning = "state step " + std::to_string(s.step) + " not used: " + verdictName(verdict) + " (last computed step " +
-              std::to_string(last_step_) + "); " + std::to_string(not_used_) + " stale so far";
+    warning = "state step " + std::to_string(s.step) + " not used: " + verdictName(verdict) +
+              " (last computed step " + std::to_string(last_step_) + "); " +
+              std::to_string(not_used_) + " stale so far";
     return Use::kDrop;
   }
 
@@ -230,7 +240,8 @@ class StateGuard {
   // Records s as computed; returns dt = stamp(s) - stamp(previous computed state) in s, or NaN
   // for the first state (the library then integrates nothing, controller.h).
   double accept(const hexa_msgs::PlantState& s) {
-    const double dt = has_last_ ? (s.header.stamp - last_stamp_).toSec() : std::numeric_limits<double>::quiet_NaN();
+    const double dt = has_last_ ? (s.header.stamp - last_stamp_).toSec()
+                                : std::numeric_limits<double>::quiet_NaN();
     has_last_ = true;
     last_step_ = s.step;
     last_stamp_ = s.header.stamp;
@@ -279,8 +290,9 @@ class ThrustLoop {
 
   // thrust_mode, direct_thrust (N) and altitude_cmd (m) as in Rate/AttitudeSetpoint (same
   // constants). Returns the thrust (N); `altitude` holds the PID's output when it was in force.
-  double update(std::uint8_t thrust_mode, double direct_thrust, double altitude_cmd, const hexa_msgs::PlantState& x,
-                double dt, std::optional<AltitudeOutput>& altitude) {
+  double update(std::uint8_t thrust_mode, double direct_thrust, double altitude_cmd,
+                const hexa_msgs::PlantState& x, double dt,
+                std::optional<AltitudeOutput>& altitude) {
     altitude.reset();
     if (thrust_mode == hexa_msgs::RateSetpoint::THRUST_DIRECT) {
       was_direct_ = true;
@@ -330,8 +342,9 @@ struct Previous {
 // nothing when nothing was pending or `apply` threw; then stage and settings are restored and
 // `error` holds the reason (the settings were validated in the callback: last line of defence).
 template <class Stage, class Settings, class Apply>
-std::optional<Previous<Stage, Settings>> applyPending(std::optional<Settings>& pending, Stage& stage,
-                                                      Settings& active, Apply&& apply, std::string& error) {
+std::optional<Previous<Stage, Settings>> applyPending(std::optional<Settings>& pending,
+                                                      Stage& stage, Settings& active, Apply&& apply,
+                                                      std::string& error) {
   if (!pending) return std::nullopt;
   std::optional<Previous<Stage, Settings>> previous = Previous<Stage, Settings>{stage, active};
   try {

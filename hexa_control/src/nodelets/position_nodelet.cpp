@@ -13,20 +13,20 @@
 #include <optional>
 #include <string>
 
-#include <boost/make_shared.hpp>
-#include <boost/thread/recursive_mutex.hpp>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <boost/make_shared.hpp>
+#include <boost/thread/recursive_mutex.hpp>
+#include <pluginlib/class_list_macros.hpp>
 
-#include <Eigen/Geometry>
 #include <hexa_msgs/AttitudeSetpoint.h>
 #include <hexa_msgs/ControllerStatus.h>
 #include <hexa_msgs/PlantState.h>
 #include <hexa_msgs/conversions.h>
 #include <hexa_msgs/topics.h>
+#include <Eigen/Geometry>
 
 #include "hexa_control/PositionConfig.h"
 #include "hexa_control/attitude_di.h"
@@ -68,8 +68,9 @@ struct PositionStepOutput {
   bool tilt_saturated = false;
 };
 
-static PositionStepOutput runStage(PositionStage& st, const PositionSettings& s, const PositionReference& ref,
-                                   const PositionMeasurement& meas, const Eigen::Matrix3d& attitude, double dt) {
+static PositionStepOutput runStage(PositionStage& st, const PositionSettings& s,
+                                   const PositionReference& ref, const PositionMeasurement& meas,
+                                   const Eigen::Matrix3d& attitude, double dt) {
   PositionStepOutput out;
   if (s.controller == "rotation_matrix") {
     const RotationCommand c = st.rotation.update(ref, meas, dt, attitude);
@@ -78,8 +79,9 @@ static PositionStepOutput runStage(PositionStage& st, const PositionSettings& s,
     out.valid = c.valid;
     out.tilt_saturated = c.tilt_saturated;
   } else {
-    const EulerAttitudeCommand c =
-        s.controller == "traditional" ? st.traditional.update(ref, meas, dt) : st.cascade.update(ref, meas, dt);
+    const EulerAttitudeCommand c = s.controller == "traditional"
+                                       ? st.traditional.update(ref, meas, dt)
+                                       : st.cascade.update(ref, meas, dt);
     out.y << c.roll, c.pitch, c.thrust;
     out.yaw = c.yaw;
     out.valid = c.valid;
@@ -109,22 +111,24 @@ class PositionNodelet : public nodelet::Nodelet {
       world_frame_ = hexa_msgs::topics::kWorldFrame;
       body_frame_ = nc::readBodyFrame(pnh);
       const PositionSettings defaults = withDerived(PositionSettings());
-      stage_ = std::make_unique<PositionStage>(
-          PositionStage{CascadePositionController(plant_, defaults.cascade, defaults.limits),
-                        TraditionalPositionPid(plant_, defaults.traditional, defaults.limits),
-                        RotationMatrixPositionController(plant_, defaults.cascade, defaults.limits)});
+      stage_ = std::make_unique<PositionStage>(PositionStage{
+          CascadePositionController(plant_, defaults.cascade, defaults.limits),
+          TraditionalPositionPid(plant_, defaults.traditional, defaults.limits),
+          RotationMatrixPositionController(plant_, defaults.cascade, defaults.limits)});
     } catch (const std::exception& e) {
       NODELET_FATAL("hexa_control/Position: %s", e.what());
       throw;
     }
-    attitude_pub_ = nh.advertise<hexa_msgs::AttitudeSetpoint>(hexa_msgs::topics::kAttitudeSetpoint, 10);
+    attitude_pub_ =
+        nh.advertise<hexa_msgs::AttitudeSetpoint>(hexa_msgs::topics::kAttitudeSetpoint, 10);
     status_pub_ = nh.advertise<hexa_msgs::ControllerStatus>("position_status", 10);
 
     reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh);
-    reconfigure_->setCallback(boost::bind(&PositionNodelet::onReconfigure, this, boost::placeholders::_1,
-                                          boost::placeholders::_2));
+    reconfigure_->setCallback(boost::bind(&PositionNodelet::onReconfigure, this,
+                                          boost::placeholders::_1, boost::placeholders::_2));
     if (!in_force_) {
-      NODELET_FATAL("hexa_control/Position: the initial parameters were refused (see the error above)");
+      NODELET_FATAL(
+          "hexa_control/Position: the initial parameters were refused (see the error above)");
       throw std::invalid_argument("hexa_control/Position: invalid initial parameters");
     }
     {
@@ -133,9 +137,10 @@ class PositionNodelet : public nodelet::Nodelet {
       pending_.reset();
     }
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-    state_sub_ = nh.subscribe(hexa_msgs::topics::kState, 10, &PositionNodelet::onState, this, hints);
-    setpoint_sub_ =
-        nh.subscribe(hexa_msgs::topics::kPositionSetpoint, 10, &PositionNodelet::onSetpoint, this, hints);
+    state_sub_ =
+        nh.subscribe(hexa_msgs::topics::kState, 10, &PositionNodelet::onState, this, hints);
+    setpoint_sub_ = nh.subscribe(hexa_msgs::topics::kPositionSetpoint, 10,
+                                 &PositionNodelet::onSetpoint, this, hints);
     NODELET_INFO("hexa_control/Position: %s, controller %s, saturation %s", vehicle_.name.c_str(),
                  in_force_->controller.c_str(),
                  in_force_->limits.mode == SaturationMode::kPerAxis ? "per_axis" : "sat_gd");
@@ -166,7 +171,8 @@ class PositionNodelet : public nodelet::Nodelet {
     s.traditional.kp = Eigen::Vector3d(c.pd_kp_xy, c.pd_kp_xy, c.pd_kp_z);
     s.traditional.kd = Eigen::Vector3d(c.pd_kd_xy, c.pd_kd_xy, c.pd_kd_z);
     s.traditional.tilt_compensation = c.tilt_compensation;
-    s.limits.mode = c.saturation == "per_axis" ? SaturationMode::kPerAxis : SaturationMode::kDirectionPreserving;
+    s.limits.mode = c.saturation == "per_axis" ? SaturationMode::kPerAxis
+                                               : SaturationMode::kDirectionPreserving;
     s.limits.tilt = c.tilt_limit;
     s.limits.horizontal_velocity_error = limitOrNone(c.horizontal_velocity_error_limit);
     s.limits.vertical_velocity_error = limitOrNone(c.vertical_velocity_error_limit);
@@ -209,19 +215,25 @@ class PositionNodelet : public nodelet::Nodelet {
   void onReconfigure(Config& config, uint32_t /*level*/) {
     const PositionSettings s = settingsFromConfig(config);
     try {
-      if (s.controller != "cascade" && s.controller != "traditional" && s.controller != "rotation_matrix")
-        throw std::invalid_argument("controller must be cascade, traditional or rotation_matrix, not '" +
-                                    s.controller + "'");
+      if (s.controller != "cascade" && s.controller != "traditional" &&
+          s.controller != "rotation_matrix")
+        throw std::invalid_argument(
+            "controller must be cascade, traditional or rotation_matrix, not '" + s.controller +
+            "'");
       if (s.trajectory != "setpoint" && s.trajectory != "circle")
-        throw std::invalid_argument("trajectory must be setpoint or circle, not '" + s.trajectory + "'");
+        throw std::invalid_argument("trajectory must be setpoint or circle, not '" + s.trajectory +
+                                    "'");
       if (config.saturation != "sat_gd" && config.saturation != "per_axis")
-        throw std::invalid_argument("saturation must be sat_gd or per_axis, not '" + config.saturation + "'");
+        throw std::invalid_argument("saturation must be sat_gd or per_axis, not '" +
+                                    config.saturation + "'");
       validate(s.limits);
       validate(s.cascade);
       validate(s.traditional);
-      CircleTrajectory(Eigen::Vector3d::Zero(), s.circle_radius, s.circle_speed, 0.0, s.circle_ramp_time, 0.0);
+      CircleTrajectory(Eigen::Vector3d::Zero(), s.circle_radius, s.circle_speed, 0.0,
+                       s.circle_ramp_time, 0.0);
     } catch (const std::exception& e) {
-      NODELET_ERROR("hexa_control/Position: reconfigure refused, previous values stay in force: %s", e.what());
+      NODELET_ERROR("hexa_control/Position: reconfigure refused, previous values stay in force: %s",
+                    e.what());
       if (in_force_) configFromSettings(*in_force_, config);
       return;
     }
@@ -248,21 +260,26 @@ class PositionNodelet : public nodelet::Nodelet {
       if (s.controller == "cascade") st.cascade.reset();
       if (s.controller == "rotation_matrix") st.rotation.reset();
     }
-    trajectory_change_ = s.trajectory != active_.trajectory || (s.trajectory == "circle" &&
-                         (s.circle_radius != active_.circle_radius || s.circle_speed != active_.circle_speed ||
-                          s.circle_ramp_time != active_.circle_ramp_time));
+    trajectory_change_ =
+        s.trajectory != active_.trajectory ||
+        (s.trajectory == "circle" &&
+         (s.circle_radius != active_.circle_radius || s.circle_speed != active_.circle_speed ||
+          s.circle_ramp_time != active_.circle_ramp_time));
     active_ = s;
   }
 
   // ---------------------------------------------------------------- inputs
-  std::string checkSetpoint(const geometry_msgs::PoseStamped& m, Eigen::Vector3d& p, double& yaw) const {
+  std::string checkSetpoint(const geometry_msgs::PoseStamped& m, Eigen::Vector3d& p,
+                            double& yaw) const {
     if (!m.header.frame_id.empty() && m.header.frame_id != world_frame_)
-      return "frame_id '" + m.header.frame_id + "' is not '" + world_frame_ + "' (no tf lookup here)";
+      return "frame_id '" + m.header.frame_id + "' is not '" + world_frame_ +
+             "' (no tf lookup here)";
     if (!hexa_msgs::allFinite(m.pose.position) || !hexa_msgs::allFinite(m.pose.orientation))
       return "not finite";
     p = hexa_msgs::toEigen(m.pose.position);
     if (std::abs(p.x()) > max_horizontal_ || std::abs(p.y()) > max_horizontal_)
-      return nc::outside("|x| or |y| (m)", std::max(std::abs(p.x()), std::abs(p.y())), 0.0, max_horizontal_);
+      return nc::outside("|x| or |y| (m)", std::max(std::abs(p.x()), std::abs(p.y())), 0.0,
+                         max_horizontal_);
     if (p.z() < limits_.min_altitude || p.z() > limits_.max_altitude)
       return nc::outside("z (m)", p.z(), limits_.min_altitude, limits_.max_altitude);
     const Eigen::Quaterniond q = hexa_msgs::toEigen(m.pose.orientation);
@@ -270,7 +287,8 @@ class PositionNodelet : public nodelet::Nodelet {
       return "orientation is not a unit quaternion (norm " + std::to_string(q.norm()) +
              "); give e.g. orientation: {w: 1.0} for yaw 0";
     const Eigen::Quaterniond u = q.normalized();
-    yaw = std::atan2(2.0 * (u.w() * u.z() + u.x() * u.y()), 1.0 - 2.0 * (u.y() * u.y() + u.z() * u.z()));
+    yaw = std::atan2(2.0 * (u.w() * u.z() + u.x() * u.y()),
+                     1.0 - 2.0 * (u.y() * u.y() + u.z() * u.z()));
     return "";
   }
 
@@ -281,13 +299,16 @@ class PositionNodelet : public nodelet::Nodelet {
     const std::string bad = checkSetpoint(*msg, p, yaw);
     if (!bad.empty()) {
       ++rejected_setpoints_;
-      NODELET_WARN_THROTTLE(1.0, "position_setpoint refused (%s): holding the last valid setpoint (%lu refused)",
-                            bad.c_str(), static_cast<unsigned long>(rejected_setpoints_));
+      NODELET_WARN_THROTTLE(
+          1.0, "position_setpoint refused (%s): holding the last valid setpoint (%lu refused)",
+          bad.c_str(), static_cast<unsigned long>(rejected_setpoints_));
       return;
     }
     if (active_.trajectory != "setpoint") {
-      NODELET_WARN_THROTTLE(1.0, "position_setpoint ignored: trajectory '%s' is in force (dynparam set "
-                            "trajectory setpoint first)", active_.trajectory.c_str());
+      NODELET_WARN_THROTTLE(1.0,
+                            "position_setpoint ignored: trajectory '%s' is in force (dynparam set "
+                            "trajectory setpoint first)",
+                            active_.trajectory.c_str());
       return;
     }
     target_ = SetpointTrajectory(p, yaw).sample(0.0);
@@ -299,7 +320,8 @@ class PositionNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     std::string warning;
     const nc::StateGuard::Use use = guard_.triage(*msg, last_output_ != nullptr, warning);
-    if (use == nc::StateGuard::Use::kResendAnswer) attitude_pub_.publish(last_output_);  // not recomputed
+    if (use == nc::StateGuard::Use::kResendAnswer)
+      attitude_pub_.publish(last_output_);  // not recomputed
     if (use == nc::StateGuard::Use::kDrop) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
     if (use != nc::StateGuard::Use::kCompute) return;
     compute(*msg);
@@ -316,16 +338,19 @@ class PositionNodelet : public nodelet::Nodelet {
       have_target_ = true;
     }
     std::string error;
-    auto previous = nc::applyPending(pending_, *stage_, active_, [this](const PositionSettings& s) { applySettings(s); },
-                                     error);
-    if (!error.empty()) NODELET_ERROR("hexa_control/Position: settings not applied: %s", error.c_str());
+    auto previous = nc::applyPending(
+        pending_, *stage_, active_, [this](const PositionSettings& s) { applySettings(s); }, error);
+    if (!error.empty())
+      NODELET_ERROR("hexa_control/Position: settings not applied: %s", error.c_str());
     if (trajectory_change_) {
       trajectory_change_ = false;
       if (active_.trajectory == "circle") {
         // The circle passes through the current reference point, which is its phase-0 point.
-        const Eigen::Vector3d center = target_.position - Eigen::Vector3d(active_.circle_radius, 0.0, 0.0);
-        circle_ = std::make_unique<CircleTrajectory>(center, active_.circle_radius, active_.circle_speed, 0.0,
-                                                     active_.circle_ramp_time, target_.yaw);
+        const Eigen::Vector3d center =
+            target_.position - Eigen::Vector3d(active_.circle_radius, 0.0, 0.0);
+        circle_ =
+            std::make_unique<CircleTrajectory>(center, active_.circle_radius, active_.circle_speed,
+                                               0.0, active_.circle_ramp_time, target_.yaw);
         circle_start_ = t;
       } else {
         circle_.reset();  // hold where the circle's reference was, at rest
@@ -342,13 +367,17 @@ class PositionNodelet : public nodelet::Nodelet {
     meas.position = hexa_msgs::toEigen(x.position);
     meas.velocity = hexa_msgs::toEigen(x.velocity);
     meas.yaw = x.euler.z;
-    const Eigen::Matrix3d attitude = hexa_msgs::toEigen(x.orientation).normalized().toRotationMatrix();
+    const Eigen::Matrix3d attitude =
+        hexa_msgs::toEigen(x.orientation).normalized().toRotationMatrix();
     const PositionReference ref = target_.reference();
 
     const PositionStepOutput out = runStage(*stage_, active_, ref, meas, attitude, dt);
-    if (previous) fade_.addJump(runStage(previous->stage, previous->settings, ref, meas, attitude, dt).y - out.y);
+    if (previous)
+      fade_.addJump(runStage(previous->stage, previous->settings, ref, meas, attitude, dt).y -
+                    out.y);
     Eigen::Vector3d y = out.y + fade_.take(dt, active_.bumpless_time);
-    y(0) = std::clamp(y(0), -active_.limits.tilt, active_.limits.tilt);  // the fade never exceeds the tilt limit
+    y(0) = std::clamp(y(0), -active_.limits.tilt,
+                      active_.limits.tilt);  // the fade never exceeds the tilt limit
     y(1) = std::clamp(y(1), -active_.limits.tilt, active_.limits.tilt);
     y(2) = std::clamp(y(2), active_.limits.thrust_min, active_.limits.thrust_max);
     double yaw = out.yaw;
@@ -406,7 +435,8 @@ class PositionNodelet : public nodelet::Nodelet {
   bool trajectory_change_ = false;
   nc::BumplessFade<3> fade_;
   nc::StateGuard guard_{/*reads_orientation=*/true};
-  hexa_msgs::AttitudeSetpoint::ConstPtr last_output_;  // answer of the last computed step (re-sent on a republish)
+  hexa_msgs::AttitudeSetpoint::ConstPtr
+      last_output_;  // answer of the last computed step (re-sent on a republish)
   TrajectorySample target_;
   bool have_target_ = false;
   nc::SetpointTiming timing_;

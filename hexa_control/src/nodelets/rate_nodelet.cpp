@@ -17,12 +17,12 @@
 #include <optional>
 #include <string>
 
-#include <boost/make_shared.hpp>
-#include <boost/thread/recursive_mutex.hpp>
 #include <dynamic_reconfigure/server.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <boost/make_shared.hpp>
+#include <boost/thread/recursive_mutex.hpp>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <hexa_msgs/AllocationStatus.h>
 #include <hexa_msgs/ControllerStatus.h>
@@ -79,7 +79,8 @@ struct RateStepOutput {
 };
 
 // One step of the inner loop with the given stage and settings. dt: sim-time step (s).
-static RateStepOutput runStage(RateStage& st, const RateSettings& s, const RateStepInput& in, double dt) {
+static RateStepOutput runStage(RateStage& st, const RateSettings& s, const RateStepInput& in,
+                               double dt) {
   RateStepOutput out;
   const hexa_msgs::PlantState& x = *in.state;
   RateInput ri;
@@ -95,7 +96,8 @@ static RateStepOutput runStage(RateStage& st, const RateSettings& s, const RateS
     st.restart_di = false;
   }
   const hexa_msgs::RateSetpoint& sp = in.setpoint;
-  const double thrust = st.thrust.update(sp.thrust_mode, sp.thrust, sp.altitude, x, dt, out.altitude);
+  const double thrust =
+      st.thrust.update(sp.thrust_mode, sp.thrust, sp.altitude, x, dt, out.altitude);
   out.y << out.rate.torque, thrust;
   return out;
 }
@@ -120,8 +122,9 @@ class RateNodelet : public nodelet::Nodelet {
       max_dt_ = nc::readMaxDt(pnh);
       initial_altitude_ = nc::readInitialAltitude(pnh, limits_);
       body_frame_ = nc::readBodyFrame(pnh);
-      stage_ = std::make_unique<RateStage>(RateStage{RateDi(rateModelFromVehicle(vehicle_)), RatePid(),
-                                                     nc::ThrustLoop(altitudeModelFromVehicle(vehicle_))});
+      stage_ = std::make_unique<RateStage>(
+          RateStage{RateDi(rateModelFromVehicle(vehicle_)), RatePid(),
+                    nc::ThrustLoop(altitudeModelFromVehicle(vehicle_))});
     } catch (const std::exception& e) {
       NODELET_FATAL("hexa_control/Rate: %s", e.what());
       throw;
@@ -135,8 +138,8 @@ class RateNodelet : public nodelet::Nodelet {
     // it to the .cfg bounds and calls onReconfigure at once: the settings in force at the first
     // step are those, and `dynparam get` shows them.
     reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh);
-    reconfigure_->setCallback(boost::bind(&RateNodelet::onReconfigure, this, boost::placeholders::_1,
-                                          boost::placeholders::_2));
+    reconfigure_->setCallback(boost::bind(&RateNodelet::onReconfigure, this,
+                                          boost::placeholders::_1, boost::placeholders::_2));
     if (!in_force_) {
       NODELET_FATAL("hexa_control/Rate: the initial parameters were refused (see the error above)");
       throw std::invalid_argument("hexa_control/Rate: invalid initial parameters");
@@ -149,15 +152,17 @@ class RateNodelet : public nodelet::Nodelet {
 
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     state_sub_ = nh.subscribe(hexa_msgs::topics::kState, 10, &RateNodelet::onState, this, hints);
-    setpoint_sub_ = nh.subscribe(hexa_msgs::topics::kRateSetpoint, 10, &RateNodelet::onSetpoint, this, hints);
+    setpoint_sub_ =
+        nh.subscribe(hexa_msgs::topics::kRateSetpoint, 10, &RateNodelet::onSetpoint, this, hints);
     if (use_allocation_feedback_) {
-      feedback_sub_ =
-          nh.subscribe(hexa_msgs::topics::kAllocationStatus, 10, &RateNodelet::onAllocationStatus, this, hints);
+      feedback_sub_ = nh.subscribe(hexa_msgs::topics::kAllocationStatus, 10,
+                                   &RateNodelet::onAllocationStatus, this, hints);
     }
     NODELET_INFO("hexa_control/Rate: %s, controller %s, %s setpoint, %s%s", vehicle_.name.c_str(),
                  in_force_->controller.c_str(), setpoint_stream_ ? "streamed" : "user (held)",
                  lockstep_ ? "lockstep" : "free-running",
-                 use_allocation_feedback_ ? (wait_feedback_ ? ", waits for allocation feedback" : ", allocation feedback")
+                 use_allocation_feedback_ ? (wait_feedback_ ? ", waits for allocation feedback"
+                                                            : ", allocation feedback")
                                           : "");
   }
 
@@ -171,9 +176,11 @@ class RateNodelet : public nodelet::Nodelet {
     s.di.derivative_filter_time_constant = c.derivative_filter;
     s.di.gyro_compensation = c.gyro_compensation;
     s.di.adaptive_enabled = c.adaptive;
-    s.di.adaptation_law = c.adaptation_law == "printed" ? AdaptationLaw::kPrinted : AdaptationLaw::kStable;
-    s.di.adaptation_error =
-        c.adaptation_error == "tracking_error" ? AdaptationError::kTrackingError : AdaptationError::kReferenceModel;
+    s.di.adaptation_law =
+        c.adaptation_law == "printed" ? AdaptationLaw::kPrinted : AdaptationLaw::kStable;
+    s.di.adaptation_error = c.adaptation_error == "tracking_error"
+                                ? AdaptationError::kTrackingError
+                                : AdaptationError::kReferenceModel;
     s.di.gamma = Eigen::Vector3d(c.gamma_roll, c.gamma_pitch, c.gamma_yaw);
     s.di.v_ad_limit = Eigen::Vector3d(c.v_ad_limit_roll, c.v_ad_limit_pitch, c.v_ad_limit_yaw);
     s.di.max_dt = max_dt_;
@@ -181,8 +188,8 @@ class RateNodelet : public nodelet::Nodelet {
     s.pid.ki = Eigen::Vector3d(c.pid_K_i_roll, c.pid_K_i_pitch, c.pid_K_i_yaw);
     s.pid.kd = Eigen::Vector3d(c.pid_K_d_roll, c.pid_K_d_pitch, c.pid_K_d_yaw);
     s.pid.derivative_filter_time_constant = c.pid_derivative_filter;
-    s.pid.integral_limit =
-        Eigen::Vector3d(c.pid_integral_limit_roll, c.pid_integral_limit_pitch, c.pid_integral_limit_yaw);
+    s.pid.integral_limit = Eigen::Vector3d(c.pid_integral_limit_roll, c.pid_integral_limit_pitch,
+                                           c.pid_integral_limit_yaw);
     s.pid.max_dt = max_dt_;
     s.altitude.kp = c.altitude_K_p;
     s.altitude.ki = c.altitude_K_i;
@@ -208,7 +215,9 @@ class RateNodelet : public nodelet::Nodelet {
     c.gyro_compensation = s.di.gyro_compensation;
     c.adaptive = s.di.adaptive_enabled;
     c.adaptation_law = s.di.adaptation_law == AdaptationLaw::kPrinted ? "printed" : "stable";
-    c.adaptation_error = s.di.adaptation_error == AdaptationError::kTrackingError ? "tracking_error" : "reference_model";
+    c.adaptation_error = s.di.adaptation_error == AdaptationError::kTrackingError
+                             ? "tracking_error"
+                             : "reference_model";
     c.gamma_roll = s.di.gamma(0), c.gamma_pitch = s.di.gamma(1), c.gamma_yaw = s.di.gamma(2);
     c.v_ad_limit_roll = s.di.v_ad_limit(0), c.v_ad_limit_pitch = s.di.v_ad_limit(1);
     c.v_ad_limit_yaw = s.di.v_ad_limit(2);
@@ -216,7 +225,8 @@ class RateNodelet : public nodelet::Nodelet {
     c.pid_K_i_roll = s.pid.ki(0), c.pid_K_i_pitch = s.pid.ki(1), c.pid_K_i_yaw = s.pid.ki(2);
     c.pid_K_d_roll = s.pid.kd(0), c.pid_K_d_pitch = s.pid.kd(1), c.pid_K_d_yaw = s.pid.kd(2);
     c.pid_derivative_filter = s.pid.derivative_filter_time_constant;
-    c.pid_integral_limit_roll = s.pid.integral_limit(0), c.pid_integral_limit_pitch = s.pid.integral_limit(1);
+    c.pid_integral_limit_roll = s.pid.integral_limit(0),
+    c.pid_integral_limit_pitch = s.pid.integral_limit(1);
     c.pid_integral_limit_yaw = s.pid.integral_limit(2);
     c.altitude_K_p = s.altitude.kp, c.altitude_K_i = s.altitude.ki, c.altitude_K_d = s.altitude.kd;
     c.altitude_integral_limit = s.altitude.integral_limit;
@@ -236,20 +246,25 @@ class RateNodelet : public nodelet::Nodelet {
       if (s.controller != "di" && s.controller != "pid")
         throw std::invalid_argument("controller must be 'di' or 'pid', not '" + s.controller + "'");
       if (config.adaptation_law != "stable" && config.adaptation_law != "printed")
-        throw std::invalid_argument("adaptation_law must be 'stable' or 'printed', not '" + config.adaptation_law + "'");
-      if (config.adaptation_error != "reference_model" && config.adaptation_error != "tracking_error")
-        throw std::invalid_argument("adaptation_error must be 'reference_model' or 'tracking_error', not '" +
-                                    config.adaptation_error + "'");
+        throw std::invalid_argument("adaptation_law must be 'stable' or 'printed', not '" +
+                                    config.adaptation_law + "'");
+      if (config.adaptation_error != "reference_model" &&
+          config.adaptation_error != "tracking_error")
+        throw std::invalid_argument(
+            "adaptation_error must be 'reference_model' or 'tracking_error', not '" +
+            config.adaptation_error + "'");
       for (int i = 0; i < 3; ++i) {
         if (s.di.kd(i) >= 1.0 && s.di.derivative_filter_time_constant <= 0.0)
-          throw std::invalid_argument("K_d >= 1 needs derivative_filter > 0 (the discrete loop is unstable, rate_di.h)");
+          throw std::invalid_argument(
+              "K_d >= 1 needs derivative_filter > 0 (the discrete loop is unstable, rate_di.h)");
       }
       RateDi(rateModelFromVehicle(vehicle_), s.di);
       RatePid pid_check(s.pid);
       AltitudePid(altitudeModelFromVehicle(vehicle_), s.altitude);
       (void)pid_check;
     } catch (const std::exception& e) {
-      NODELET_ERROR("hexa_control/Rate: reconfigure refused, previous values stay in force: %s", e.what());
+      NODELET_ERROR("hexa_control/Rate: reconfigure refused, previous values stay in force: %s",
+                    e.what());
       if (in_force_) configFromSettings(*in_force_, config);
       return;
     }
@@ -274,8 +289,10 @@ class RateNodelet : public nodelet::Nodelet {
     st.pid.setGains(s.pid);
     st.thrust.setGains(s.altitude);
     if (s.controller != active_.controller) {
-      if (s.controller == "pid") st.restart_pid = true;
-      else st.restart_di = true;
+      if (s.controller == "pid")
+        st.restart_pid = true;
+      else
+        st.restart_di = true;
     }
     active_ = s;
     active_.reset_adaptation = false;
@@ -295,16 +312,18 @@ class RateNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     if (pending_step_) {
       if (msg->step == pending_step_->first->step) {
-        NODELET_WARN_THROTTLE(1.0,
-                              "allocation_status of step %lu did not arrive before the plant republished state "
-                              "%lu: computing without the saturation feedback",
-                              static_cast<unsigned long>(msg->step - 1), static_cast<unsigned long>(msg->step));
+        NODELET_WARN_THROTTLE(
+            1.0,
+            "allocation_status of step %lu did not arrive before the plant republished state "
+            "%lu: computing without the saturation feedback",
+            static_cast<unsigned long>(msg->step - 1), static_cast<unsigned long>(msg->step));
         auto p = *pending_step_;
         pending_step_.reset();
         compute(p.first, p.second, false);
         return;
       }
-      if (msg->step > pending_step_->first->step) {  // the plant moved on: do not leave a step unanswered
+      if (msg->step >
+          pending_step_->first->step) {  // the plant moved on: do not leave a step unanswered
         auto p = *pending_step_;
         pending_step_.reset();
         compute(p.first, p.second, false);
@@ -312,7 +331,8 @@ class RateNodelet : public nodelet::Nodelet {
     }
     std::string warning;
     const nc::StateGuard::Use use = guard_.triage(*msg, last_output_ != nullptr, warning);
-    if (use == nc::StateGuard::Use::kResendAnswer) torque_pub_.publish(last_output_);  // not recomputed
+    if (use == nc::StateGuard::Use::kResendAnswer)
+      torque_pub_.publish(last_output_);  // not recomputed
     if (use == nc::StateGuard::Use::kDrop) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
     if (use != nc::StateGuard::Use::kCompute) return;
     if (setpoint_stream_ && lockstep_) {
@@ -336,11 +356,14 @@ class RateNodelet : public nodelet::Nodelet {
     }
   }
 
-  bool feedbackReadyFor(std::uint64_t step) const { return have_feedback_ && feedback_step_ + 1 == step; }
+  bool feedbackReadyFor(std::uint64_t step) const {
+    return have_feedback_ && feedback_step_ + 1 == step;
+  }
 
   // A step's inputs are complete except possibly the allocation feedback of step k-1.
   void candidate(const StatePtr& state, const SetpointPtr& setpoint) {
-    const bool needs_feedback = wait_feedback_ && guard_.hasComputed() && guard_.lastStep() + 1 == state->step;
+    const bool needs_feedback =
+        wait_feedback_ && guard_.hasComputed() && guard_.lastStep() + 1 == state->step;
     if (needs_feedback && !feedbackReadyFor(state->step)) {
       pending_step_ = std::make_pair(state, setpoint);
       return;
@@ -357,8 +380,9 @@ class RateNodelet : public nodelet::Nodelet {
       return;
     }
     ++rejected_setpoints_;
-    NODELET_WARN_THROTTLE(1.0, "rate_setpoint refused (%s): holding the last valid setpoint (%lu refused so far)",
-                          bad.c_str(), static_cast<unsigned long>(rejected_setpoints_));
+    NODELET_WARN_THROTTLE(
+        1.0, "rate_setpoint refused (%s): holding the last valid setpoint (%lu refused so far)",
+        bad.c_str(), static_cast<unsigned long>(rejected_setpoints_));
   }
 
   // ---------------------------------------------------------------- one step (under mutex_)
@@ -385,8 +409,8 @@ class RateNodelet : public nodelet::Nodelet {
     if (use_feedback || (!lockstep_ && have_feedback_)) in.saturated = feedback_saturated_;
 
     std::string error;
-    auto previous =
-        nc::applyPending(pending_, *stage_, active_, [this](const RateSettings& s) { applySettings(s); }, error);
+    auto previous = nc::applyPending(
+        pending_, *stage_, active_, [this](const RateSettings& s) { applySettings(s); }, error);
     if (!error.empty()) NODELET_ERROR("hexa_control/Rate: settings not applied: %s", error.c_str());
     const RateStepOutput out = runStage(*stage_, active_, in, dt);
     if (previous) fade_.addJump(runStage(previous->stage, previous->settings, in, dt).y - out.y);
@@ -394,8 +418,9 @@ class RateNodelet : public nodelet::Nodelet {
     y(3) = std::clamp(y(3), 0.0, max_total_thrust_);
     if (!y.allFinite()) {  // cannot happen with finite inputs; never publish it
       ++nonfinite_outputs_;
-      NODELET_ERROR_THROTTLE(1.0, "non-finite torque/thrust at step %lu replaced by zero torque and hover thrust",
-                             static_cast<unsigned long>(x.step));
+      NODELET_ERROR_THROTTLE(
+          1.0, "non-finite torque/thrust at step %lu replaced by zero torque and hover thrust",
+          static_cast<unsigned long>(x.step));
       stage_->di.reset();
       stage_->pid.reset();
       y << 0.0, 0.0, 0.0, vehicle_.mass * vehicle_.gravity;
@@ -443,10 +468,12 @@ class RateNodelet : public nodelet::Nodelet {
   std::unique_ptr<RateStage> stage_;
   RateSettings active_;                  // in force in the compute path
   std::optional<RateSettings> pending_;  // accepted by the reconfigure callback, applied next step
-  std::optional<RateSettings> in_force_;  // what the reconfigure server reports (reconfigure thread)
+  std::optional<RateSettings>
+      in_force_;  // what the reconfigure server reports (reconfigure thread)
   nc::BumplessFade<4> fade_;
   nc::StateGuard guard_;
-  hexa_msgs::TorqueThrust::ConstPtr last_output_;  // answer of the last computed step (re-sent on a republish)
+  hexa_msgs::TorqueThrust::ConstPtr
+      last_output_;  // answer of the last computed step (re-sent on a republish)
   hexa_msgs::StepPairing<StatePtr, SetpointPtr> pairing_;
   std::optional<std::pair<StatePtr, SetpointPtr>> pending_step_;  // waiting for allocation feedback
   hexa_msgs::RateSetpoint held_;

@@ -44,9 +44,12 @@ enum class ControllerKind { kDi, kDiNoAdaptation, kPid };
 
 inline std::string label(ControllerKind c) {
   switch (c) {
-    case ControllerKind::kDi: return "DI";
-    case ControllerKind::kDiNoAdaptation: return "DI-noadapt";
-    case ControllerKind::kPid: return "PID";
+    case ControllerKind::kDi:
+      return "DI";
+    case ControllerKind::kDiNoAdaptation:
+      return "DI-noadapt";
+    case ControllerKind::kPid:
+      return "PID";
   }
   return "?";
 }
@@ -92,7 +95,7 @@ struct Scenario {
   double duration = 2.5;       // s
   // Initial condition: hovering (rotors at hover speed, at rest, level) at this height. The
   // paper's simulation has no ground; ours does, so every scenario starts in free air.
-  double initial_altitude = 1.0;  // m
+  double initial_altitude = 1.0;                                  // m
   Eigen::Vector3d plant_inertia_scale = Eigen::Vector3d::Ones();  // plant I = model I * diag(scale)
   std::vector<StepEvent> steps;
   std::vector<DisturbanceEvent> disturbances;
@@ -131,11 +134,13 @@ inline hexa_model::VehicleParams paperVehicle() {
 }
 
 inline std::unique_ptr<AttitudeController> makeAttitudeController(const LoopOptions& o) {
-  if (o.controller == ControllerKind::kPid) return std::make_unique<EulerPidAttitude>(o.attitude_pid);
+  if (o.controller == ControllerKind::kPid)
+    return std::make_unique<EulerPidAttitude>(o.attitude_pid);
   return std::make_unique<AttitudeDi>(o.attitude_di);
 }
 
-inline std::unique_ptr<RateController> makeRateController(const LoopOptions& o, const RateModel& model) {
+inline std::unique_ptr<RateController> makeRateController(const LoopOptions& o,
+                                                          const RateModel& model) {
   if (o.controller == ControllerKind::kPid) return std::make_unique<RatePid>(o.rate_pid);
   RateDiGains g = o.rate_di;
   if (o.controller == ControllerKind::kDiNoAdaptation) g.adaptive_enabled = false;
@@ -144,7 +149,8 @@ inline std::unique_ptr<RateController> makeRateController(const LoopOptions& o, 
 
 // Flies `scenario`; the controllers use `vehicle` (the model), the plant uses `vehicle` with
 // the scenario's inertia scale (model mismatch).
-inline Trace runScenario(const hexa_model::VehicleParams& vehicle, const Scenario& sc, const LoopOptions& o) {
+inline Trace runScenario(const hexa_model::VehicleParams& vehicle, const Scenario& sc,
+                         const LoopOptions& o) {
   hexa_model::VehicleParams plant_params = vehicle;
   plant_params.inertia = vehicle.inertia * sc.plant_inertia_scale.asDiagonal();
   hexa_model::PlantOptions po;
@@ -156,7 +162,8 @@ inline Trace runScenario(const hexa_model::VehicleParams& vehicle, const Scenari
 
   hexa_model::PlantState init;
   init.position = Eigen::Vector3d(0.0, 0.0, sc.initial_altitude);
-  init.rotor_speeds = Eigen::VectorXd::Constant(vehicle.numRotors(), hexa_model::hoverRotorSpeed(vehicle));
+  init.rotor_speeds =
+      Eigen::VectorXd::Constant(vehicle.numRotors(), hexa_model::hoverRotorSpeed(vehicle));
   plant.reset(init);
   plant.setRotorSpeedCommand(init.rotor_speeds);
 
@@ -165,8 +172,9 @@ inline Trace runScenario(const hexa_model::VehicleParams& vehicle, const Scenari
   // its first throttle already holds the hover speed (a pure PID would start from throttle 0).
   hexa_allocation::MotorPidGains motor_gains;
   motor_gains.feedforward = true;
-  hexa_allocation::MotorSpeedController motor_ctrl(vehicle.motor, vehicle.numRotors(),
-                                                   hexa_allocation::MotorControlMode::kClosedLoopPid, motor_gains);
+  hexa_allocation::MotorSpeedController motor_ctrl(
+      vehicle.motor, vehicle.numRotors(), hexa_allocation::MotorControlMode::kClosedLoopPid,
+      motor_gains);
   auto attitude = makeAttitudeController(o);
   auto rate = makeRateController(o, rateModelFromVehicle(vehicle));
   AltitudeGains ag = o.altitude;
@@ -210,7 +218,8 @@ inline Trace runScenario(const hexa_model::VehicleParams& vehicle, const Scenari
 
     const hexa_allocation::AllocationResult ar =
         allocator->allocate(Eigen::Vector4d(alt.thrust, ro.torque(0), ro.torque(1), ro.torque(2)));
-    saturated = {{ar.axis_saturated[hexa_allocation::kRoll], ar.axis_saturated[hexa_allocation::kPitch],
+    saturated = {{ar.axis_saturated[hexa_allocation::kRoll],
+                  ar.axis_saturated[hexa_allocation::kPitch],
                   ar.axis_saturated[hexa_allocation::kYaw]}};
 
     tr.t.push_back(t);
@@ -258,7 +267,9 @@ inline Scenario fig10() {
   sc.name = "fig10";
   sc.attitude_mode = true;
   sc.duration = 7.0;
-  sc.steps = {{0, 0.5, 5.0 * kDeg}, {1, 0.5, 5.0 * kDeg}, {2, 1.0, 5.0 * kDeg},
+  sc.steps = {{0, 0.5, 5.0 * kDeg},
+              {1, 0.5, 5.0 * kDeg},
+              {2, 1.0, 5.0 * kDeg},
               {3, 2.0, sc.initial_altitude + 4.0}};
   return sc;
 }
@@ -307,8 +318,8 @@ constexpr double kRecoveryFraction = 0.01;  // "gone" / "returns": within 1 % of
 // step) over [step, end], and per (stepping axis j, other axis i) the coupling peak on i in
 // % of axis j's step and the time after which it stays within 1 % of axis j's step.
 inline std::vector<Metric> rateStepMetrics(const Scenario& sc, const Trace& tr, double rise_bound,
-                                           double overshoot_bound, double sse_bound, double coupling_bound,
-                                           double coupling_recovery_bound) {
+                                           double overshoot_bound, double sse_bound,
+                                           double coupling_bound, double coupling_recovery_bound) {
   std::vector<Metric> m;
   for (const auto& st : sc.steps) {
     const std::vector<double> y = Trace::component(tr.rate, st.axis);
@@ -332,8 +343,9 @@ inline std::vector<Metric> rateStepMetrics(const Scenario& sc, const Trace& tr, 
                                                 std::min(st.time + 0.5, sc.duration), ref,
                                                 kRecoveryFraction * std::abs(st.value));
       peak = std::max(peak, 100.0 * c.peak / std::abs(st.value));
-      recovery = std::isfinite(c.recovery_time) && std::isfinite(recovery) ? std::max(recovery, c.recovery_time)
-                                                                           : std::numeric_limits<double>::quiet_NaN();
+      recovery = std::isfinite(c.recovery_time) && std::isfinite(recovery)
+                     ? std::max(recovery, c.recovery_time)
+                     : std::numeric_limits<double>::quiet_NaN();
     }
     const std::string a = axisName(st.axis, false);
     m.push_back({"coupling peak (" + a + " step)", peak, "%", coupling_bound});
@@ -378,8 +390,8 @@ inline std::vector<Metric> fig10Metrics(const Scenario& sc, const Trace& tr) {
     const StepMetrics sm = computeStepMetrics(tr.t, tr.z, w);
     m.push_back({"z overshoot", sm.overshoot_percent, "%", 5.0});
     m.push_back({"z settling (2 %)", sm.settling_time, "s", 4.0});
-    m.push_back({"z hold during attitude steps", maxDeviation(tr.t, tr.z, 0.0, st.time, sc.initial_altitude), "m",
-                 0.1});
+    m.push_back({"z hold during attitude steps",
+                 maxDeviation(tr.t, tr.z, 0.0, st.time, sc.initial_altitude), "m", 0.1});
   }
   return m;
 }
@@ -388,14 +400,16 @@ inline std::vector<Metric> fig10Metrics(const Scenario& sc, const Trace& tr) {
 // attitude error on i, the recovery time (after which |error| stays within 1 % of the 5 deg
 // command, bound 1 s for DI with adaptation; pass `recovery_bound` NaN to report only) and the
 // residual error (mean over the last 0.1 s of the window).
-inline std::vector<Metric> disturbanceMetrics(const Scenario& sc, const Trace& tr, double recovery_bound) {
+inline std::vector<Metric> disturbanceMetrics(const Scenario& sc, const Trace& tr,
+                                              double recovery_bound) {
   std::vector<Metric> m;
   for (size_t d = 0; d < sc.disturbances.size(); ++d) {
     const auto& ev = sc.disturbances[d];
     const double t_end = d + 1 < sc.disturbances.size() ? sc.disturbances[d + 1].time : sc.duration;
     const double ref = sc.command(ev.axis, ev.time);
     const std::vector<double> y = Trace::component(tr.euler, ev.axis);
-    const CouplingMetrics c = computeCoupling(tr.t, y, ev.time, t_end, ref, kRecoveryFraction * std::abs(ref));
+    const CouplingMetrics c =
+        computeCoupling(tr.t, y, ev.time, t_end, ref, kRecoveryFraction * std::abs(ref));
     StepWindow w;  // reuse the steady-state window of the step metrics
     w.t_step = ev.time;
     w.t_end = t_end;
@@ -403,7 +417,8 @@ inline std::vector<Metric> disturbanceMetrics(const Scenario& sc, const Trace& t
     w.initial = 0.0;
     const StepMetrics sm = computeStepMetrics(tr.t, y, w);
     const std::string a = axisName(ev.axis, true);
-    m.push_back({a + " dist. peak error", c.peak / kDeg, "deg", std::numeric_limits<double>::quiet_NaN()});
+    m.push_back(
+        {a + " dist. peak error", c.peak / kDeg, "deg", std::numeric_limits<double>::quiet_NaN()});
     m.push_back({a + " dist. recovery (1 %)", c.recovery_time, "s", recovery_bound});
     m.push_back({a + " dist. residual error", std::abs(sm.steady_state_error) / kDeg, "deg",
                  std::numeric_limits<double>::quiet_NaN()});

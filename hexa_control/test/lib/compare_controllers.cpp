@@ -36,25 +36,41 @@ void applySetting(LoopOptions& o, const std::string& kv) {
   const auto eq = kv.find('=');
   if (eq == std::string::npos) throw std::invalid_argument("--set expects KEY=VALUE: " + kv);
   const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
-  if (key == "att_bw") o.attitude_di.bandwidth = parseVector(value);
-  else if (key == "rate_kp") o.rate_di.kp = parseVector(value);
-  else if (key == "rate_kd") o.rate_di.kd = parseVector(value);
-  else if (key == "rate_tf") o.rate_di.derivative_filter_time_constant = std::stod(value);
-  else if (key == "gamma") o.rate_di.gamma = parseVector(value);
-  else if (key == "v_ad_limit") o.rate_di.v_ad_limit = parseVector(value);
+  if (key == "att_bw")
+    o.attitude_di.bandwidth = parseVector(value);
+  else if (key == "rate_kp")
+    o.rate_di.kp = parseVector(value);
+  else if (key == "rate_kd")
+    o.rate_di.kd = parseVector(value);
+  else if (key == "rate_tf")
+    o.rate_di.derivative_filter_time_constant = std::stod(value);
+  else if (key == "gamma")
+    o.rate_di.gamma = parseVector(value);
+  else if (key == "v_ad_limit")
+    o.rate_di.v_ad_limit = parseVector(value);
   else if (key == "adapt_error") {
-    if (value == "reference") o.rate_di.adaptation_error = AdaptationError::kReferenceModel;
-    else if (value == "tracking") o.rate_di.adaptation_error = AdaptationError::kTrackingError;
-    else throw std::invalid_argument("adapt_error=reference|tracking");
-  }
-  else if (key == "pid_k_theta") o.attitude_pid.k_theta = parseVector(value);
-  else if (key == "pid_kp") o.rate_pid.kp = parseVector(value);
-  else if (key == "pid_ki") o.rate_pid.ki = parseVector(value);
-  else if (key == "pid_kd") o.rate_pid.kd = parseVector(value);
-  else if (key == "alt_kp") o.altitude.kp = std::stod(value);
-  else if (key == "alt_ki") o.altitude.ki = std::stod(value);
-  else if (key == "alt_kd") o.altitude.kd = std::stod(value);
-  else throw std::invalid_argument("unknown --set key: " + key);
+    if (value == "reference")
+      o.rate_di.adaptation_error = AdaptationError::kReferenceModel;
+    else if (value == "tracking")
+      o.rate_di.adaptation_error = AdaptationError::kTrackingError;
+    else
+      throw std::invalid_argument("adapt_error=reference|tracking");
+  } else if (key == "pid_k_theta")
+    o.attitude_pid.k_theta = parseVector(value);
+  else if (key == "pid_kp")
+    o.rate_pid.kp = parseVector(value);
+  else if (key == "pid_ki")
+    o.rate_pid.ki = parseVector(value);
+  else if (key == "pid_kd")
+    o.rate_pid.kd = parseVector(value);
+  else if (key == "alt_kp")
+    o.altitude.kp = std::stod(value);
+  else if (key == "alt_ki")
+    o.altitude.ki = std::stod(value);
+  else if (key == "alt_kd")
+    o.altitude.kd = std::stod(value);
+  else
+    throw std::invalid_argument("unknown --set key: " + key);
 }
 
 struct Case {
@@ -62,19 +78,29 @@ struct Case {
   std::vector<Metric> (*metrics)(const Scenario&, const Trace&, ControllerKind);
 };
 
-std::vector<Metric> fig8M(const Scenario& s, const Trace& t, ControllerKind) { return fig8Metrics(s, t); }
-std::vector<Metric> fig9M(const Scenario& s, const Trace& t, ControllerKind) { return fig9Metrics(s, t); }
-std::vector<Metric> fig10M(const Scenario& s, const Trace& t, ControllerKind) { return fig10Metrics(s, t); }
+std::vector<Metric> fig8M(const Scenario& s, const Trace& t, ControllerKind) {
+  return fig8Metrics(s, t);
+}
+std::vector<Metric> fig9M(const Scenario& s, const Trace& t, ControllerKind) {
+  return fig9Metrics(s, t);
+}
+std::vector<Metric> fig10M(const Scenario& s, const Trace& t, ControllerKind) {
+  return fig10Metrics(s, t);
+}
 std::vector<Metric> distM(const Scenario& s, const Trace& t, ControllerKind c) {
   // The 1 s recovery bound is the for DI with adaptation; the others are reported.
-  return disturbanceMetrics(s, t, c == ControllerKind::kDi ? 1.0 : std::numeric_limits<double>::quiet_NaN());
+  return disturbanceMetrics(
+      s, t, c == ControllerKind::kDi ? 1.0 : std::numeric_limits<double>::quiet_NaN());
 }
 
 std::string cell(const Metric& m) {
   char buf[64];
-  if (!std::isfinite(m.value)) std::snprintf(buf, sizeof buf, "%s", "n/a");
-  else if (std::abs(m.value) >= 100.0) std::snprintf(buf, sizeof buf, "%.1f", m.value);
-  else std::snprintf(buf, sizeof buf, "%.4f", m.value);
+  if (!std::isfinite(m.value))
+    std::snprintf(buf, sizeof buf, "%s", "n/a");
+  else if (std::abs(m.value) >= 100.0)
+    std::snprintf(buf, sizeof buf, "%.1f", m.value);
+  else
+    std::snprintf(buf, sizeof buf, "%.4f", m.value);
   std::string s = buf;
   if (std::isfinite(m.bound) && !m.pass()) s += " FAIL";
   return s;
@@ -95,10 +121,14 @@ int main(int argc, char** argv) {
       };
       if (a == "--motor") {
         const std::string m = next();
-        if (m == "bypass") base.motor = MotorMode::kBypass;
-        else if (m == "pid") base.motor = MotorMode::kSpeedPid;
-        else if (m == "ideal") base.motor = MotorMode::kIdeal;
-        else throw std::invalid_argument("--motor bypass|pid|ideal");
+        if (m == "bypass")
+          base.motor = MotorMode::kBypass;
+        else if (m == "pid")
+          base.motor = MotorMode::kSpeedPid;
+        else if (m == "ideal")
+          base.motor = MotorMode::kIdeal;
+        else
+          throw std::invalid_argument("--motor bypass|pid|ideal");
       } else if (a == "--allocator") {
         base.allocator = next();
       } else if (a == "--csv") {
@@ -127,9 +157,9 @@ int main(int argc, char** argv) {
       {disturbance("dist I+30%", 1.3), distM},
       {disturbance("dist I-30%", 0.7), distM},
   };
-  const std::vector<ControllerKind> controllers = {ControllerKind::kDi, ControllerKind::kDiNoAdaptation,
-                                                   ControllerKind::kPid};
-  const char* motor_name = base.motor == MotorMode::kBypass ? "bypass (T_m lag)"
+  const std::vector<ControllerKind> controllers = {
+      ControllerKind::kDi, ControllerKind::kDiNoAdaptation, ControllerKind::kPid};
+  const char* motor_name = base.motor == MotorMode::kBypass     ? "bypass (T_m lag)"
                            : base.motor == MotorMode::kSpeedPid ? "MotorSpeedController PID"
                                                                 : "ideal";
   if (csv) {
@@ -137,8 +167,8 @@ int main(int argc, char** argv) {
   } else {
     std::printf("hexa_x_paper (Table 1), %s motors, %s allocation, dt = %.4f s\n", motor_name,
                 base.allocator.c_str(), base.dt);
-    std::printf("%-16s %-30s %-5s %-7s | %-14s %-14s %-14s\n", "scenario", "metric", "unit", "bound", "DI",
-                "DI-noadapt", "PID");
+    std::printf("%-16s %-30s %-5s %-7s | %-14s %-14s %-14s\n", "scenario", "metric", "unit",
+                "bound", "DI", "DI-noadapt", "PID");
   }
   int failures = 0;
   for (const Case& c : cases) {
@@ -152,19 +182,24 @@ int main(int argc, char** argv) {
     for (size_t r = 0; r < results[0].size(); ++r) {
       const Metric& m = results[0][r];
       char bound[32];
-      if (std::isfinite(m.bound)) std::snprintf(bound, sizeof bound, "%g", m.bound);
-      else std::snprintf(bound, sizeof bound, "-");
+      if (std::isfinite(m.bound))
+        std::snprintf(bound, sizeof bound, "%g", m.bound);
+      else
+        std::snprintf(bound, sizeof bound, "-");
       if (!results[0][r].pass()) ++failures;
       if (csv) {
-        std::printf("%s,%s,%s,%s,%.6g,%.6g,%.6g\n", c.scenario.name.c_str(), m.name.c_str(), m.unit.c_str(),
-                    bound, results[0][r].value, results[1][r].value, results[2][r].value);
+        std::printf("%s,%s,%s,%s,%.6g,%.6g,%.6g\n", c.scenario.name.c_str(), m.name.c_str(),
+                    m.unit.c_str(), bound, results[0][r].value, results[1][r].value,
+                    results[2][r].value);
       } else {
-        std::printf("%-16s %-30s %-5s %-7s | %-14s %-14s %-14s\n", c.scenario.name.c_str(), m.name.c_str(),
-                    m.unit.c_str(), bound, cell(results[0][r]).c_str(), cell(results[1][r]).c_str(),
-                    cell(results[2][r]).c_str());
+        std::printf("%-16s %-30s %-5s %-7s | %-14s %-14s %-14s\n", c.scenario.name.c_str(),
+                    m.name.c_str(), m.unit.c_str(), bound, cell(results[0][r]).c_str(),
+                    cell(results[1][r]).c_str(), cell(results[2][r]).c_str());
       }
     }
   }
-  if (!csv) std::printf("DI bounds missed: %d (FAIL marks apply the issue's DI bounds to every column)\n", failures);
+  if (!csv)
+    std::printf("DI bounds missed: %d (FAIL marks apply the issue's DI bounds to every column)\n",
+                failures);
   return 0;
 }

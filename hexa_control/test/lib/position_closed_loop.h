@@ -63,7 +63,7 @@ struct Options {
   // R_d (omega_d = vee(log(R_d,k-1^T R_d,k))/dt, low-passed). false: omega_d = 0 (lecture's
   // "may be neglected").
   bool so3_rate_feedforward = true;
-  double so3_feedforward_cutoff = 10.0;  // Hz
+  double so3_feedforward_cutoff = 10.0;      // Hz
   bool so3_acceleration_feedforward = true;  // also omega_d' (derivative of the filtered omega_d)
   std::string allocator = "sequential_desaturation";
   bool plant_drag = true;  // aerodynamic drag of the plant (the controllers have no drag model)
@@ -103,7 +103,8 @@ inline Trace fly(const hexa_model::VehicleParams& vehicle, const Options& o,
   hexa_model::MultirotorPlant plant(vehicle, po);
   hexa_model::PlantState init;
   init.position = start;
-  init.rotor_speeds = Eigen::VectorXd::Constant(vehicle.numRotors(), hexa_model::hoverRotorSpeed(vehicle));
+  init.rotor_speeds =
+      Eigen::VectorXd::Constant(vehicle.numRotors(), hexa_model::hoverRotorSpeed(vehicle));
   plant.reset(init);
   plant.setRotorSpeedCommand(init.rotor_speeds);
 
@@ -114,8 +115,8 @@ inline Trace fly(const hexa_model::VehicleParams& vehicle, const Options& o,
   RotationMatrixPositionController rm_ctrl(constants, o.gains, limits, o.construction);
   AttitudeDi attitude(o.attitude_di);
   RateDi rate(rateModelFromVehicle(vehicle), o.rate_di);
-  So3AttitudeController so3(vehicle.inertia,
-                            So3Gains::fromBandwidth(vehicle.inertia, o.so3_bandwidth, o.so3_damping));
+  So3AttitudeController so3(
+      vehicle.inertia, So3Gains::fromBandwidth(vehicle.inertia, o.so3_bandwidth, o.so3_damping));
   auto allocator = hexa_allocation::makeAllocator(o.allocator, vehicle);
 
   Trace tr;
@@ -184,13 +185,15 @@ inline Trace fly(const hexa_model::VehicleParams& vehicle, const Options& o,
       So3Reference sr;
       sr.rotation = r_d;
       sr.angular_velocity = omega_d;
-      sr.angular_acceleration = o.so3_acceleration_feedforward ? omega_d_dot : Eigen::Vector3d::Zero();
+      sr.angular_acceleration =
+          o.so3_acceleration_feedforward ? omega_d_dot : Eigen::Vector3d::Zero();
       torque = so3.torque(r, s.angular_velocity, sr).torque;
     }
 
     const hexa_allocation::AllocationResult ar =
         allocator->allocate(Eigen::Vector4d(thrust, torque(0), torque(1), torque(2)));
-    saturated = {{ar.axis_saturated[hexa_allocation::kRoll], ar.axis_saturated[hexa_allocation::kPitch],
+    saturated = {{ar.axis_saturated[hexa_allocation::kRoll],
+                  ar.axis_saturated[hexa_allocation::kPitch],
                   ar.axis_saturated[hexa_allocation::kYaw]}};
 
     tr.t.push_back(t);
@@ -221,7 +224,8 @@ inline double maxDistanceToLine(const Trace& tr, const Eigen::Vector3d& a, const
   }
   return worst;
 }
-inline double overshootAlongLine(const Trace& tr, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+inline double overshootAlongLine(const Trace& tr, const Eigen::Vector3d& a,
+                                 const Eigen::Vector3d& b) {
   const Eigen::Vector3d d = (b - a).normalized();
   double worst = 0.0;
   for (const Eigen::Vector3d& p : tr.position) worst = std::max(worst, d.dot(p - b));

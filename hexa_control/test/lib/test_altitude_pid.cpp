@@ -38,7 +38,8 @@ TEST(AltitudePid, TiltCompensationWithFlooredCosine) {
   EXPECT_NEAR(pid.update(at(1.0, 1.0, 0.0, roll, pitch), 0.0).thrust,
               6.08 * 9.81 / (std::cos(roll) * std::cos(pitch)), 1e-9);
   // 80 deg of roll: cos = 0.17 < floor 0.5 -> at most twice the hover thrust.
-  EXPECT_NEAR(pid.update(at(1.0, 1.0, 0.0, 80.0 * M_PI / 180.0, 0.0), 0.0).thrust, 2.0 * 6.08 * 9.81, 1e-9);
+  EXPECT_NEAR(pid.update(at(1.0, 1.0, 0.0, 80.0 * M_PI / 180.0, 0.0), 0.0).thrust,
+              2.0 * 6.08 * 9.81, 1e-9);
 }
 
 TEST(AltitudePid, ThrustAndAccelerationLimits) {
@@ -60,7 +61,8 @@ TEST(AltitudePid, ThrustAndAccelerationLimits) {
 TEST(AltitudePid, IntegralIsBoundedAndDoesNotWindUpWhileSaturated) {
   AltitudeGains g;
   AltitudePid pid(kModel, g);
-  for (int k = 0; k < 10000; ++k) pid.update(at(100.0, 0.0), 0.001);  // clipped climb: no integration
+  for (int k = 0; k < 10000; ++k)
+    pid.update(at(100.0, 0.0), 0.001);  // clipped climb: no integration
   EXPECT_DOUBLE_EQ(pid.integral(), 0.0);
   for (int k = 0; k < 100000; ++k) pid.update(at(1.05, 1.0), 0.001);  // small error, 100 s
   EXPECT_NEAR(g.ki * pid.integral(), g.integral_limit, 1e-12);

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Geometry>
 #include <hexa_model/rotation.h>
+#include <Eigen/Geometry>
 
 #include "hexa_control/attitude_di.h"
 
@@ -15,7 +15,8 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 // Body-rate integration of the orientation for a short time h (exact for constant omega).
-Eigen::Quaterniond rotate(const Eigen::Quaterniond& q, const Eigen::Vector3d& omega_body, double h) {
+Eigen::Quaterniond rotate(const Eigen::Quaterniond& q, const Eigen::Vector3d& omega_body,
+                          double h) {
   const double angle = omega_body.norm() * h;
   if (angle == 0.0) return q;
   return (q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega_body.normalized()))).normalized();
@@ -45,7 +46,8 @@ TEST(WrapToPi, RangeIsHalfOpenAtMinusPi) {
 }
 
 TEST(EulerError, YawTakesTheShortWayAcrossPi) {
-  const Eigen::Vector3d e = eulerError(Eigen::Vector3d(0.1, 0.2, 179.0 * kDeg), Eigen::Vector3d(0.0, 0.0, -179.0 * kDeg));
+  const Eigen::Vector3d e =
+      eulerError(Eigen::Vector3d(0.1, 0.2, 179.0 * kDeg), Eigen::Vector3d(0.0, 0.0, -179.0 * kDeg));
   EXPECT_NEAR(e(0), 0.1, 1e-12);
   EXPECT_NEAR(e(1), 0.2, 1e-12);
   EXPECT_NEAR(e(2), -2.0 * kDeg, 1e-12);
@@ -89,7 +91,8 @@ TEST(AttitudeDi, RateCommandProducesTheDesignedEulerRatesAtLargeAttitude) {
   const AttitudeOutput out = ctrl.update(in, 0.001);
   const Eigen::Vector3d euler_rates = eulerRatesByKinematics(in.euler, out.rate_cmd);
   const Eigen::Vector3d designed = g.bandwidth.cwiseProduct(in.euler_cmd - in.euler);
-  EXPECT_LT((euler_rates - designed).norm(), 1e-6) << euler_rates.transpose() << " vs " << designed.transpose();
+  EXPECT_LT((euler_rates - designed).norm(), 1e-6)
+      << euler_rates.transpose() << " vs " << designed.transpose();
   // The naive omega = K e is measurably wrong there (this test could fail).
   const Eigen::Vector3d naive = eulerRatesByKinematics(in.euler, designed);
   EXPECT_GT((naive - designed).norm(), 0.05);
@@ -102,7 +105,8 @@ TEST(AttitudeDi, OuterLoopDecaysEachAxisAtItsBandwidthAtLargeAttitude) {
   g.rate_limit = Eigen::Vector3d::Constant(100.0);
   AttitudeDi ctrl(g);
   const Eigen::Vector3d cmd(20.0 * kDeg, 30.0 * kDeg, 170.0 * kDeg);
-  const Eigen::Vector3d start(5.0 * kDeg, 10.0 * kDeg, -170.0 * kDeg);  // yaw error +20 deg across pi
+  const Eigen::Vector3d start(5.0 * kDeg, 10.0 * kDeg,
+                              -170.0 * kDeg);  // yaw error +20 deg across pi
   Eigen::Quaterniond q = hexa_model::quaternionFromEulerZYX(start);
   const Eigen::Vector3d e0 = eulerError(cmd, start);
   const double dt = 1e-4;
@@ -126,7 +130,9 @@ TEST(AttitudeDi, FeedForwardOfTheCommandRate) {
   in.euler_cmd = in.euler;  // no error
   in.euler_rate_cmd = Eigen::Vector3d(0.1, -0.2, 0.3);
   const AttitudeOutput out = ctrl.update(in, 0.001);
-  EXPECT_LT((eulerRatesFromBodyRates(in.euler(0), in.euler(1)) * out.rate_cmd - in.euler_rate_cmd).norm(), 1e-12);
+  EXPECT_LT(
+      (eulerRatesFromBodyRates(in.euler(0), in.euler(1)) * out.rate_cmd - in.euler_rate_cmd).norm(),
+      1e-12);
   AttitudeDiGains g;
   g.euler_rate_feedforward = false;
   ctrl.setGains(g);

@@ -20,8 +20,8 @@ std::vector<Metric> fly(const Scenario& sc, ControllerKind kind,
   const Trace tr = runScenario(paperVehicle(), sc, o);
   const std::vector<Metric> m = metrics(sc, tr);
   for (const auto& x : m)
-    std::printf("%-14s %-11s %-30s %10.4f %-4s (bound %g)\n", sc.name.c_str(), label(kind).c_str(), x.name.c_str(),
-                x.value, x.unit.c_str(), x.bound);
+    std::printf("%-14s %-11s %-30s %10.4f %-4s (bound %g)\n", sc.name.c_str(), label(kind).c_str(),
+                x.name.c_str(), x.value, x.unit.c_str(), x.bound);
   return m;
 }
 
@@ -30,12 +30,15 @@ void expectAllBounds(const std::vector<Metric>& m, const std::string& scenario) 
   for (const auto& x : m) {
     if (!std::isfinite(x.bound)) continue;
     ++bounded;
-    EXPECT_TRUE(x.pass()) << scenario << ": " << x.name << " = " << x.value << " " << x.unit << " > " << x.bound;
+    EXPECT_TRUE(x.pass()) << scenario << ": " << x.name << " = " << x.value << " " << x.unit
+                          << " > " << x.bound;
   }
   EXPECT_GT(bounded, 0);
 }
 
-std::vector<Metric> distDi(const Scenario& s, const Trace& t) { return disturbanceMetrics(s, t, 1.0); }
+std::vector<Metric> distDi(const Scenario& s, const Trace& t) {
+  return disturbanceMetrics(s, t, 1.0);
+}
 std::vector<Metric> distReport(const Scenario& s, const Trace& t) {
   return disturbanceMetrics(s, t, std::numeric_limits<double>::quiet_NaN());
 }
@@ -55,8 +58,10 @@ TEST(ClosedLoop, Fig10AttitudeAndAltitudeSteps) {
 }
 
 TEST(ClosedLoop, Fig9WithPlantInertiaPlusMinus30Percent) {
-  expectAllBounds(fly(fig9Inertia("fig9 I+30%", 1.3), ControllerKind::kDi, fig9Metrics), "fig9 I+30%");
-  expectAllBounds(fly(fig9Inertia("fig9 I-30%", 0.7), ControllerKind::kDi, fig9Metrics), "fig9 I-30%");
+  expectAllBounds(fly(fig9Inertia("fig9 I+30%", 1.3), ControllerKind::kDi, fig9Metrics),
+                  "fig9 I+30%");
+  expectAllBounds(fly(fig9Inertia("fig9 I-30%", 0.7), ControllerKind::kDi, fig9Metrics),
+                  "fig9 I-30%");
 }
 
 TEST(ClosedLoop, TorqueDisturbanceStepsWithAdaptationRecoverWithinOneSecond) {

@@ -15,7 +15,8 @@ TEST(EulerPidAttitude, OmegaDIsMinusKThetaTimesTheAngleError) {
   in.euler = Eigen::Vector3d(0.1, -0.1, 3.1);
   in.euler_cmd = Eigen::Vector3d(0.2, 0.1, -3.1);  // yaw error across pi: +0.083 rad
   const AttitudeOutput out = ctrl.update(in, 0.001);
-  const Eigen::Vector3d e_theta(0.1 - 0.2, -0.1 - 0.1, 3.1 - (-3.1) - 2.0 * M_PI);  // Theta - Theta_d
+  const Eigen::Vector3d e_theta(0.1 - 0.2, -0.1 - 0.1,
+                                3.1 - (-3.1) - 2.0 * M_PI);  // Theta - Theta_d
   EXPECT_LT((out.rate_cmd - (-g.k_theta.cwiseProduct(e_theta))).norm(), 1e-12);
   EXPECT_EQ(ctrl.name(), "pid");
 }

@@ -16,7 +16,8 @@ namespace {
 const Eigen::Vector3d kStart(0.0, 0.0, 2.0);
 const Eigen::Vector3d kGoal(8.0, 6.0, 2.0);  // 10 m diagonal, not at 45 deg (where sat = sat_gd)
 
-std::function<PositionReference(double, const Eigen::Vector3d&)> setpoint(const Eigen::Vector3d& p) {
+std::function<PositionReference(double, const Eigen::Vector3d&)> setpoint(
+    const Eigen::Vector3d& p) {
   return [p](double, const Eigen::Vector3d&) {
     PositionReference r;
     r.position = p;
@@ -59,8 +60,10 @@ TEST(PositionClosedLoop, DiagonalMoveSatGdStaysOnTheLine) {
     const double dev_pa = maxDistanceToLine(pa, kStart, kGoal);
     report(name + "_diagonal_deviation_sat_gd_m", dev_gd, "m");
     report(name + "_diagonal_deviation_sat_m", dev_pa, "m");
-    report(name + "_diagonal_horizontal_deviation_sat_gd_m", maxDistanceToLine(gd, kStart, kGoal, true), "m");
-    report(name + "_diagonal_horizontal_deviation_sat_m", maxDistanceToLine(pa, kStart, kGoal, true), "m");
+    report(name + "_diagonal_horizontal_deviation_sat_gd_m",
+           maxDistanceToLine(gd, kStart, kGoal, true), "m");
+    report(name + "_diagonal_horizontal_deviation_sat_m",
+           maxDistanceToLine(pa, kStart, kGoal, true), "m");
     report(name + "_diagonal_overshoot_sat_gd_m", overshootAlongLine(gd, kStart, kGoal), "m");
     report(name + "_diagonal_overshoot_sat_m", overshootAlongLine(pa, kStart, kGoal), "m");
     report(name + "_diagonal_tilt_saturated_fraction_sat_gd", fractionTiltSaturated(gd), "");
@@ -88,8 +91,9 @@ TEST(PositionClosedLoop, SetpointHoverWithin2cm) {
       double worst = 0.0;
       for (size_t k = 0; k < tr.t.size(); ++k)
         if (tr.t[k] >= 10.0) worst = std::max(worst, (tr.position[k] - target).norm());
-      const std::string name = std::string(kind == PositionKind::kEulerCascade ? "euler" : "rotation_matrix") +
-                               (att == AttitudeKind::kDi ? "_di" : "_so3");
+      const std::string name =
+          std::string(kind == PositionKind::kEulerCascade ? "euler" : "rotation_matrix") +
+          (att == AttitudeKind::kDi ? "_di" : "_so3");
       report(name + "_hover_max_error_after_10s_m", worst, "m");
       EXPECT_LT(worst, 0.02) << name;
     }
@@ -109,8 +113,9 @@ TrackingError circle(PositionKind kind, AttitudeKind att, bool so3_ff = true, bo
   o.limits = defaultLimits(v);
   const Eigen::Vector3d center(0.0, 0.0, 2.0);
   const CircleTrajectory c(center, 2.0, 1.0, 0.0, 2.0, 0.0);
-  const Trace tr = fly(v, o, center + Eigen::Vector3d(2.0, 0.0, 0.0),
-                       [&c](double t, const Eigen::Vector3d&) { return c.sample(t).reference(); }, 40.0);
+  const Trace tr = fly(
+      v, o, center + Eigen::Vector3d(2.0, 0.0, 0.0),
+      [&c](double t, const Eigen::Vector3d&) { return c.sample(t).reference(); }, 40.0);
   return trackingError(tr, 15.0, 40.0);  // after the ramp and the transient: ~2 laps
 }
 
@@ -141,8 +146,10 @@ TEST(PositionClosedLoop, CircleSo3FeedForwardIsExactWithoutDrag) {
   // tracks the circle to a fraction of a millimetre; dropping the feed-forward costs about 1 cm.
   // This checks the nonlinear correction terms. With drag, the drag force (0.25 N at 1 m/s)
   // dominates the error, and the attitude lag without feed-forward happens to offset part of it.
-  const TrackingError ff = circle(PositionKind::kRotationMatrix, AttitudeKind::kSo3Torque, true, false);
-  const TrackingError pd = circle(PositionKind::kRotationMatrix, AttitudeKind::kSo3Torque, false, false);
+  const TrackingError ff =
+      circle(PositionKind::kRotationMatrix, AttitudeKind::kSo3Torque, true, false);
+  const TrackingError pd =
+      circle(PositionKind::kRotationMatrix, AttitudeKind::kSo3Torque, false, false);
   report("circle_no_drag_so3_rms_m", ff.rms, "m");
   report("circle_no_drag_so3_no_rate_feedforward_rms_m", pd.rms, "m");
   report("circle_no_drag_rotation_matrix_di_rms_m",
@@ -167,9 +174,10 @@ TEST(PositionClosedLoop, PathFollowingSquare) {
   po.lookahead = 0.3;
   po.deceleration = 0.5;
   PathFollower follower(path, po);
-  const Trace tr = fly(v, o, kStart,
-                       [&follower](double, const Eigen::Vector3d& p) { return follower.update(p).reference(); },
-                       25.0);
+  const Trace tr = fly(
+      v, o, kStart,
+      [&follower](double, const Eigen::Vector3d& p) { return follower.update(p).reference(); },
+      25.0);
   double worst = 0.0, worst_straight = 0.0;
   for (const Eigen::Vector3d& p : tr.position) {
     const double g = path.project(p, 0.0, path.length());

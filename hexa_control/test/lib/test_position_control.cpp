@@ -31,8 +31,8 @@ CascadeGains cascadeGains() {
   g.velocity_p = Eigen::Vector3d(2.0, 2.0, 3.0);
   g.velocity_i = Eigen::Vector3d(0.5, 0.5, 1.0);
   g.velocity_d = Eigen::Vector3d::Zero();
-  g.integral_limit = 1e300;      // unbounded integral and
-  g.tilt_compensation = false;   // the lecture's thrust form: the analytic checks below use both
+  g.integral_limit = 1e300;     // unbounded integral and
+  g.tilt_compensation = false;  // the lecture's thrust form: the analytic checks below use both
   return g;
 }
 
@@ -57,12 +57,12 @@ TEST(PositionControl, APsiEnuSignsAndInverse) {
 }
 
 TEST(PositionControl, TraditionalPidMatchesLectureNed) {
-  // ENU controller vs the lecture's NED formula Theta_hd = -g^-1 A_psi^-1 (a_hd - K_d e_v - K_p e_p)
-  // and f_d = m g - m (a_zd - k_d e_vz - k_p e_pz), compared through the frame conversion.
+  // ENU controller vs the lecture's NED formula Theta_hd = -g^-1 A_psi^-1 (a_hd - K_d e_v - K_p
+  // e_p) and f_d = m g - m (a_zd - k_d e_vz - k_p e_pz), compared through the frame conversion.
   TraditionalPidGains gains;
   gains.kp = Eigen::Vector3d(0.8, 0.8, 1.2);  // equal x/y gains: frame swap x<->y is harmless
   gains.kd = Eigen::Vector3d(1.6, 1.6, 2.0);
-  gains.tilt_compensation = false;            // the lecture's formula
+  gains.tilt_compensation = false;  // the lecture's formula
   PositionLimits lim = limits();
   lim.tilt = 1.4;  // no saturation in this test
   const TraditionalPositionPid ctrl(plant(), gains, lim);
@@ -85,10 +85,10 @@ TEST(PositionControl, TraditionalPidMatchesLectureNed) {
   const Eigen::Vector2d a_h = ad.head<2>() - gains.kd.head<2>().cwiseProduct((v - vd).head<2>()) -
                               gains.kp.head<2>().cwiseProduct((p - pd).head<2>());
   const Eigen::Vector2d theta_ned = -matrixAPsiInverse(psi_n) * a_h / kG;
-  const double f_ned =
-      kMass * kG - kMass * (ad.z() - gains.kd.z() * (v.z() - vd.z()) - gains.kp.z() * (p.z() - pd.z()));
-  EXPECT_NEAR(c.roll, theta_ned.x(), 1e-12);     // roll_ned = roll_enu
-  EXPECT_NEAR(c.pitch, -theta_ned.y(), 1e-12);   // pitch_ned = -pitch_enu
+  const double f_ned = kMass * kG - kMass * (ad.z() - gains.kd.z() * (v.z() - vd.z()) -
+                                             gains.kp.z() * (p.z() - pd.z()));
+  EXPECT_NEAR(c.roll, theta_ned.x(), 1e-12);    // roll_ned = roll_enu
+  EXPECT_NEAR(c.pitch, -theta_ned.y(), 1e-12);  // pitch_ned = -pitch_enu
   EXPECT_NEAR(c.thrust, f_ned, 1e-9);
   EXPECT_NEAR(c.yaw, ref.yaw, 1e-15);
   EXPECT_FALSE(c.tilt_saturated);
@@ -285,8 +285,8 @@ TEST(PositionControl, RotationMatrixSaturations) {
       Eigen::Matrix3d::Identity());
   EXPECT_TRUE(cone.tilt_saturated);
   EXPECT_NEAR(std::acos(cone.thrust_direction.z()), 0.3, 1e-12);
-  EXPECT_NEAR(std::atan2(cone.thrust_direction.y(), cone.thrust_direction.x()), std::atan2(1.0, 3.0),
-              1e-12);
+  EXPECT_NEAR(std::atan2(cone.thrust_direction.y(), cone.thrust_direction.x()),
+              std::atan2(1.0, 3.0), 1e-12);
   EXPECT_NEAR(cone.acceleration_d.head<2>().norm(), kG * std::tan(0.3), 1e-12);
   EXPECT_NEAR(cone.thrust * cone.thrust_direction.z(), kMass * kG, 1e-9);  // vertical kept
   l.tilt = 0.5;

@@ -63,7 +63,8 @@ IdealRun flyIdeal(const RateDiGains& gains, const Eigen::Vector3d& cmd, double d
     run.t.push_back(s.time);
     run.error.push_back(out.rate_error);
     run.v_ad.push_back(out.v_ad);
-    const auto ar = alloc->allocate(Eigen::Vector4d(p.mass * p.gravity, out.torque(0), out.torque(1), out.torque(2)));
+    const auto ar = alloc->allocate(
+        Eigen::Vector4d(p.mass * p.gravity, out.torque(0), out.torque(1), out.torque(2)));
     if (ar.axis_saturated[1] || ar.axis_saturated[2] || ar.axis_saturated[3]) ++run.saturated_steps;
     plant.setRotorSpeedCommand(ar.rotor_speeds);
     plant.step();
@@ -80,7 +81,11 @@ double fitTimeConstant(const IdealRun& r, int axis, double t_from) {
     const double ratio = r.error[k](axis) / e0;
     if (r.t[k] < t_from || ratio > 0.9 || ratio < 0.02) continue;
     const double x = r.t[k], y = std::log(ratio);
-    sx += x; sy += y; sxx += x * x; sxy += x * y; ++n;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+    ++n;
   }
   const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
   return -1.0 / slope;
@@ -91,7 +96,7 @@ double fitTimeConstant(const IdealRun& r, int axis, double t_from) {
 TEST(RateDi, RateErrorFollowsTheDesignedFirstOrderDynamics) {
   // Steps on all three axes at once (so omega x I omega and the gyroscopic term are active):
   // each error decays with tau = (1 + K_d)/K_p within 1 %.
-  const RateDiGains g;  // defaults
+  const RateDiGains g;                          // defaults
   const Eigen::Vector3d cmd(0.3, -0.25, 0.05);  // yaw: within the c_Q authority (~1.2 N m)
   for (bool adaptive : {false, true}) {
     RateDiGains gains = g;
@@ -101,8 +106,8 @@ TEST(RateDi, RateErrorFollowsTheDesignedFirstOrderDynamics) {
     for (int i = 0; i < 3; ++i) {
       const double tau = (1.0 + g.kd(i)) / g.kp(i);
       const double fitted = fitTimeConstant(r, i, 0.005);
-      std::printf("adaptive %d axis %d: designed tau %.5f s, measured %.5f s (%.3f %%)\n", adaptive, i, tau,
-                  fitted, 100.0 * (fitted / tau - 1.0));
+      std::printf("adaptive %d axis %d: designed tau %.5f s, measured %.5f s (%.3f %%)\n", adaptive,
+                  i, tau, fitted, 100.0 * (fitted / tau - 1.0));
       EXPECT_NEAR(fitted / tau, 1.0, 0.01) << "axis " << i;
       // Trajectory within 1 % of the step of the designed exponential (after 5 steps, once the
       // one-step derivative delay has died out).
@@ -138,14 +143,15 @@ TEST(RateDi, AdaptiveVectorConvergesToTheDisturbanceOverInertia) {
   const hexa_model::VehicleParams p = paper();
   const Eigen::Vector3d d(0.5, -0.4, 0.3);  // N m, body (yaw within the c_Q authority)
   const Eigen::Vector3d expected = p.inertia.inverse() * d;
-  for (AdaptationError source : {AdaptationError::kReferenceModel, AdaptationError::kTrackingError}) {
+  for (AdaptationError source :
+       {AdaptationError::kReferenceModel, AdaptationError::kTrackingError}) {
     RateDiGains g;
     g.adaptation_error = source;
     const IdealRun r = flyIdeal(g, Eigen::Vector3d(0.1, 0.0, -0.02), 2.0, d);
     EXPECT_EQ(r.saturated_steps, 0);
     const Eigen::Vector3d v_ad = r.v_ad.back();
-    std::printf("v_ad = (%.5f %.5f %.5f), I^-1 d = (%.5f %.5f %.5f) rad/s^2\n", v_ad(0), v_ad(1), v_ad(2),
-                expected(0), expected(1), expected(2));
+    std::printf("v_ad = (%.5f %.5f %.5f), I^-1 d = (%.5f %.5f %.5f) rad/s^2\n", v_ad(0), v_ad(1),
+                v_ad(2), expected(0), expected(1), expected(2));
     for (int i = 0; i < 3; ++i) {
       EXPECT_NEAR(v_ad(i), expected(i), 0.01 * std::abs(expected(i))) << "axis " << i;
       EXPECT_LT(std::abs(r.error.back()(i)), 1e-4) << "axis " << i;
@@ -156,7 +162,8 @@ TEST(RateDi, AdaptiveVectorConvergesToTheDisturbanceOverInertia) {
   off.adaptive_enabled = false;
   const IdealRun r = flyIdeal(off, Eigen::Vector3d(0.1, 0.0, -0.02), 2.0, d);
   for (int i = 0; i < 3; ++i)
-    EXPECT_NEAR(r.error.back()(i), -expected(i) / off.kp(i), 0.02 * std::abs(expected(i) / off.kp(i)));
+    EXPECT_NEAR(r.error.back()(i), -expected(i) / off.kp(i),
+                0.02 * std::abs(expected(i) / off.kp(i)));
 }
 
 TEST(RateDi, PrintedAdaptationSignDiverges) {
@@ -230,7 +237,8 @@ TEST(RateDi, AdaptationFreezesOnSaturatedAxesAndStaleStates) {
   in.axis_saturated = {{false, false, false}};
   in.state_stale = true;
   const RateOutput stale = ctrl.update(in, 0.001);
-  EXPECT_TRUE(stale.adaptation_frozen[0] && stale.adaptation_frozen[1] && stale.adaptation_frozen[2]);
+  EXPECT_TRUE(stale.adaptation_frozen[0] && stale.adaptation_frozen[1] &&
+              stale.adaptation_frozen[2]);
   EXPECT_EQ(stale.v_ad, out.v_ad);
 }
 

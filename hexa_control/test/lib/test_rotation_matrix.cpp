@@ -3,8 +3,8 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "hexa_control/rotation_matrix.h"
 
@@ -152,8 +152,7 @@ TEST(RotationMatrix, SmallAngleConstructionOrthonormalAndMatching) {
     EXPECT_NEAR(r.determinant(), 1.0, 1e-12);
     EXPECT_LT((r.col(2) - r_true.col(2)).norm(), 1e-12);  // thrust axis exact
     // The body y axis is horizontal-ish: r2 is perpendicular to the heading r1_bar.
-    EXPECT_NEAR(r.col(1).dot(Eigen::Vector3d(std::cos(rpy.z()), std::sin(rpy.z()), 0)), 0.0,
-                1e-12);
+    EXPECT_NEAR(r.col(1).dot(Eigen::Vector3d(std::cos(rpy.z()), std::sin(rpy.z()), 0)), 0.0, 1e-12);
   }
   // At small tilt it matches the Euler (large-angle) construction to second order:
   // the difference is a yaw about r3 of about phi*theta.

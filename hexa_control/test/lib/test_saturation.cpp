@@ -6,11 +6,11 @@
 
 #include "hexa_control/saturation.h"
 
-using hexa_control::SaturationMode;
 using hexa_control::sat;
 using hexa_control::satGd;
 using hexa_control::saturate;
 using hexa_control::saturateThrust;
+using hexa_control::SaturationMode;
 
 TEST(Saturation, ScalarClamp) {
   EXPECT_DOUBLE_EQ(sat(0.3, 1.0), 0.3);

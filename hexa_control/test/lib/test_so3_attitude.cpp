@@ -1,8 +1,8 @@
 // Rotation-matrix attitude controller (lecture 11 section 3, Lee et al. 2010).
 #include <cmath>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "hexa_control/rotation_matrix.h"
 #include "hexa_control/so3_attitude.h"
@@ -48,7 +48,8 @@ TEST(So3Attitude, TorqueLawTerms) {
   const Eigen::Vector3d omega(0.4, 0.1, -0.3);
   const So3Output o = pd.torque(r, omega, ref);
   ASSERT_TRUE(o.valid);
-  const Eigen::Vector3d e_r = 0.5 * vee(ref.rotation.transpose() * r - r.transpose() * ref.rotation);
+  const Eigen::Vector3d e_r =
+      0.5 * vee(ref.rotation.transpose() * r - r.transpose() * ref.rotation);
   const Eigen::Vector3d e_w = omega - r.transpose() * ref.rotation * ref.angular_velocity;
   EXPECT_LT((o.e_r - e_r).norm(), 1e-15);
   EXPECT_LT((o.e_omega - e_w).norm(), 1e-15);
@@ -59,19 +60,21 @@ TEST(So3Attitude, TorqueLawTerms) {
   g.feedforward = true;
   pd.setGains(g);
   const Eigen::Matrix3d rt_rd = r.transpose() * ref.rotation;
-  const Eigen::Vector3d ff = -inertia() * (hat(omega) * rt_rd * ref.angular_velocity -
-                                           rt_rd * ref.angular_acceleration);
+  const Eigen::Vector3d ff =
+      -inertia() * (hat(omega) * rt_rd * ref.angular_velocity - rt_rd * ref.angular_acceleration);
   EXPECT_LT((pd.torque(r, omega, ref).torque - (tau_pd + ff)).norm(), 1e-14);
   // Lee et al.: + omega x J omega.
   g.cancel_inertial_coupling = true;
   pd.setGains(g);
-  EXPECT_LT((pd.torque(r, omega, ref).torque - (tau_pd + ff + omega.cross(inertia() * omega))).norm(),
-            1e-14);
+  EXPECT_LT(
+      (pd.torque(r, omega, ref).torque - (tau_pd + ff + omega.cross(inertia() * omega))).norm(),
+      1e-14);
 }
 
 TEST(So3Attitude, RateCommand) {
-  So3AttitudeController c(inertia(), So3Gains::fromBandwidth(inertia(), Eigen::Vector3d::Constant(10),
-                                                             Eigen::Vector3d::Constant(0.8)));
+  So3AttitudeController c(inertia(),
+                          So3Gains::fromBandwidth(inertia(), Eigen::Vector3d::Constant(10),
+                                                  Eigen::Vector3d::Constant(0.8)));
   EXPECT_NEAR(c.gains().k_r.x(), 0.2972 * 100.0, 1e-12);
   EXPECT_NEAR(c.gains().k_omega.z(), 0.5823 * 16.0, 1e-12);
   const Eigen::Matrix3d r = rotationFromEulerZYX(Eigen::Vector3d(0.1, 0.0, 0.0));
@@ -84,8 +87,9 @@ TEST(So3Attitude, RateCommand) {
 }
 
 TEST(So3Attitude, BadInputZeroTorque) {
-  So3AttitudeController c(inertia(), So3Gains::fromBandwidth(inertia(), Eigen::Vector3d::Constant(10),
-                                                             Eigen::Vector3d::Constant(0.8)));
+  So3AttitudeController c(inertia(),
+                          So3Gains::fromBandwidth(inertia(), Eigen::Vector3d::Constant(10),
+                                                  Eigen::Vector3d::Constant(0.8)));
   So3Reference ref;
   Eigen::Matrix3d not_rotation = Eigen::Matrix3d::Identity();
   not_rotation(0, 0) = 1.5;

@@ -39,13 +39,15 @@ TEST(StepMetrics, SecondOrderOvershootMatchesTheAnalyticValue) {
   for (int k = 0; k <= 20000; ++k) {
     t.push_back(k * 1e-4);
     y.push_back(1.0 - std::exp(-zeta * wn * t.back()) *
-                          (std::cos(wd * t.back()) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t.back())));
+                          (std::cos(wd * t.back()) +
+                           zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t.back())));
   }
   StepWindow w;
   w.t_end = 2.0;
   w.target = 1.0;
   const StepMetrics m = computeStepMetrics(t, y, w);
-  EXPECT_NEAR(m.overshoot_percent, 100.0 * std::exp(-zeta * M_PI / std::sqrt(1 - zeta * zeta)), 1e-2);
+  EXPECT_NEAR(m.overshoot_percent, 100.0 * std::exp(-zeta * M_PI / std::sqrt(1 - zeta * zeta)),
+              1e-2);
 }
 
 TEST(StepMetrics, SteadyStateErrorAndUnreachedRise) {

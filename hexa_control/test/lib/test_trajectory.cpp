@@ -34,7 +34,7 @@ TEST(Trajectory, CircleGeometryAndFeedForward) {
   const TrajectorySample s = circle.sample(10.0);
   EXPECT_NEAR((s.position - c).norm(), 2.0, 1e-12);
   EXPECT_NEAR(s.velocity.norm(), 1.0, 1e-12);
-  EXPECT_NEAR(s.acceleration.norm(), 0.5, 1e-12);  // v^2 / r
+  EXPECT_NEAR(s.acceleration.norm(), 0.5, 1e-12);                // v^2 / r
   EXPECT_NEAR(s.acceleration.dot(s.position - c), -1.0, 1e-12);  // centripetal
   EXPECT_DOUBLE_EQ(s.yaw, 0.3);
   // Starts at rest at phase0; counter-clockwise for positive speed.
@@ -92,7 +92,8 @@ TEST(Trajectory, SetpointAndBadInput) {
 }
 
 TEST(Trajectory, PolylineGeometry) {
-  const Polyline path({Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(4, 0, 1), Eigen::Vector3d(4, 3, 1)});
+  const Polyline path(
+      {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(4, 0, 1), Eigen::Vector3d(4, 3, 1)});
   EXPECT_DOUBLE_EQ(path.length(), 7.0);
   EXPECT_LT((path.point(5.0) - Eigen::Vector3d(4, 1, 1)).norm(), 1e-15);
   EXPECT_LT((path.tangent(5.0) - Eigen::Vector3d::UnitY()).norm(), 1e-15);
@@ -105,7 +106,8 @@ TEST(Trajectory, PolylineGeometry) {
 }
 
 TEST(Trajectory, PathFollowerAdvancesByProgressNotTime) {
-  const Polyline path({Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(4, 0, 1), Eigen::Vector3d(4, 3, 1)});
+  const Polyline path(
+      {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(4, 0, 1), Eigen::Vector3d(4, 3, 1)});
   PathFollowerOptions opt;
   opt.speed = 1.0;
   opt.lookahead = 0.5;

@@ -45,8 +45,9 @@ TEST(CfgDefaults, RateMatchesLibrary) {
   EXPECT_EQ(c.gyro_compensation, d.gyro_compensation);
   EXPECT_EQ(c.adaptive, d.adaptive_enabled);
   EXPECT_EQ(c.adaptation_law, d.adaptation_law == AdaptationLaw::kStable ? "stable" : "printed");
-  EXPECT_EQ(c.adaptation_error,
-            d.adaptation_error == AdaptationError::kReferenceModel ? "reference_model" : "tracking_error");
+  EXPECT_EQ(c.adaptation_error, d.adaptation_error == AdaptationError::kReferenceModel
+                                    ? "reference_model"
+                                    : "tracking_error");
   EXPECT_FALSE(c.reset_adaptive);
   EXPECT_DOUBLE_EQ(c.gamma_roll, d.gamma(0));
   EXPECT_DOUBLE_EQ(c.gamma_pitch, d.gamma(1));

@@ -27,12 +27,12 @@
 namespace hexa_model {
 
 struct PlantState {
-  double time = 0.0;          // s, simulated time (= step * dt after reset at time 0)
-  std::uint64_t step = 0;     // number of integration steps since reset
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();     // m, world ENU, centre of mass
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();     // m/s, world ENU
+  double time = 0.0;       // s, simulated time (= step * dt after reset at time 0)
+  std::uint64_t step = 0;  // number of integration steps since reset
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               // m, world ENU, centre of mass
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();               // m/s, world ENU
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body FLU -> world ENU
-  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // rad/s, body FLU (P, Q, R)
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();       // rad/s, body FLU (P, Q, R)
   Eigen::VectorXd rotor_speeds;  // rad/s, >= 0, paper numbering (empty in reset() = all zero)
   bool on_ground = false;        // the ground contact at z = 0 holds the vehicle
 
@@ -43,9 +43,9 @@ struct PlantState {
 };
 
 struct PlantOptions {
-  double dt = 0.001;              // s, fixed RK4 step (default 1 kHz)
-  bool ideal_motors = false;      // speeds follow the command without lag
-  bool ground_contact = true;     // plane z = 0 holds the vehicle (see MultirotorPlant::step)
+  double dt = 0.001;           // s, fixed RK4 step (default 1 kHz)
+  bool ideal_motors = false;   // speeds follow the command without lag
+  bool ground_contact = true;  // plane z = 0 holds the vehicle (see MultirotorPlant::step)
   // Reaction torque -I_r sum spin_i w_i' e_z of accelerating the rotors (not in the paper's
   // model). Physically present; it acts like a lead on the yaw axis (zero near
   // 2 c_Q w_hover / I_r rad/s). Switch off to match the paper's eq. (5) exactly.
@@ -121,7 +121,8 @@ class MultirotorPlant {
  private:
   struct RigidBody;  // (p, v, q, omega) and their derivatives, fixed size
   // Rigid-body derivative at x with the rotor speeds and accelerations of that instant.
-  RigidBody derivative(const RigidBody& x, const Eigen::VectorXd& speeds, const Eigen::VectorXd& accelerations) const;
+  RigidBody derivative(const RigidBody& x, const Eigen::VectorXd& speeds,
+                       const Eigen::VectorXd& accelerations) const;
   RotorWrench rotorWrenchNow(const Eigen::VectorXd& speeds) const;  // with efficiencies
   Eigen::Vector3d netBodyTorque(const Eigen::Vector3d& omega, const Eigen::VectorXd& speeds,
                                 const Eigen::VectorXd& accelerations) const;
@@ -140,7 +141,8 @@ class MultirotorPlant {
   Eigen::Matrix3d inertia_inv_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> rotor_positions_;
   Eigen::VectorXd spin_;
-  // Motor speeds/accelerations at the RK4 sub-stage times (tau = 0, dt/2, dt); no allocation per step.
+  // Motor speeds/accelerations at the RK4 sub-stage times (tau = 0, dt/2, dt); no allocation per
+  // step.
   Eigen::VectorXd w_start_, w_mid_, w_end_, a_start_, a_mid_, a_end_;
 };
 

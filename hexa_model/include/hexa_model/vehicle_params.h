@@ -40,15 +40,15 @@ struct MotorParams {
 
 struct VehicleParams {
   std::string name;
-  double mass = kUnset;                          // kg
-  double gravity = kUnset;                       // m/s^2, magnitude, acts along world -z
+  double mass = kUnset;     // kg
+  double gravity = kUnset;  // m/s^2, magnitude, acts along world -z
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Constant(kUnset);  // kg m^2, body FLU, about CoM
-  double rotor_inertia = kUnset;                 // kg m^2, I_r of one motor + propeller
-  double thrust_coefficient = kUnset;            // N / (rad/s)^2, c_T: thrust = c_T omega^2
-  double torque_coefficient = kUnset;            // N m / (rad/s)^2, c_Q: drag torque = c_Q omega^2
+  double rotor_inertia = kUnset;       // kg m^2, I_r of one motor + propeller
+  double thrust_coefficient = kUnset;  // N / (rad/s)^2, c_T: thrust = c_T omega^2
+  double torque_coefficient = kUnset;  // N m / (rad/s)^2, c_Q: drag torque = c_Q omega^2
   Eigen::Vector3d linear_drag = Eigen::Vector3d::Constant(kUnset);   // N / (m/s), k_U k_V k_W, body
   Eigen::Vector3d angular_drag = Eigen::Vector3d::Constant(kUnset);  // N m / (rad/s), t_P t_Q t_R
-  std::vector<RotorGeometry> rotors;             // paper numbering: rotors[0] is rotor 1
+  std::vector<RotorGeometry> rotors;  // paper numbering: rotors[0] is rotor 1
   MotorParams motor;
 
   int numRotors() const { return static_cast<int>(rotors.size()); }

@@ -25,7 +25,8 @@ void MotorModel::checkInput(const Eigen::VectorXd& v, const char* what) const {
                                 std::to_string(v.size()) + " entries, expected " +
                                 std::to_string(speeds_.size()));
   }
-  if (!v.allFinite()) throw std::invalid_argument(std::string("MotorModel: ") + what + " is not finite");
+  if (!v.allFinite())
+    throw std::invalid_argument(std::string("MotorModel: ") + what + " is not finite");
 }
 
 void MotorModel::resetSpeeds(const Eigen::VectorXd& speeds) {
@@ -46,7 +47,8 @@ void MotorModel::setSpeedTarget(const Eigen::VectorXd& speeds) {
   const double hi = params_.bias + params_.gain;
   // Keep the commanded value itself when reachable (no round trip through the throttle).
   target_ = speeds.cwiseMax(lo).cwiseMin(hi).cwiseMax(0.0);
-  throttle_ = ((target_.array() - params_.bias) / params_.gain).cwiseMax(0.0).cwiseMin(1.0).matrix();
+  throttle_ =
+      ((target_.array() - params_.bias) / params_.gain).cwiseMax(0.0).cwiseMin(1.0).matrix();
   if (ideal_) speeds_ = target_;
 }
 
@@ -79,7 +81,8 @@ void MotorModel::advance(double dt) {
     return;
   }
   const double decay = std::exp(-dt / params_.time_constant);
-  speeds_ = (target_ + (speeds_ - target_) * decay).cwiseMax(0.0);  // coefficient-wise: no temporary
+  speeds_ =
+      (target_ + (speeds_ - target_) * decay).cwiseMax(0.0);  // coefficient-wise: no temporary
 }
 
 }  // namespace hexa_model

@@ -21,7 +21,8 @@ Eigen::Vector3d rotorGyroscopicTorque(const Eigen::Vector3d& omega_body,
     throw std::invalid_argument("rotorGyroscopicTorque: rotor_speeds has the wrong size");
   }
   double spin_sum = 0.0;  // sum spin_i w_i: net rotor angular velocity about body +z
-  for (int i = 0; i < params.numRotors(); ++i) spin_sum += spinSign(params.rotors[i].spin) * rotor_speeds(i);
+  for (int i = 0; i < params.numRotors(); ++i)
+    spin_sum += spinSign(params.rotors[i].spin) * rotor_speeds(i);
   const Eigen::Vector3d h(0.0, 0.0, params.rotor_inertia * spin_sum);
   return -omega_body.cross(h);
 }
@@ -33,8 +34,10 @@ double hoverRotorSpeed(const VehicleParams& params) {
 namespace {
 
 // Rotor thrust and torque from precomputed hub positions (3 x n) and spin signs.
-RotorWrench wrenchOf(const Eigen::VectorXd& speeds, const Eigen::Matrix<double, 3, Eigen::Dynamic>& positions,
-                     const Eigen::VectorXd& spin, const Eigen::VectorXd& efficiency, double c_T, double c_Q) {
+RotorWrench wrenchOf(const Eigen::VectorXd& speeds,
+                     const Eigen::Matrix<double, 3, Eigen::Dynamic>& positions,
+                     const Eigen::VectorXd& spin, const Eigen::VectorXd& efficiency, double c_T,
+                     double c_Q) {
   RotorWrench w;
   for (Eigen::Index i = 0; i < speeds.size(); ++i) {
     const double eff = efficiency.size() == 0 ? 1.0 : efficiency(i);
@@ -85,7 +88,9 @@ struct MultirotorPlant::RigidBody {
 namespace {
 
 Eigen::Vector4d coeffsWxyz(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
-Eigen::Quaterniond fromWxyz(const Eigen::Vector4d& c) { return Eigen::Quaterniond(c(0), c(1), c(2), c(3)); }
+Eigen::Quaterniond fromWxyz(const Eigen::Vector4d& c) {
+  return Eigen::Quaterniond(c(0), c(1), c(2), c(3));
+}
 
 void requireFinite(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("MultirotorPlant: " + what + " is not finite");
@@ -126,7 +131,8 @@ void MultirotorPlant::reset(const PlantState& state) {
   requireFinite(s.velocity.allFinite(), "velocity");
   requireFinite(s.angular_velocity.allFinite(), "angular velocity");
   requireFinite(s.rotor_speeds.allFinite(), "rotor_speeds");
-  requireFinite(coeffsWxyz(s.orientation).allFinite() && s.orientation.norm() > 1e-9, "orientation");
+  requireFinite(coeffsWxyz(s.orientation).allFinite() && s.orientation.norm() > 1e-9,
+                "orientation");
   s.orientation.normalize();
   motors_.resetSpeeds(s.rotor_speeds);
   s.rotor_speeds = motors_.speeds();
@@ -137,11 +143,16 @@ void MultirotorPlant::reset(const PlantState& state) {
   reset_step_ = s.step;
 }
 
-void MultirotorPlant::setThrottle(const Eigen::VectorXd& throttle) { motors_.setThrottle(throttle); }
+void MultirotorPlant::setThrottle(const Eigen::VectorXd& throttle) {
+  motors_.setThrottle(throttle);
+}
 
-void MultirotorPlant::setRotorSpeedCommand(const Eigen::VectorXd& speeds) { motors_.setSpeedTarget(speeds); }
+void MultirotorPlant::setRotorSpeedCommand(const Eigen::VectorXd& speeds) {
+  motors_.setSpeedTarget(speeds);
+}
 
-void MultirotorPlant::setExternalWrench(const Eigen::Vector3d& force_body, const Eigen::Vector3d& torque_body) {
+void MultirotorPlant::setExternalWrench(const Eigen::Vector3d& force_body,
+                                        const Eigen::Vector3d& torque_body) {
   requireFinite(force_body.allFinite(), "external force");
   requireFinite(torque_body.allFinite(), "external torque");
   force_ext_body_ = force_body;
@@ -154,7 +165,8 @@ void MultirotorPlant::setRotorEfficiency(int rotor_index, double efficiency) {
                             std::to_string(rotor_index) + " out of range");
   }
   if (!std::isfinite(efficiency) || efficiency < 0.0 || efficiency > 1.0) {
-    throw std::invalid_argument("MultirotorPlant::setRotorEfficiency: efficiency must be in [0, 1]");
+    throw std::invalid_argument(
+        "MultirotorPlant::setRotorEfficiency: efficiency must be in [0, 1]");
   }
   efficiency_(rotor_index) = efficiency;
 }
@@ -170,8 +182,8 @@ Eigen::Vector3d MultirotorPlant::netBodyTorque(const Eigen::Vector3d& omega,
   const RotorWrench rotors = rotorWrenchNow(speeds);
   // Rotor angular momentum h = I_r sum spin_i w_i e_z (body); gyroscopic torque -omega x h (eq. 4).
   const Eigen::Vector3d h(0.0, 0.0, params_.rotor_inertia * spin_.dot(speeds));
-  Eigen::Vector3d torque = rotors.torque - omega.cross(params_.inertia * omega) - omega.cross(h) +
-                           torque_ext_body_;
+  Eigen::Vector3d torque =
+      rotors.torque - omega.cross(params_.inertia * omega) - omega.cross(h) + torque_ext_body_;
   if (options_.drag) torque -= params_.angular_drag.cwiseProduct(omega);
   if (options_.rotor_acceleration_torque) {
     // Accelerating rotor i takes I_r w_i' about its spin axis from the motor; the body gets the
@@ -181,7 +193,8 @@ Eigen::Vector3d MultirotorPlant::netBodyTorque(const Eigen::Vector3d& omega,
   return torque;
 }
 
-MultirotorPlant::RigidBody MultirotorPlant::derivative(const RigidBody& x, const Eigen::VectorXd& speeds,
+MultirotorPlant::RigidBody MultirotorPlant::derivative(const RigidBody& x,
+                                                       const Eigen::VectorXd& speeds,
                                                        const Eigen::VectorXd& accelerations) const {
   // RK4 sub-stages carry a slightly non-unit q: rotate with its normalised version.
   const Eigen::Quaterniond q = fromWxyz(x.orientation);
@@ -240,8 +253,8 @@ void MultirotorPlant::step() {
     const double h6 = dt / 6.0;
     s.position += h6 * (k1.position + 2.0 * k2.position + 2.0 * k3.position + k4.position);
     s.velocity += h6 * (k1.velocity + 2.0 * k2.velocity + 2.0 * k3.velocity + k4.velocity);
-    s.orientation = fromWxyz(x.orientation + h6 * (k1.orientation + 2.0 * k2.orientation + 2.0 * k3.orientation +
-                                                   k4.orientation))
+    s.orientation = fromWxyz(x.orientation + h6 * (k1.orientation + 2.0 * k2.orientation +
+                                                   2.0 * k3.orientation + k4.orientation))
                         .normalized();
     s.angular_velocity += h6 * (k1.angular_velocity + 2.0 * k2.angular_velocity +
                                 2.0 * k3.angular_velocity + k4.angular_velocity);
@@ -256,12 +269,14 @@ void MultirotorPlant::step() {
 
 Eigen::Vector3d MultirotorPlant::accelerationWorld() const {
   if (groundHolds(state_)) return Eigen::Vector3d::Zero();
-  const RigidBody x{state_.position, state_.velocity, coeffsWxyz(state_.orientation), state_.angular_velocity};
+  const RigidBody x{state_.position, state_.velocity, coeffsWxyz(state_.orientation),
+                    state_.angular_velocity};
   return derivative(x, motors_.speedsAt(0.0), motors_.accelerationsAt(0.0)).velocity;
 }
 
 Eigen::Vector3d MultirotorPlant::bodyTorque() const {
-  return netBodyTorque(state_.angular_velocity, motors_.speedsAt(0.0), motors_.accelerationsAt(0.0));
+  return netBodyTorque(state_.angular_velocity, motors_.speedsAt(0.0),
+                       motors_.accelerationsAt(0.0));
 }
 
 }  // namespace hexa_model

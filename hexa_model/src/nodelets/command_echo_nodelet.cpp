@@ -3,10 +3,10 @@
 #include <mutex>
 #include <vector>
 
-#include <boost/make_shared.hpp>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <boost/make_shared.hpp>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <hexa_msgs/MotorCommand.h>
 #include <hexa_msgs/PlantState.h>
@@ -21,8 +21,8 @@ class CommandEchoNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     pnh.param("throttle", throttle_, 0.0);  // [0, 1], same for every motor
     cmd_pub_ = nh.advertise<hexa_msgs::MotorCommand>(hexa_msgs::topics::kMotorCmd, 10);
-    state_sub_ = nh.subscribe(hexa_msgs::topics::kState, 10, &CommandEchoNodelet::stateCallback, this,
-                              ros::TransportHints().tcpNoDelay());
+    state_sub_ = nh.subscribe(hexa_msgs::topics::kState, 10, &CommandEchoNodelet::stateCallback,
+                              this, ros::TransportHints().tcpNoDelay());
   }
 
   void stateCallback(const hexa_msgs::PlantState::ConstPtr& state) {

@@ -11,16 +11,16 @@
 #include <string>
 #include <vector>
 
-#include <boost/make_shared.hpp>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/WrenchStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <std_msgs/UInt64.h>  // scenario_clearance
 #include <tf2_ros/transform_broadcaster.h>
+#include <boost/make_shared.hpp>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <hexa_msgs/MotorCommand.h>
 #include <hexa_msgs/PlantState.h>
@@ -59,16 +59,17 @@ class PlantNodelet : public nodelet::Nodelet {
   void applyDueInputs();
   // Common path of both command types (under mutex_).
   void handleCommand(std::uint64_t step, const std::vector<double>& values);
-  Verdict checkCommand(const std::vector<double>& values, Eigen::VectorXd& out, std::string& reason) const;
+  Verdict checkCommand(const std::vector<double>& values, Eigen::VectorXd& out,
+                       std::string& reason) const;
 
   // Time loop.
   void paceTimerCallback(const ros::WallTimerEvent&);
   void watchdogCallback(const ros::WallTimerEvent&);
   void freeRunCallback(const ros::WallTimerEvent&);
   void statusCallback(const ros::WallTimerEvent&);
-  void releaseStep();        // lockstep: step now or when wall time has caught up
+  void releaseStep();  // lockstep: step now or when wall time has caught up
   void stepAndPublish();
-  void hold();               // wait_for_clearance: the next step is not cleared yet
+  void hold();  // wait_for_clearance: the next step is not cleared yet
   void publishState(bool republish);
 
   std::mutex mutex_;
@@ -96,11 +97,11 @@ class PlantNodelet : public nodelet::Nodelet {
   ros::WallTimer pace_timer_, watchdog_timer_, free_run_timer_, status_timer_;
 
   // Lockstep bookkeeping (all under mutex_).
-  bool awaiting_command_ = false;     // state k published, its answer not yet used
-  bool step_pending_ = false;         // answer of k used, k+1 not yet published (pacing)
+  bool awaiting_command_ = false;  // state k published, its answer not yet used
+  bool step_pending_ = false;      // answer of k used, k+1 not yet published (pacing)
   bool published_once_ = false;
   ros::WallTime last_publish_wall_;
-  ros::WallTime pace_ref_wall_;       // wall time at which state pace_ref_step_ was due
+  ros::WallTime pace_ref_wall_;  // wall time at which state pace_ref_step_ was due
   std::uint64_t pace_ref_step_ = 0;
   hexa_msgs::PlantState::ConstPtr last_state_msg_;
   // Free-running: step of the last command applied (zero-order hold).
@@ -147,8 +148,10 @@ void PlantNodelet::onInit() {
   pnh.param("initial_position", initial_position, initial_position);
   double initial_yaw = 0.0;
   pnh.param("initial_yaw", initial_yaw, 0.0);
-  if (initial_position.size() != 3 || !hexa_msgs::allFinite(initial_position) || !std::isfinite(initial_yaw)) {
-    NODELET_FATAL("~initial_position must be 3 finite numbers [x, y, z] (m) and ~initial_yaw finite (rad)");
+  if (initial_position.size() != 3 || !hexa_msgs::allFinite(initial_position) ||
+      !std::isfinite(initial_yaw)) {
+    NODELET_FATAL(
+        "~initial_position must be 3 finite numbers [x, y, z] (m) and ~initial_yaw finite (rad)");
     throw std::invalid_argument("hexa_model/Plant: bad ~initial_position or ~initial_yaw");
   }
   PlantState initial;
@@ -168,7 +171,8 @@ void PlantNodelet::onInit() {
     return a;
   }();
   pnh.param("max_disturbance_force", max_disturbance_force_, 10.0 * params.mass * params.gravity);
-  pnh.param("max_disturbance_torque", max_disturbance_torque_, 10.0 * params.mass * params.gravity * arm);
+  pnh.param("max_disturbance_torque", max_disturbance_torque_,
+            10.0 * params.mass * params.gravity * arm);
 
   counters_.target_real_time_factor = real_time_factor_;
   counters_.lockstep = lockstep_;
@@ -185,22 +189,26 @@ void PlantNodelet::onInit() {
 
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   if (motor_input_ == MotorInput::kThrottle) {
-    cmd_sub_ = nh.subscribe(hexa_msgs::topics::kMotorCmd, 10, &PlantNodelet::motorCmdCallback, this, hints);
+    cmd_sub_ = nh.subscribe(hexa_msgs::topics::kMotorCmd, 10, &PlantNodelet::motorCmdCallback, this,
+                            hints);
   } else {
-    cmd_sub_ = nh.subscribe(hexa_msgs::topics::kRotorSpeedCmd, 10, &PlantNodelet::rotorSpeedCallback, this, hints);
+    cmd_sub_ = nh.subscribe(hexa_msgs::topics::kRotorSpeedCmd, 10,
+                            &PlantNodelet::rotorSpeedCallback, this, hints);
   }
   // Scenario events arrive while the plant holds for the player: no Nagle delay on them either.
-  disturbance_sub_ =
-      nh.subscribe(hexa_msgs::topics::kDisturbance, 10, &PlantNodelet::disturbanceCallback, this, hints);
+  disturbance_sub_ = nh.subscribe(hexa_msgs::topics::kDisturbance, 10,
+                                  &PlantNodelet::disturbanceCallback, this, hints);
   if (apply_rotor_faults_) {
-    fault_sub_ = nh.subscribe(hexa_msgs::topics::kRotorFault, 10, &PlantNodelet::rotorFaultCallback, this, hints);
+    fault_sub_ = nh.subscribe(hexa_msgs::topics::kRotorFault, 10, &PlantNodelet::rotorFaultCallback,
+                              this, hints);
   }
   if (wait_for_clearance_) {
     // The held state, latched: a player that connects late still gets where the plant holds and
     // the state it starts from (low rate: once per scenario event).
-    hold_pub_ = nh.advertise<hexa_msgs::PlantState>(hexa_msgs::topics::kScenarioHold, 1, /*latch=*/true);
-    clearance_sub_ = nh.subscribe(hexa_msgs::topics::kScenarioClearance, 10, &PlantNodelet::clearanceCallback,
-                                  this, hints);
+    hold_pub_ =
+        nh.advertise<hexa_msgs::PlantState>(hexa_msgs::topics::kScenarioHold, 1, /*latch=*/true);
+    clearance_sub_ = nh.subscribe(hexa_msgs::topics::kScenarioClearance, 10,
+                                  &PlantNodelet::clearanceCallback, this, hints);
   }
 
   // No publishing here (onInit never blocks and nobody is connected yet): the watchdog
@@ -209,18 +217,22 @@ void PlantNodelet::onInit() {
   if (lockstep_) {
     pace_timer_ = nh.createWallTimer(ros::WallDuration(1.0), &PlantNodelet::paceTimerCallback, this,
                                      /*oneshot=*/true, /*autostart=*/false);
-    watchdog_timer_ = nh.createWallTimer(ros::WallDuration(std::max(0.005, lockstep_timeout_ / 4.0)),
-                                         &PlantNodelet::watchdogCallback, this);
+    watchdog_timer_ =
+        nh.createWallTimer(ros::WallDuration(std::max(0.005, lockstep_timeout_ / 4.0)),
+                           &PlantNodelet::watchdogCallback, this);
   } else {
     free_run_timer_ = nh.createWallTimer(ros::WallDuration(1.0 / (rate_ * real_time_factor_)),
                                          &PlantNodelet::freeRunCallback, this);
   }
-  status_timer_ = nh.createWallTimer(ros::WallDuration(1.0 / status_rate_), &PlantNodelet::statusCallback, this);
+  status_timer_ = nh.createWallTimer(ros::WallDuration(1.0 / status_rate_),
+                                     &PlantNodelet::statusCallback, this);
 
-  NODELET_INFO("plant '%s': %d rotors, %.0f Hz, real_time_factor %.2f, %s%s, motor input %s%s", params.name.c_str(),
-               params.numRotors(), rate_, real_time_factor_, lockstep_ ? "lockstep" : "free-running",
+  NODELET_INFO("plant '%s': %d rotors, %.0f Hz, real_time_factor %.2f, %s%s, motor input %s%s",
+               params.name.c_str(), params.numRotors(), rate_, real_time_factor_,
+               lockstep_ ? "lockstep" : "free-running",
                wait_for_clearance_ ? " (steps as far as the scenario player's clearance)" : "",
-               motor_input_ == MotorInput::kThrottle ? "throttle (motor_cmd)" : "rotor speed (rotor_speed_cmd)",
+               motor_input_ == MotorInput::kThrottle ? "throttle (motor_cmd)"
+                                                     : "rotor speed (rotor_speed_cmd)",
                options.ideal_motors ? ", ideal motors" : "");
 }
 
@@ -232,17 +244,21 @@ void PlantNodelet::readParameters(ros::NodeHandle& pnh) {
   pnh.param("rate", rate_, 1000.0);
   if (!std::isfinite(rate_) || rate_ <= 0.0 || rate_ > 1e6) fail("~rate must be in (0, 1e6] Hz");
   pnh.param("real_time_factor", real_time_factor_, 1.0);
-  if (!std::isfinite(real_time_factor_) || real_time_factor_ < 0.0) fail("~real_time_factor must be >= 0");
+  if (!std::isfinite(real_time_factor_) || real_time_factor_ < 0.0)
+    fail("~real_time_factor must be >= 0");
   pnh.param("lockstep", lockstep_, true);
   if (!lockstep_ && real_time_factor_ <= 0.0) {
-    fail("free-running mode (~lockstep false) needs ~real_time_factor > 0 (it steps on a wall clock)");
+    fail(
+        "free-running mode (~lockstep false) needs ~real_time_factor > 0 (it steps on a wall "
+        "clock)");
   }
   pnh.param("wait_for_clearance", wait_for_clearance_, false);
   if (wait_for_clearance_ && !lockstep_) {
     fail("~wait_for_clearance needs ~lockstep true (a free-running plant steps on the wall clock)");
   }
   pnh.param("lockstep_timeout", lockstep_timeout_, 0.5);
-  if (!std::isfinite(lockstep_timeout_) || lockstep_timeout_ <= 0.0) fail("~lockstep_timeout must be > 0 s");
+  if (!std::isfinite(lockstep_timeout_) || lockstep_timeout_ <= 0.0)
+    fail("~lockstep_timeout must be > 0 s");
   std::string motor_input;
   pnh.param<std::string>("motor_input", motor_input, "throttle");
   if (motor_input == "throttle") {
@@ -264,11 +280,12 @@ void PlantNodelet::readParameters(ros::NodeHandle& pnh) {
   body_frame_ = tf_prefix + hexa_msgs::topics::kBodyFrame;
 }
 
-PlantNodelet::Verdict PlantNodelet::checkCommand(const std::vector<double>& values, Eigen::VectorXd& out,
-                                                 std::string& reason) const {
+PlantNodelet::Verdict PlantNodelet::checkCommand(const std::vector<double>& values,
+                                                 Eigen::VectorXd& out, std::string& reason) const {
   const int n = plant_->params().numRotors();
   if (static_cast<int>(values.size()) != n) {
-    reason = "has " + std::to_string(values.size()) + " entries, the vehicle has " + std::to_string(n) + " rotors";
+    reason = "has " + std::to_string(values.size()) + " entries, the vehicle has " +
+             std::to_string(n) + " rotors";
     return Verdict::kRejected;
   }
   if (!hexa_msgs::allFinite(values)) {
@@ -307,15 +324,18 @@ void PlantNodelet::handleCommand(std::uint64_t step, const std::vector<double>& 
     // Only the answer to the state we are waiting for counts; anything else is dropped.
     if (!awaiting_command_ || step != current) {
       ++counters_.commands_stale;
-      NODELET_WARN_THROTTLE(1.0, "%s for step %lu dropped: waiting for step %lu%s (%lu dropped so far)", topic,
-                            static_cast<unsigned long>(step), static_cast<unsigned long>(current),
-                            awaiting_command_ ? "" : " to be published", static_cast<unsigned long>(counters_.commands_stale));
+      NODELET_WARN_THROTTLE(
+          1.0, "%s for step %lu dropped: waiting for step %lu%s (%lu dropped so far)", topic,
+          static_cast<unsigned long>(step), static_cast<unsigned long>(current),
+          awaiting_command_ ? "" : " to be published",
+          static_cast<unsigned long>(counters_.commands_stale));
       return;
     }
   } else if (have_command_ && step < last_command_step_) {
     ++counters_.commands_stale;
     NODELET_WARN_THROTTLE(1.0, "%s for step %lu dropped: out of order (last used %lu)", topic,
-                          static_cast<unsigned long>(step), static_cast<unsigned long>(last_command_step_));
+                          static_cast<unsigned long>(step),
+                          static_cast<unsigned long>(last_command_step_));
     return;
   }
 
@@ -324,9 +344,10 @@ void PlantNodelet::handleCommand(std::uint64_t step, const std::vector<double>& 
   const Verdict verdict = checkCommand(values, command, reason);
   if (verdict == Verdict::kRejected) {
     ++counters_.commands_rejected;
-    NODELET_WARN_THROTTLE(1.0, "%s for step %lu rejected (%s): holding the previous command (%lu rejected so far)",
-                          topic, static_cast<unsigned long>(step), reason.c_str(),
-                          static_cast<unsigned long>(counters_.commands_rejected));
+    NODELET_WARN_THROTTLE(
+        1.0, "%s for step %lu rejected (%s): holding the previous command (%lu rejected so far)",
+        topic, static_cast<unsigned long>(step), reason.c_str(),
+        static_cast<unsigned long>(counters_.commands_rejected));
   } else {
     if (verdict == Verdict::kClamped) {
       ++counters_.commands_clamped;
@@ -360,7 +381,8 @@ void PlantNodelet::releaseStep() {
   }
   const double wall_dt = plant_->options().dt / real_time_factor_;
   const std::uint64_t next = plant_->state().step + 1;
-  ros::WallTime due = pace_ref_wall_ + ros::WallDuration(static_cast<double>(next - pace_ref_step_) * wall_dt);
+  ros::WallTime due =
+      pace_ref_wall_ + ros::WallDuration(static_cast<double>(next - pace_ref_step_) * wall_dt);
   const ros::WallTime now = ros::WallTime::now();
   if (now >= due) {
     // Behind schedule (slow graph, or a pause): restart the schedule instead of bursting.
@@ -409,7 +431,8 @@ void PlantNodelet::clearanceCallback(const std_msgs::UInt64::ConstPtr& msg) {
   if (held_ && plant_->state().step < clearance_) releaseStep();
 }
 
-bool PlantNodelet::schedule(const ros::Time& stamp, std::function<void()> apply, std::string& reason) {
+bool PlantNodelet::schedule(const ros::Time& stamp, std::function<void()> apply,
+                            std::string& reason) {
   // Stamps up to an hour ahead are kept (a scenario sends an event one step early); a stamp
   // further out is a unit error, and a long queue a flood that would hold memory for nothing.
   constexpr double kMaxLead = 3600.0;  // s sim
@@ -480,7 +503,8 @@ void PlantNodelet::publishState(bool republish) {
   msg->euler = hexa_msgs::toVector3Msg(s.eulerZYX());
   msg->angular_velocity = hexa_msgs::toVector3Msg(s.angular_velocity);
   msg->rotor_speeds = hexa_msgs::toStdVector(s.rotor_speeds);
-  if (motor_input_ == MotorInput::kThrottle) msg->throttle = hexa_msgs::toStdVector(plant_->throttle());
+  if (motor_input_ == MotorInput::kThrottle)
+    msg->throttle = hexa_msgs::toStdVector(plant_->throttle());
   msg->on_ground = s.on_ground;
   last_state_msg_ = msg;
   state_pub_.publish(msg);
@@ -524,18 +548,20 @@ void PlantNodelet::watchdogCallback(const ros::WallTimerEvent&) {
     // Held for the scenario player (not republished: the player gets the held state from
     // scenario_hold). Only a long hold is worth a word: the player takes a second to start.
     if (held_ && (ros::WallTime::now() - held_since_).toSec() > 5.0) {
-      NODELET_WARN_THROTTLE(10.0, "holding at step %lu for %.0f s: waiting for the scenario player's clearance on %s",
-                            static_cast<unsigned long>(plant_->state().step),
-                            (ros::WallTime::now() - held_since_).toSec(), clearance_sub_.getTopic().c_str());
+      NODELET_WARN_THROTTLE(
+          10.0, "holding at step %lu for %.0f s: waiting for the scenario player's clearance on %s",
+          static_cast<unsigned long>(plant_->state().step),
+          (ros::WallTime::now() - held_since_).toSec(), clearance_sub_.getTopic().c_str());
     }
     return;
   }
   if ((ros::WallTime::now() - last_publish_wall_).toSec() < lockstep_timeout_) return;
   ++counters_.lockstep_timeouts;
-  NODELET_WARN_THROTTLE(5.0, "no %s for step %lu within %.2f s: republishing the state (%lu times so far)",
-                        motor_input_ == MotorInput::kThrottle ? "motor_cmd" : "rotor_speed_cmd",
-                        static_cast<unsigned long>(plant_->state().step), lockstep_timeout_,
-                        static_cast<unsigned long>(counters_.lockstep_timeouts));
+  NODELET_WARN_THROTTLE(
+      5.0, "no %s for step %lu within %.2f s: republishing the state (%lu times so far)",
+      motor_input_ == MotorInput::kThrottle ? "motor_cmd" : "rotor_speed_cmd",
+      static_cast<unsigned long>(plant_->state().step), lockstep_timeout_,
+      static_cast<unsigned long>(counters_.lockstep_timeouts));
   // The pacing schedule restarts from here, so the wait does not turn into a burst.
   pace_ref_wall_ = ros::WallTime::now();
   pace_ref_step_ = plant_->state().step;
@@ -554,7 +580,8 @@ void PlantNodelet::freeRunCallback(const ros::WallTimerEvent&) {
   // restarts (the plant runs slower than requested, visible in plant_status).
   constexpr std::uint64_t kMaxCatchUp = 20;
   const double wall_dt = plant_->options().dt / real_time_factor_;
-  const std::uint64_t due_step = pace_ref_step_ + static_cast<std::uint64_t>((now - pace_ref_wall_).toSec() / wall_dt);
+  const std::uint64_t due_step =
+      pace_ref_step_ + static_cast<std::uint64_t>((now - pace_ref_wall_).toSec() / wall_dt);
   std::uint64_t steps = due_step > plant_->state().step ? due_step - plant_->state().step : 0;
   if (steps > kMaxCatchUp) {
     steps = kMaxCatchUp;
@@ -585,32 +612,39 @@ void PlantNodelet::disturbanceCallback(const geometry_msgs::WrenchStamped::Const
              " N or ~max_disturbance_torque " + std::to_string(max_disturbance_torque_) + " N m";
   }
   if (reason.empty() &&
-      schedule(msg->header.stamp, [this, force, torque] { plant_->setExternalWrench(force, torque); }, reason)) {
+      schedule(
+          msg->header.stamp, [this, force, torque] { plant_->setExternalWrench(force, torque); },
+          reason)) {
     return;
   }
   ++counters_.disturbances_rejected;
-  NODELET_WARN_THROTTLE(1.0, "disturbance rejected (%s); the previous one stays applied (%lu rejected so far)",
-                        reason.c_str(), static_cast<unsigned long>(counters_.disturbances_rejected));
+  NODELET_WARN_THROTTLE(
+      1.0, "disturbance rejected (%s); the previous one stays applied (%lu rejected so far)",
+      reason.c_str(), static_cast<unsigned long>(counters_.disturbances_rejected));
 }
 
 void PlantNodelet::rotorFaultCallback(const hexa_msgs::RotorFault::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
   const int n = plant_->params().numRotors();
-  if (msg->rotor < 1 || msg->rotor > n || !std::isfinite(msg->efficiency) || msg->efficiency < 0.0 ||
-      msg->efficiency > 1.0) {
+  if (msg->rotor < 1 || msg->rotor > n || !std::isfinite(msg->efficiency) ||
+      msg->efficiency < 0.0 || msg->efficiency > 1.0) {
     ++counters_.faults_rejected;
-    NODELET_WARN_THROTTLE(1.0, "rotor_fault rejected: rotor %d must be in 1..%d and efficiency %g in [0, 1]",
-                          static_cast<int>(msg->rotor), n, msg->efficiency);
+    NODELET_WARN_THROTTLE(
+        1.0, "rotor_fault rejected: rotor %d must be in 1..%d and efficiency %g in [0, 1]",
+        static_cast<int>(msg->rotor), n, msg->efficiency);
     return;
   }
   const int rotor = msg->rotor;
   const double efficiency = msg->efficiency;
   std::string reason;
-  const bool kept = schedule(msg->header.stamp, [this, rotor, efficiency] {
-    plant_->setRotorEfficiency(rotor - 1, efficiency);
-    NODELET_INFO("rotor %d efficiency set to %.3f in the plant from t = %.4f s", rotor, efficiency,
-                 plant_->state().time);
-  }, reason);
+  const bool kept = schedule(
+      msg->header.stamp,
+      [this, rotor, efficiency] {
+        plant_->setRotorEfficiency(rotor - 1, efficiency);
+        NODELET_INFO("rotor %d efficiency set to %.3f in the plant from t = %.4f s", rotor,
+                     efficiency, plant_->state().time);
+      },
+      reason);
   if (!kept) {
     ++counters_.faults_rejected;
     NODELET_WARN_THROTTLE(1.0, "rotor_fault rejected (%s)", reason.c_str());

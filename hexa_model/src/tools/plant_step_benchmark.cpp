@@ -21,8 +21,8 @@ struct Result {
   double min_ns;
 };
 
-Result run(const hexa_model::VehicleParams& params, const hexa_model::PlantOptions& options, bool on_ground,
-           int steps, int repeats) {
+Result run(const hexa_model::VehicleParams& params, const hexa_model::PlantOptions& options,
+           bool on_ground, int steps, int repeats) {
   std::vector<double> per_step;
   double sink = 0.0;
   const int n = params.numRotors();
@@ -39,7 +39,8 @@ Result run(const hexa_model::VehicleParams& params, const hexa_model::PlantOptio
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < steps; ++k) {
       // A new command every step, as in lockstep.
-      for (int i = 0; i < n; ++i) throttle(i) = on_ground ? 0.1 : 0.62 + 0.02 * std::sin(0.01 * k + i);
+      for (int i = 0; i < n; ++i)
+        throttle(i) = on_ground ? 0.1 : 0.62 + 0.02 * std::sin(0.01 * k + i);
       plant.setThrottle(throttle);
       plant.step();
     }

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <vector>
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <geometry_msgs/Point.h>
 #include <geometry_msgs/Quaternion.h>
 #include <geometry_msgs/Vector3.h>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace hexa_msgs {
 

@@ -45,20 +45,20 @@ Rgba rotorColour(double omega, RotorCondition condition, double speed_min, doubl
 
 // One rotor as drawn for one vehicle pose.
 struct RotorVisual {
-  Eigen::Vector3d hub = Eigen::Vector3d::Zero();          // m, world
-  Eigen::Vector3d thrust_tip = Eigen::Vector3d::Zero();   // m, world: end of the thrust arrow
-  double thrust = 0.0;                                     // N, efficiency * c_T * omega^2
+  Eigen::Vector3d hub = Eigen::Vector3d::Zero();         // m, world
+  Eigen::Vector3d thrust_tip = Eigen::Vector3d::Zero();  // m, world: end of the thrust arrow
+  double thrust = 0.0;                                   // N, efficiency * c_T * omega^2
   RotorCondition condition = RotorCondition::kNormal;
   Rgba colour;
 };
 
 // Everything the marker publisher draws for one vehicle state.
 struct VehicleVisual {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();   // m, world, centre of mass
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               // m, world, centre of mass
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body -> world
-  std::vector<Eigen::Vector3d> arm_centres;             // m, world, centre of each arm
-  std::vector<Eigen::Quaterniond> arm_orientations;     // world, arm's x axis along the arm
-  std::vector<RotorVisual> rotors;                      // paper numbering: rotors[0] = rotor 1
+  std::vector<Eigen::Vector3d> arm_centres;                         // m, world, centre of each arm
+  std::vector<Eigen::Quaterniond> arm_orientations;  // world, arm's x axis along the arm
+  std::vector<RotorVisual> rotors;                   // paper numbering: rotors[0] = rotor 1
 };
 
 // Rotor state from the allocation (AllocationStatus); empty vectors mean "unknown: healthy".

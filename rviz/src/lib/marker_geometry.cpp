@@ -125,8 +125,7 @@ std::vector<Eigen::Vector3d> VehicleGeometry::ghostLines(
   return lines;
 }
 
-Trail::Trail(std::size_t capacity, double period)
-    : buffer_(capacity), period_(period) {
+Trail::Trail(std::size_t capacity, double period) : buffer_(capacity), period_(period) {
   if (capacity < 2) throw std::invalid_argument("trail capacity must be at least 2 points");
   if (!(std::isfinite(period) && period >= 0.0)) {
     throw std::invalid_argument("trail period must be a number of seconds >= 0");

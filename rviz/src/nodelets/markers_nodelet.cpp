@@ -9,12 +9,12 @@
 #include <stdexcept>
 #include <string>
 
-#include <boost/make_shared.hpp>
 #include <geometry_msgs/PoseStamped.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <visualization_msgs/MarkerArray.h>
+#include <boost/make_shared.hpp>
+#include <pluginlib/class_list_macros.hpp>
 
 #include "hexa_model/ros/vehicle_param.h"
 #include "hexa_msgs/AllocationStatus.h"
@@ -101,8 +101,9 @@ class MarkersNodelet : public nodelet::Nodelet {
     // Wall timer: rviz gets at most `rate` updates per wall second at any simulation speed.
     timer_ = nh.createWallTimer(ros::WallDuration(1.0 / rate), &MarkersNodelet::onTimer, this);
     NODELET_INFO("hexa_rviz/Markers: %s (%d rotors) from %s, %.1f Hz, frame '%s', arrow %.3g m/N",
-                 params_.name.c_str(), params_.numRotors(), hexa_model::vehicleFileParam(pnh).c_str(), rate,
-                 frame_id_.c_str(), geometry_->thrustArrowScale());
+                 params_.name.c_str(), params_.numRotors(),
+                 hexa_model::vehicleFileParam(pnh).c_str(), rate, frame_id_.c_str(),
+                 geometry_->thrustArrowScale());
   }
 
   void reject(const char* topic, const std::string& why) {
@@ -115,7 +116,8 @@ class MarkersNodelet : public nodelet::Nodelet {
   void onState(const hexa_msgs::PlantState::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!plausiblePosition(msg->position)) return reject("state", "position not finite or absurd");
-    if (!plausibleQuaternion(msg->orientation)) return reject("state", "orientation not a rotation");
+    if (!plausibleQuaternion(msg->orientation))
+      return reject("state", "orientation not a rotation");
     if (static_cast<int>(msg->rotor_speeds.size()) != geometry_->numRotors()) {
       return reject("state", "rotor_speeds has " + std::to_string(msg->rotor_speeds.size()) +
                                  " entries, the vehicle has " +
@@ -220,7 +222,8 @@ class MarkersNodelet : public nodelet::Nodelet {
     Marker nose = makeMarker("nose", 0, Marker::ARROW, colours::kNose);
     // Slightly above the rotor plane and past the front discs, so it is never hidden.
     nose.points.push_back(hexa_msgs::toPointMsg(p + q * Eigen::Vector3d(0.0, 0.0, 0.08 * arm)));
-    nose.points.push_back(hexa_msgs::toPointMsg(p + q * Eigen::Vector3d(1.2 * arm, 0.0, 0.08 * arm)));
+    nose.points.push_back(
+        hexa_msgs::toPointMsg(p + q * Eigen::Vector3d(1.2 * arm, 0.0, 0.08 * arm)));
     nose.scale.x = 0.1 * arm;
     nose.scale.y = 0.2 * arm;
     nose.scale.z = 0.25 * arm;
@@ -316,7 +319,8 @@ class MarkersNodelet : public nodelet::Nodelet {
 
     if (trail_->size() >= 2) {
       Marker trail = makeMarker("trail", 0, Marker::LINE_STRIP, colours::kTrail);
-      for (const auto& point : trail_->points()) trail.points.push_back(hexa_msgs::toPointMsg(point));
+      for (const auto& point : trail_->points())
+        trail.points.push_back(hexa_msgs::toPointMsg(point));
       trail.scale.x = 0.04 * arm;
       markers.push_back(trail);
     } else {

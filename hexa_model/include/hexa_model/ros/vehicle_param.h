@@ -21,7 +21,8 @@ namespace hexa_model {
 inline std::string vehicleFileParam(const ros::NodeHandle& pnh) {
   std::string file;
   if (!pnh.getParam("vehicle_file", file) || file.empty()) {
-    throw std::runtime_error("~vehicle_file is required (parameter " + pnh.resolveName("vehicle_file") +
+    throw std::runtime_error("~vehicle_file is required (parameter " +
+                             pnh.resolveName("vehicle_file") +
                              "): the absolute path of an airframe YAML "
                              "(hexa_bringup/config/<airframe>.yaml); there is no default");
   }
