@@ -75,9 +75,10 @@ if(CATKIN_ENABLE_TESTING)
   foreach(ros_test ${HEXA_CONTROL_ROS_TESTS})
     add_rostest(${ros_test} DEPENDENCIES hexa_control_nodelets)
   endforeach()
-  # .cfg defaults = library defaults (no master needed).
-  catkin_add_gtest(test_cfg_defaults test/ros/test_cfg_defaults.cpp)
-  target_include_directories(test_cfg_defaults PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_cfg_defaults hexa_control ${catkin_LIBRARIES} gtest_main)
-  add_dependencies(test_cfg_defaults ${PROJECT_NAME}_gencfg)
+  # Every .cfg field mapped to the settings both ways, .cfg defaults = library defaults (no
+  # master needed).
+  catkin_add_gtest(test_settings_cfg test/ros/test_settings_cfg.cpp)
+  target_include_directories(test_settings_cfg PRIVATE include ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_settings_cfg hexa_control ${catkin_LIBRARIES} gtest_main)
+  add_dependencies(test_settings_cfg ${PROJECT_NAME}_gencfg)
 endif()

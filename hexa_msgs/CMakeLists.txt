@@ -31,7 +31,8 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 
 if(CATKIN_ENABLE_TESTING)
   include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
-  catkin_add_gtest(test_hexa_msgs test/test_conversions.cpp test/test_step_pairing.cpp)
+  catkin_add_gtest(test_hexa_msgs test/test_conversions.cpp test/test_step_pairing.cpp
+    test/test_lockstep.cpp)
   target_link_libraries(test_hexa_msgs gtest_main)
   add_dependencies(test_hexa_msgs ${PROJECT_NAME}_generate_messages_cpp)
 endif()

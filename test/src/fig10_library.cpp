@@ -28,15 +28,15 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <set>
 #include <stdexcept>
 #include <string>
 
+#include <variant>
+
 #include "closed_loop.h"
+#include "hexa_control/settings.h"
 
 using namespace hexa_control::closed_loop;
-using hexa_control::AdaptationError;
-using hexa_control::AdaptationLaw;
 
 namespace {
 
@@ -74,138 +74,69 @@ void addSetting(Settings& s, const std::string& stage, const std::string& kv) {
     throw UsageError("--" + stage + " " + kv.substr(0, eq) + " given twice");
 }
 
-// Attitude stage (hexa_control/Attitude, cfg/Attitude.cfg): DI and Euler-PID outer loops and,
-// in attitude mode, the altitude loop. Same mapping as the nodelet's settingsFromConfig.
-void applyAttitude(const Settings& s, const hexa_model::VehicleParams& vehicle, LoopOptions& o,
-                   std::string& controller) {
-  for (const auto& [key, v] : s) {
-    const std::string k = "attitude " + key;
-    if (key == "controller")
-      controller = v;
-    else if (key == "bumpless_time")
-      (void)toDouble(k, v);  // fades run-time gain changes only
-    else if (key == "K_phi")
-      o.attitude_di.bandwidth(0) = toDouble(k, v);
-    else if (key == "K_theta")
-      o.attitude_di.bandwidth(1) = toDouble(k, v);
-    else if (key == "K_psi")
-      o.attitude_di.bandwidth(2) = toDouble(k, v);
-    else if (key == "euler_rate_feedforward")
-      o.attitude_di.euler_rate_feedforward = toBool(k, v);
-    else if (key == "pid_K_phi")
-      o.attitude_pid.k_theta(0) = toDouble(k, v);
-    else if (key == "pid_K_theta")
-      o.attitude_pid.k_theta(1) = toDouble(k, v);
-    else if (key == "pid_K_psi")
-      o.attitude_pid.k_theta(2) = toDouble(k, v);
-    else if (key == "pid_euler_rate_feedforward")
-      o.attitude_pid.euler_rate_feedforward = toBool(k, v);
-    else if (key == "rate_limit_roll")
-      o.attitude_di.rate_limit(0) = o.attitude_pid.rate_limit(0) = toDouble(k, v);
-    else if (key == "rate_limit_pitch")
-      o.attitude_di.rate_limit(1) = o.attitude_pid.rate_limit(1) = toDouble(k, v);
-    else if (key == "rate_limit_yaw")
-      o.attitude_di.rate_limit(2) = o.attitude_pid.rate_limit(2) = toDouble(k, v);
-    else if (key == "altitude_K_p")
-      o.altitude.kp = toDouble(k, v);
-    else if (key == "altitude_K_i")
-      o.altitude.ki = toDouble(k, v);
-    else if (key == "altitude_K_d")
-      o.altitude.kd = toDouble(k, v);
-    else if (key == "altitude_integral_limit")
-      o.altitude.integral_limit = toDouble(k, v);
-    else if (key == "max_climb_acceleration")
-      o.altitude.max_climb_acceleration = toDouble(k, v);
-    else if (key == "max_descent_acceleration")
-      o.altitude.max_descent_acceleration = toDouble(k, v);
-    else if (key == "min_tilt_cosine")
-      o.altitude.min_tilt_cosine = toDouble(k, v);
-    else if (key == "thrust_min")
-      o.altitude.thrust_min = toDouble(k, v);
-    else if (key == "thrust_max_fraction")
-      o.altitude.thrust_max = toDouble(k, v) * hexa_control::maxTotalThrust(vehicle);
-    else if (key == "max_dt")
-      o.altitude.max_dt = toDouble(k, v);
+// One KEY=VALUE of a stage through the stage's settings table (hexa_control/settings.h), the one
+// mapping of cfg names to gains that the nodelets use too.
+template <class S>
+void applySetting(const hexa_control::SettingsCodec<S>& codec, const char* stage, S& s,
+                  const std::string& key, const std::string& v) {
+  const hexa_control::SettingField<S>* f = codec.find(key);
+  if (!f)
+    throw UsageError("unknown " + std::string(stage) + "-stage parameter '" + key +
+                     "' (not flown by the library loop)");
+  const std::string k = std::string(stage) + " " + key;
+  try {
+    if (std::holds_alternative<double>(f->default_value))
+      codec.set(s, key, toDouble(k, v));
+    else if (std::holds_alternative<bool>(f->default_value))
+      codec.set(s, key, toBool(k, v));
     else
-      throw UsageError("unknown attitude-stage parameter '" + key +
-                       "' (not flown by the library loop)");
+      codec.set(s, key, v);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(k + ": " + e.what());
   }
 }
 
-// Rate stage (hexa_control/Rate, cfg/Rate.cfg). Its altitude loop only runs in rate mode (in
-// attitude mode the thrust comes with the streamed rate_setpoint), so those keys are ignored.
-void applyRate(const Settings& s, LoopOptions& o, std::string& controller, bool& adaptive) {
-  static const std::set<std::string> kRateModeOnly = {
-      "altitude_K_p",           "altitude_K_i",
-      "altitude_K_d",           "altitude_integral_limit",
-      "max_climb_acceleration", "max_descent_acceleration",
-      "min_tilt_cosine",        "thrust_min",
-      "thrust_max_fraction"};
-  const char* axes[] = {"roll", "pitch", "yaw"};
-  for (const auto& [key, v] : s) {
-    const std::string k = "rate " + key;
-    if (kRateModeOnly.count(key)) continue;
-    if (key == "controller") {
-      controller = v;
-      continue;
-    }
-    if (key == "bumpless_time") {
-      (void)toDouble(k, v);
-      continue;
-    }
-    if (key == "reset_adaptive") {
-      if (toBool(k, v))
-        throw UsageError("rate reset_adaptive=true: a run-time button, not a configuration");
-      continue;
-    }
-    bool known = true;
-    if (key == "derivative_filter")
-      o.rate_di.derivative_filter_time_constant = toDouble(k, v);
-    else if (key == "gyro_compensation")
-      o.rate_di.gyro_compensation = toBool(k, v);
-    else if (key == "adaptive")
-      adaptive = toBool(k, v);
-    else if (key == "adaptation_law") {
-      if (v != "stable" && v != "printed")
-        throw UsageError(k + ": stable or printed, not '" + v + "'");
-      o.rate_di.adaptation_law = v == "printed" ? AdaptationLaw::kPrinted : AdaptationLaw::kStable;
-    } else if (key == "adaptation_error") {
-      if (v != "reference_model" && v != "tracking_error")
-        throw UsageError(k + ": reference_model or tracking_error, not '" + v + "'");
-      o.rate_di.adaptation_error = v == "tracking_error" ? AdaptationError::kTrackingError
-                                                         : AdaptationError::kReferenceModel;
-    } else if (key == "pid_derivative_filter")
-      o.rate_pid.derivative_filter_time_constant = toDouble(k, v);
-    else if (key == "max_dt")
-      o.rate_di.max_dt = o.rate_pid.max_dt = toDouble(k, v);
+// Attitude stage (hexa_control/Attitude, cfg/Attitude.cfg): DI and Euler-PID outer loops and,
+// in attitude mode, the altitude loop. max_dt is the stage's ~max_dt (not a cfg field).
+void applyAttitude(const Settings& kv, const hexa_model::VehicleParams& vehicle, LoopOptions& o,
+                   std::string& controller) {
+  hexa_control::AttitudeSettings s;
+  s.di = o.attitude_di;
+  s.pid = o.attitude_pid;
+  s.altitude = o.altitude;
+  for (const auto& [key, v] : kv) {
+    if (key == "max_dt")
+      s.altitude.max_dt = toDouble("attitude " + key, v);
     else
-      known = false;
-    for (int a = 0; a < 3 && !known; ++a) {
-      const std::string ax = axes[a];
-      known = true;
-      if (key == "K_p_" + ax)
-        o.rate_di.kp(a) = toDouble(k, v);
-      else if (key == "K_d_" + ax)
-        o.rate_di.kd(a) = toDouble(k, v);
-      else if (key == "gamma_" + ax)
-        o.rate_di.gamma(a) = toDouble(k, v);
-      else if (key == "v_ad_limit_" + ax)
-        o.rate_di.v_ad_limit(a) = toDouble(k, v);
-      else if (key == "pid_K_p_" + ax)
-        o.rate_pid.kp(a) = toDouble(k, v);
-      else if (key == "pid_K_i_" + ax)
-        o.rate_pid.ki(a) = toDouble(k, v);
-      else if (key == "pid_K_d_" + ax)
-        o.rate_pid.kd(a) = toDouble(k, v);
-      else if (key == "pid_integral_limit_" + ax)
-        o.rate_pid.integral_limit(a) = toDouble(k, v);
-      else
-        known = false;
-    }
-    if (!known)
-      throw UsageError("unknown rate-stage parameter '" + key +
-                       "' (not flown by the library loop)");
+      applySetting(hexa_control::attitudeSettingsCodec(), "attitude", s, key, v);
   }
+  controller = s.controller;
+  o.attitude_di = s.di;
+  o.attitude_pid = s.pid;
+  o.altitude = s.altitude;
+  o.altitude.thrust_max = s.thrust_max_fraction * hexa_control::maxTotalThrust(vehicle);
+}
+
+// Rate stage (hexa_control/Rate, cfg/Rate.cfg). Its altitude loop only runs in rate mode (in
+// attitude mode the thrust comes with the streamed rate_setpoint), so those fields are read but
+// not flown; bumpless_time fades run-time changes only.
+void applyRate(const Settings& kv, LoopOptions& o, std::string& controller, bool& adaptive) {
+  hexa_control::RateSettings s;
+  s.di = o.rate_di;
+  s.pid = o.rate_pid;
+  for (const auto& [key, v] : kv) {
+    if (key == "max_dt") {
+      s.di.max_dt = s.pid.max_dt = toDouble("rate " + key, v);
+      continue;
+    }
+    applySetting(hexa_control::rateSettingsCodec(), "rate", s, key, v);
+    if (s.reset_adaptation)
+      throw UsageError("rate reset_adaptive=true: a run-time button, not a configuration");
+  }
+  controller = s.controller;
+  adaptive = s.di.adaptive_enabled;
+  o.rate_di = s.di;
+  o.rate_pid = s.pid;
 }
 
 void applyPlant(const Settings& s, LoopOptions& o) {

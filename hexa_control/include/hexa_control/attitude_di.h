@@ -14,6 +14,8 @@
 // Rate limits clip each body-rate component independently after the inversion.
 #pragma once
 
+#include <memory>
+
 #include <Eigen/Core>
 
 #include "hexa_control/controller.h"
@@ -58,6 +60,9 @@ class AttitudeDi : public AttitudeController {
   AttitudeOutput update(const AttitudeInput& in, double dt) override;
   void reset() override {}
   std::string name() const override { return "di"; }
+  std::unique_ptr<AttitudeController> clone() const override {
+    return std::make_unique<AttitudeDi>(*this);
+  }
 
  private:
   AttitudeDiGains gains_;

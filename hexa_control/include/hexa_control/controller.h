@@ -64,6 +64,9 @@ class AttitudeController {
   virtual AttitudeOutput update(const AttitudeInput& in, double dt) = 0;
   virtual void reset() = 0;
   virtual std::string name() const = 0;  // "di" or "pid" (ControllerStatus.controller)
+  // A copy with the same gains and memory (the bumpless transfer evaluates the old controller
+  // once more on the step of a change).
+  virtual std::unique_ptr<AttitudeController> clone() const = 0;
 };
 
 // ---------------------------------------------------------------------------------------
@@ -100,7 +103,8 @@ class RateController {
   virtual RateOutput update(const RateInput& in, double dt) = 0;
   // Clears integrators, the adaptive vector and derivative memory.
   virtual void reset() = 0;
-  virtual std::string name() const = 0;  // "di" or "pid"
+  virtual std::string name() const = 0;                       // "di" or "pid"
+  virtual std::unique_ptr<RateController> clone() const = 0;  // same gains and memory
 };
 
 }  // namespace hexa_control

@@ -15,6 +15,8 @@
 // used: that is the point of the baseline.
 #pragma once
 
+#include <memory>
+
 #include <Eigen/Core>
 
 #include "hexa_control/controller.h"
@@ -35,6 +37,9 @@ class EulerPidAttitude : public AttitudeController {
   AttitudeOutput update(const AttitudeInput& in, double dt) override;  // stateless
   void reset() override {}
   std::string name() const override { return "pid"; }
+  std::unique_ptr<AttitudeController> clone() const override {
+    return std::make_unique<EulerPidAttitude>(*this);
+  }
 
  private:
   EulerPidAttitudeGains gains_;
@@ -63,6 +68,9 @@ class RatePid : public RateController {
   RateOutput update(const RateInput& in, double dt) override;
   void reset() override;
   std::string name() const override { return "pid"; }
+  std::unique_ptr<RateController> clone() const override {
+    return std::make_unique<RatePid>(*this);
+  }
 
  private:
   RatePidGains gains_;

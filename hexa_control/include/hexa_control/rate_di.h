@@ -57,6 +57,8 @@
 // stale or dt is unusable (controller.h); a frozen v_ad is held, not reset.
 #pragma once
 
+#include <memory>
+
 #include <Eigen/Core>
 
 #include "hexa_control/controller.h"
@@ -134,6 +136,7 @@ class RateDi : public RateController {
   const Eigen::Vector3d& adaptiveVector() const { return v_ad_; }
   const Eigen::Vector3d& referenceRate() const { return reference_rate_; }  // omega_ref, rad/s
   std::string name() const override { return "di"; }
+  std::unique_ptr<RateController> clone() const override { return std::make_unique<RateDi>(*this); }
 
  private:
   void advanceReference(const Eigen::Vector3d& rate_cmd, double dt);

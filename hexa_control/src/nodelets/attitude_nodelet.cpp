@@ -30,8 +30,9 @@
 
 #include "hexa_control/AttitudeConfig.h"
 #include "hexa_control/altitude_pid.h"
-#include "hexa_control/attitude_di.h"
-#include "hexa_control/euler_pid.h"
+#include "hexa_control/registry.h"
+#include "hexa_control/ros/config_codec.h"
+#include "hexa_control/settings.h"
 #include "hexa_control/vehicle_model.h"
 #include "nodelet_common.h"
 
@@ -39,25 +40,11 @@ namespace hexa_control {
 
 namespace nc = nodelet_common;
 
-// Everything dynamic_reconfigure can change, as plain library structs.
-struct AttitudeSettings {
-  std::string controller = "di";
-  double bumpless_time = 0.05;
-  AttitudeDiGains di;
-  EulerPidAttitudeGains pid;
-  AltitudeGains altitude;
-  double thrust_max_fraction = 1.0;
-
-  const Eigen::Vector3d& rateLimit() const {
-    return controller == "pid" ? pid.rate_limit : di.rate_limit;
-  }
-};
-
-// Controllers and the memory that goes with them (copyable for the bumpless transfer).
+// Controllers (one of each registered name) and the memory that goes with them (copyable for
+// the bumpless transfer).
 struct AttitudeStage {
-  AttitudeDi di;
-  EulerPidAttitude pid;
-  nc::ThrustLoop thrust;
+  ControllerSet<AttitudeController> controllers;
+  ThrustLoop thrust;
 };
 
 struct AttitudeStepOutput {
@@ -66,17 +53,17 @@ struct AttitudeStepOutput {
   std::optional<AltitudeOutput> altitude;  // when the altitude loop gave the thrust
 };
 
-static AttitudeStepOutput runStage(AttitudeStage& st, const AttitudeSettings& s,
-                                   const hexa_msgs::AttitudeSetpoint& sp,
+static AttitudeStepOutput runStage(AttitudeStage& st, const hexa_msgs::AttitudeSetpoint& sp,
                                    const hexa_msgs::PlantState& x, double dt) {
   AttitudeStepOutput out;
   AttitudeInput ai;
   ai.euler_cmd = Eigen::Vector3d(sp.roll, sp.pitch, sp.yaw);
   ai.euler_rate_cmd = hexa_msgs::toEigen(sp.euler_rate);
   ai.euler = hexa_msgs::toEigen(x.euler);
-  out.attitude = s.controller == "pid" ? st.pid.update(ai, dt) : st.di.update(ai, dt);
-  const double thrust =
-      st.thrust.update(sp.thrust_mode, sp.thrust, sp.altitude, x, dt, out.altitude);
+  // The attitude laws are static: no memory restarts on a switch (dt is not used by them).
+  out.attitude = st.controllers.active().update(ai, dt);
+  const double thrust = st.thrust.update(nc::thrustSource(sp.thrust_mode), sp.thrust,
+                                         nc::altitudeInput(sp.altitude, x), dt, out.altitude);
   out.y << out.attitude.rate_cmd, thrust;
   return out;
 }
@@ -100,8 +87,10 @@ class AttitudeNodelet : public nodelet::Nodelet {
       max_dt_ = nc::readMaxDt(pnh);
       initial_altitude_ = nc::readInitialAltitude(pnh, limits_);
       body_frame_ = nc::readBodyFrame(pnh);
-      stage_ = std::make_unique<AttitudeStage>(AttitudeStage{
-          AttitudeDi(), EulerPidAttitude(), nc::ThrustLoop(altitudeModelFromVehicle(vehicle_))});
+      // Library defaults first; the start-up settings are applied below like any later change.
+      stage_ = std::make_unique<AttitudeStage>(
+          AttitudeStage{makeAttitudeControllerSet(resolved(AttitudeSettings())),
+                        ThrustLoop(altitudeModelFromVehicle(vehicle_))});
     } catch (const std::exception& e) {
       NODELET_FATAL("hexa_control/Attitude: %s", e.what());
       throw;
@@ -137,62 +126,25 @@ class AttitudeNodelet : public nodelet::Nodelet {
   }
 
   // ---------------------------------------------------------------- dynamic_reconfigure
-  AttitudeSettings settingsFromConfig(const Config& c) const {
-    AttitudeSettings s;
-    s.controller = c.controller;
-    s.bumpless_time = c.bumpless_time;
-    const Eigen::Vector3d rate_limit(c.rate_limit_roll, c.rate_limit_pitch, c.rate_limit_yaw);
-    s.di.bandwidth = Eigen::Vector3d(c.K_phi, c.K_theta, c.K_psi);
-    s.di.euler_rate_feedforward = c.euler_rate_feedforward;
-    s.di.rate_limit = rate_limit;
-    s.pid.k_theta = Eigen::Vector3d(c.pid_K_phi, c.pid_K_theta, c.pid_K_psi);
-    s.pid.euler_rate_feedforward = c.pid_euler_rate_feedforward;
-    s.pid.rate_limit = rate_limit;
-    s.altitude.kp = c.altitude_K_p;
-    s.altitude.ki = c.altitude_K_i;
-    s.altitude.kd = c.altitude_K_d;
-    s.altitude.integral_limit = c.altitude_integral_limit;
-    s.altitude.max_climb_acceleration = c.max_climb_acceleration;
-    s.altitude.max_descent_acceleration = c.max_descent_acceleration;
-    s.altitude.min_tilt_cosine = c.min_tilt_cosine;
-    s.altitude.thrust_min = c.thrust_min;
-    s.thrust_max_fraction = c.thrust_max_fraction;
-    s.altitude.thrust_max = c.thrust_max_fraction * max_total_thrust_;
+  // The values that come from the airframe and ~max_dt, not from the cfg.
+  AttitudeSettings resolved(AttitudeSettings s) const {
+    s.altitude.thrust_max = s.thrust_max_fraction * max_total_thrust_;
     s.altitude.max_dt = max_dt_;
     return s;
   }
 
-  static void configFromSettings(const AttitudeSettings& s, Config& c) {
-    c.controller = s.controller;
-    c.bumpless_time = s.bumpless_time;
-    c.K_phi = s.di.bandwidth(0), c.K_theta = s.di.bandwidth(1), c.K_psi = s.di.bandwidth(2);
-    c.euler_rate_feedforward = s.di.euler_rate_feedforward;
-    c.pid_K_phi = s.pid.k_theta(0), c.pid_K_theta = s.pid.k_theta(1),
-    c.pid_K_psi = s.pid.k_theta(2);
-    c.pid_euler_rate_feedforward = s.pid.euler_rate_feedforward;
-    c.rate_limit_roll = s.di.rate_limit(0), c.rate_limit_pitch = s.di.rate_limit(1);
-    c.rate_limit_yaw = s.di.rate_limit(2);
-    c.altitude_K_p = s.altitude.kp, c.altitude_K_i = s.altitude.ki, c.altitude_K_d = s.altitude.kd;
-    c.altitude_integral_limit = s.altitude.integral_limit;
-    c.max_climb_acceleration = s.altitude.max_climb_acceleration;
-    c.max_descent_acceleration = s.altitude.max_descent_acceleration;
-    c.min_tilt_cosine = s.altitude.min_tilt_cosine;
-    c.thrust_min = s.altitude.thrust_min;
-    c.thrust_max_fraction = s.thrust_max_fraction;
-  }
-
   void onReconfigure(Config& config, uint32_t /*level*/) {
-    const AttitudeSettings s = settingsFromConfig(config);
+    AttitudeSettings s;
     try {
-      if (s.controller != "di" && s.controller != "pid")
-        throw std::invalid_argument("controller must be 'di' or 'pid', not '" + s.controller + "'");
-      AttitudeDi di_check(s.di);
-      EulerPidAttitude pid_check(s.pid);
+      s = resolved(settingsFromConfig(config, attitudeSettingsCodec()));
+      if (!std::isfinite(s.bumpless_time))
+        throw std::invalid_argument("bumpless_time must be finite");
+      makeAttitudeControllerSet(s);  // each law checks its gains
       AltitudePid altitude_check(altitudeModelFromVehicle(vehicle_), s.altitude);
     } catch (const std::exception& e) {
       NODELET_ERROR("hexa_control/Attitude: reconfigure refused, previous values stay in force: %s",
                     e.what());
-      if (in_force_) configFromSettings(*in_force_, config);
+      if (in_force_) configFromSettings(*in_force_, attitudeSettingsCodec(), config);
       return;
     }
     {
@@ -200,16 +152,16 @@ class AttitudeNodelet : public nodelet::Nodelet {
       pending_ = s;
     }
     in_force_ = s;
-    configFromSettings(s, config);
+    configFromSettings(s, attitudeSettingsCodec(), config);
   }
 
   // Applies settings (under mutex_). Both attitude laws are static; the altitude loop keeps its
   // K_i * integral (nc::ThrustLoop::setGains).
   void applySettings(const AttitudeSettings& s) {
     AttitudeStage& st = *stage_;
-    st.di.setGains(s.di);
-    st.pid.setGains(s.pid);
+    for (const auto& c : st.controllers.all()) configureAttitudeController(*c, s);
     st.thrust.setGains(s.altitude);
+    st.controllers.select(s.controller);
     active_ = s;
   }
 
@@ -226,7 +178,8 @@ class AttitudeNodelet : public nodelet::Nodelet {
   void onState(const StatePtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     std::string warning;
-    const nc::StateGuard::Use use = guard_.triage(*msg, last_output_ != nullptr, warning);
+    const nc::StateGuard::Use use = nc::triageState(guard_, *msg, /*reads_orientation=*/false,
+                                                    last_output_ != nullptr, warning);
     if (use == nc::StateGuard::Use::kResendAnswer)
       rate_pub_.publish(last_output_);  // not recomputed
     if (use == nc::StateGuard::Use::kDrop) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
@@ -243,7 +196,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
     if (bad.empty()) {
       held_ = sp;
       have_setpoint_ = true;
-      timing_.received(sp.header.stamp);
+      timing_.received(nc::stampOf(sp.header.stamp));
       return;
     }
     ++rejected_setpoints_;
@@ -255,7 +208,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
   // ---------------------------------------------------------------- one step (under mutex_)
   void compute(const StatePtr& state, const SetpointPtr& setpoint) {
     const hexa_msgs::PlantState& x = *state;
-    if (guard_.check(x) != nc::StateGuard::Verdict::kFresh) return;
+    if (!nc::isFresh(guard_, x)) return;
     if (setpoint) acceptSetpoint(*setpoint);
     if (!have_setpoint_) {
       // Before the first setpoint: level, the current yaw, hold the initial altitude.
@@ -266,20 +219,20 @@ class AttitudeNodelet : public nodelet::Nodelet {
       initial_altitude_ = held_.altitude;
       have_setpoint_ = true;
     }
-    const double dt = guard_.accept(x);
-    if (timing_.lateAt(x.header.stamp))
-      NODELET_WARN_THROTTLE(1.0, "%s", timing_.lateMessage("attitude_setpoint", x).c_str());
+    const double dt = nc::acceptState(guard_, x);
+    const std::string late = nc::lateWarning(timing_, "attitude_setpoint", x);
+    if (!late.empty()) NODELET_WARN_THROTTLE(1.0, "%s", late.c_str());
 
     std::string error;
     auto previous = nc::applyPending(
         pending_, *stage_, active_, [this](const AttitudeSettings& s) { applySettings(s); }, error);
     if (!error.empty())
       NODELET_ERROR("hexa_control/Attitude: settings not applied: %s", error.c_str());
-    const AttitudeStepOutput out = runStage(*stage_, active_, held_, x, dt);
-    if (previous)
-      fade_.addJump(runStage(previous->stage, previous->settings, held_, x, dt).y - out.y);
+    const AttitudeStepOutput out = runStage(*stage_, held_, x, dt);
+    if (previous) fade_.addJump(runStage(previous->stage, held_, x, dt).y - out.y);
     Eigen::Vector4d y = out.y + fade_.take(dt, active_.bumpless_time);
-    const Eigen::Vector3d& limit = active_.rateLimit();
+    // One set of rate limits serves both laws (settings.cpp writes both).
+    const Eigen::Vector3d& limit = active_.di.rate_limit;
     for (int i = 0; i < 3; ++i) y(i) = std::clamp(y(i), -limit(i), limit(i));
     y(3) = std::clamp(y(3), 0.0, max_total_thrust_);
     if (!y.allFinite()) {  // cannot happen with finite inputs; never publish it
@@ -331,7 +284,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
   AttitudeSettings active_;
   std::optional<AttitudeSettings> pending_;
   std::optional<AttitudeSettings> in_force_;
-  nc::BumplessFade<4> fade_;
+  BumplessFade<4> fade_;
   nc::StateGuard guard_;
   hexa_msgs::RateSetpoint::ConstPtr
       last_output_;  // answer of the last computed step (re-sent on a republish)

@@ -1,8 +1,7 @@
-// Pieces shared by the hexa_control nodelets (ROS side only; the algorithms are in the library):
-// parameter readers, input checks with the documented rejection limits, the stale-state guard,
-// the thrust source of the attitude and rate stages, the hand-over of new settings and the
-// bumpless output fade. The airframe comes from hexa_model/ros/vehicle_param.h, as in every
-// package.
+// Pieces shared by the hexa_control nodelets (ROS side only; the algorithms and lockstep rules are
+// in libraries): parameter readers, input checks with the documented rejection limits, message
+// adapters of the state guard and the thrust loop, and the hand-over of new settings. The airframe
+// comes from hexa_model/ros/vehicle_param.h, as in every package.
 #pragma once
 
 #include <cmath>
@@ -25,8 +24,12 @@
 #include <hexa_msgs/conversions.h>
 #include <hexa_msgs/topics.h>
 
+#include <hexa_msgs/lockstep.h>
+
 #include "hexa_control/altitude_pid.h"
+#include "hexa_control/bumpless_fade.h"
 #include "hexa_control/controller.h"
+#include "hexa_control/thrust_loop.h"
 
 namespace hexa_control {
 namespace nodelet_common {
@@ -160,174 +163,53 @@ inline std::string checkState(const hexa_msgs::PlantState& s) {
   return "";
 }
 
-// Counts setpoints first used at a later step than their stamp says. The scenario player (in
-// lockstep) stamps each event with the time of the step it is due at, so a non-zero count means
-// an event missed its step. Stamp 0 (rostopic pub without a header) is not judged; a setpoint
-// stamped "now" by a user's node is usually a step or so late and counts too.
-class SetpointTiming {
- public:
-  void received(const ros::Time& stamp) {
-    stamp_ = stamp;
-    unused_ = true;
-  }
-  // At each computed step; true once for a setpoint whose first step is after its stamp.
-  bool lateAt(const ros::Time& step_stamp) {
-    if (!unused_) return false;
-    unused_ = false;
-    // 1 us: stamps are nanosecond roundings of float sums; steps are >= 10 us apart.
-    if (stamp_.isZero() || stamp_.toSec() + 1e-6 >= step_stamp.toSec()) return false;
-    ++late_;
-    return true;
-  }
-  std::uint64_t late() const { return late_; }
-  // The warning for the step lateAt() found late.
-  std::string lateMessage(const char* topic, const hexa_msgs::PlantState& step) const {
-    std::ostringstream text;
-    text << topic << " stamped " << stamp_.toSec() << " s first used at step " << step.step << " ("
-         << step.header.stamp.toSec() << " s): late (" << late_ << " so far)";
-    return text.str();
-  }
+// Lockstep rules and control pieces live in ROS-free libraries (hexa_msgs/lockstep.h,
+// hexa_control/thrust_loop.h, hexa_control/bumpless_fade.h); these adapt them to messages.
+using hexa_msgs::SetpointTiming;
+using hexa_msgs::StateGuard;
 
- private:
-  ros::Time stamp_;
-  bool unused_ = false;
-  std::uint64_t late_ = 0;
-};
+inline hexa_msgs::Stamp stampOf(const ros::Time& t) { return {t.sec, t.nsec}; }
 
-// Decides whether a state may be computed with, and gives its dt. A state is STALE when its step
-// was already computed (step <= last computed step) or its stamp goes backwards; a stale state,
-// like one with a non-finite field the stage reads, is not used (no output, nothing integrates)
-// and is counted (notUsed(), the status' stale_states).
-class StateGuard {
- public:
-  enum class Verdict { kFresh, kRepeatedStep, kStampBackwards };
-  // What an arriving state is used for.
-  enum class Use { kCompute, kResendAnswer, kDrop };
+// Sorts an arriving state (StateGuard::triage) after checking the fields the stage reads;
+// reads_orientation: the stage reads the quaternion (position stage), so it must be finite too.
+inline StateGuard::Use triageState(StateGuard& guard, const hexa_msgs::PlantState& s,
+                                   bool reads_orientation, bool have_answer, std::string& warning) {
+  std::string bad = checkState(s);
+  if (bad.empty() && reads_orientation && !hexa_msgs::allFinite(s.orientation))
+    bad = "orientation not finite";
+  return guard.triage(s.step, stampOf(s.header.stamp), bad, have_answer, warning);
+}
 
-  // reads_orientation: the stage reads the quaternion (position stage), so it must be finite too.
-  explicit StateGuard(bool reads_orientation = false) : reads_orientation_(reads_orientation) {}
+inline bool isFresh(const StateGuard& guard, const hexa_msgs::PlantState& s) {
+  return guard.check(s.step, stampOf(s.header.stamp)) == StateGuard::Verdict::kFresh;
+}
 
-  // Sorts an arriving state. kCompute: fresh and finite. kResendAnswer: a republish of the last
-  // computed state while `have_answer` (see isRepeatOfLast). kDrop: not finite or stale, and
-  // `warning` says why (the caller logs it, throttled). Counts every state that is not kCompute.
-  Use triage(const hexa_msgs::PlantState& s, bool have_answer, std::string& warning) {
-    std::string bad = checkState(s);
-    if (bad.empty() && reads_orientation_ && !hexa_msgs::allFinite(s.orientation))
-      bad = "orientation not finite";
-    if (!bad.empty()) {
-      ++not_used_;
-      warning = "state step " + std::to_string(s.step) + " not used (" + bad + "); " +
-                std::to_string(not_used_) + " states not used so far";
-      return Use::kDrop;
-    }
-    const Verdict verdict = check(s);
-    if (verdict == Verdict::kFresh) return Use::kCompute;
-    ++not_used_;
-    if (have_answer && isRepeatOfLast(s)) return Use::kResendAnswer;
-    warning = "state step " + std::to_string(s.step) + " not used: " + verdictName(verdict) +
-              " (last computed step " + std::to_string(last_step_) + "); " +
-              std::to_string(not_used_) + " stale so far";
-    return Use::kDrop;
-  }
+inline double acceptState(StateGuard& guard, const hexa_msgs::PlantState& s) {
+  return guard.accept(s.step, stampOf(s.header.stamp));
+}
 
-  Verdict check(const hexa_msgs::PlantState& s) const {
-    if (!has_last_) return Verdict::kFresh;
-    if (s.step <= last_step_) return Verdict::kRepeatedStep;
-    if (s.header.stamp < last_stamp_) return Verdict::kStampBackwards;
-    return Verdict::kFresh;
-  }
+// Counts (and warns, throttled by the caller) a setpoint first used after its stamp.
+inline std::string lateWarning(SetpointTiming& timing, const char* topic,
+                               const hexa_msgs::PlantState& x) {
+  const hexa_msgs::Stamp stamp = stampOf(x.header.stamp);
+  return timing.lateAt(stamp) ? timing.lateMessage(topic, x.step, stamp) : std::string();
+}
 
-  // Records s as computed; returns dt = stamp(s) - stamp(previous computed state) in s, or NaN
-  // for the first state (the library then integrates nothing, controller.h).
-  double accept(const hexa_msgs::PlantState& s) {
-    const double dt = has_last_ ? (s.header.stamp - last_stamp_).toSec()
-                                : std::numeric_limits<double>::quiet_NaN();
-    has_last_ = true;
-    last_step_ = s.step;
-    last_stamp_ = s.header.stamp;
-    return dt;
-  }
+// The thrust loop's inputs from a setpoint's thrust source and the state.
+inline ThrustSource thrustSource(std::uint8_t thrust_mode) {
+  return thrust_mode == hexa_msgs::RateSetpoint::THRUST_DIRECT ? ThrustSource::kDirect
+                                                               : ThrustSource::kAltitude;
+}
 
-  // The plant republishes state k (same step, same stamp) when no answer reached it in time, e.g.
-  // because the stage below this one was not connected yet when we answered. Such a state is not
-  // computed again (nothing integrates); the stage re-sends its cached answer of step k instead,
-  // so the loop starts whatever the load order (docs/ARCHITECTURE.md, lockstep protocol).
-  bool isRepeatOfLast(const hexa_msgs::PlantState& s) const {
-    return has_last_ && s.step == last_step_ && s.header.stamp == last_stamp_;
-  }
-
-  bool hasComputed() const { return has_last_; }
-  std::uint64_t lastStep() const { return last_step_; }
-  std::uint64_t notUsed() const { return not_used_; }
-
- private:
-  static const char* verdictName(Verdict v) {
-    switch (v) {
-      case Verdict::kRepeatedStep:
-        return "its step was already computed";
-      case Verdict::kStampBackwards:
-        return "its stamp goes backwards";
-      default:
-        return "fresh";
-    }
-  }
-
-  bool reads_orientation_ = false;
-  std::uint64_t not_used_ = 0;
-  bool has_last_ = false;
-  std::uint64_t last_step_ = 0;
-  ros::Time last_stamp_;
-};
-
-// Thrust of the attitude and rate stages: the setpoint's direct thrust (THRUST_DIRECT), or the
-// altitude PID holding the setpoint's altitude (THRUST_FROM_ALTITUDE). When the PID takes over
-// from a direct thrust it is preset from that thrust (bumpless); before the first step, from the
-// hover thrust m g. Copyable with the rest of a stage (bumpless transfer of settings).
-class ThrustLoop {
- public:
-  explicit ThrustLoop(const AltitudeModel& model)
-      : model_(model), altitude_(model), last_thrust_(model.mass * model.gravity) {}
-
-  // thrust_mode, direct_thrust (N) and altitude_cmd (m) as in Rate/AttitudeSetpoint (same
-  // constants). Returns the thrust (N); `altitude` holds the PID's output when it was in force.
-  double update(std::uint8_t thrust_mode, double direct_thrust, double altitude_cmd,
-                const hexa_msgs::PlantState& x, double dt,
-                std::optional<AltitudeOutput>& altitude) {
-    altitude.reset();
-    if (thrust_mode == hexa_msgs::RateSetpoint::THRUST_DIRECT) {
-      was_direct_ = true;
-    } else {
-      if (was_direct_) altitude_.initializeFromThrust(last_thrust_, x.euler.x, x.euler.y);
-      AltitudeInput in;
-      in.altitude_cmd = altitude_cmd;
-      in.altitude = x.position.z;
-      in.vertical_velocity = x.velocity.z;
-      in.roll = x.euler.x;
-      in.pitch = x.euler.y;
-      altitude = altitude_.update(in, dt);
-      was_direct_ = false;
-    }
-    last_thrust_ = altitude ? altitude->thrust : direct_thrust;
-    return last_thrust_;
-  }
-
-  // New altitude gains (throws on invalid ones). The integral is rescaled so that K_i * integral
-  // is unchanged: no thrust step.
-  void setGains(const AltitudeGains& gains) {
-    const double old_ki = altitude_.gains().ki;
-    const double ki_integral = old_ki * altitude_.integral();
-    altitude_.setGains(gains);
-    // initializeFromThrust at zero tilt presets K_i * integral = thrust / m - g.
-    if (old_ki > 0.0 && gains.ki > 0.0)
-      altitude_.initializeFromThrust(model_.mass * (model_.gravity + ki_integral), 0.0, 0.0);
-  }
-
- private:
-  AltitudeModel model_;
-  AltitudePid altitude_;
-  bool was_direct_ = true;  // the previous step used a direct thrust (altitude PID idle)
-  double last_thrust_;      // N, thrust of the previous step
-};
+inline AltitudeInput altitudeInput(double altitude_cmd, const hexa_msgs::PlantState& x) {
+  AltitudeInput in;
+  in.altitude_cmd = altitude_cmd;
+  in.altitude = x.position.z;
+  in.vertical_velocity = x.velocity.z;
+  in.roll = x.euler.x;
+  in.pitch = x.euler.y;
+  return in;
+}
 
 // The stage and settings in force before a change of settings, kept for the step of the change
 // so that the bumpless fade can evaluate the old controllers once more.
@@ -358,37 +240,6 @@ std::optional<Previous<Stage, Settings>> applyPending(std::optional<Settings>& p
   pending.reset();
   return previous;
 }
-
-// Bumpless transfer by output fading: when gains or the controller change, the jump between the
-// old and the new controller's output at that step is added as an offset that then decays with
-// time constant `tau` (exp(-dt/tau) per step of sim time). So the output is continuous at the
-// change, and converges to the new controller's output. tau = 0 applies the jump at once.
-template <int N>
-class BumplessFade {
- public:
-  using Vector = Eigen::Matrix<double, N, 1>;
-
-  void addJump(const Vector& old_minus_new) {
-    if (old_minus_new.allFinite()) offset_ += old_minus_new;
-  }
-  // Offset for this step; then decays it by one dt (dt unusable: no decay).
-  Vector take(double dt, double tau) {
-    if (tau <= 0.0) {
-      offset_.setZero();
-      return offset_;
-    }
-    const Vector now = offset_;
-    if (std::isfinite(dt) && dt > 0.0) {
-      offset_ *= std::exp(-dt / tau);
-      if (offset_.cwiseAbs().maxCoeff() < 1e-12) offset_.setZero();
-    }
-    return now;
-  }
-  const Vector& offset() const { return offset_; }
-
- private:
-  Vector offset_ = Vector::Zero();
-};
 
 }  // namespace nodelet_common
 }  // namespace hexa_control

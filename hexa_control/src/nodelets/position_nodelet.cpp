@@ -31,6 +31,8 @@
 #include "hexa_control/PositionConfig.h"
 #include "hexa_control/attitude_di.h"
 #include "hexa_control/position_control.h"
+#include "hexa_control/ros/config_codec.h"
+#include "hexa_control/settings.h"
 #include "hexa_control/trajectory.h"
 #include "hexa_control/vehicle_model.h"
 #include "nodelet_common.h"
@@ -38,22 +40,6 @@
 namespace hexa_control {
 
 namespace nc = nodelet_common;
-
-constexpr double kNoLimit = 1e300;  // the library's "no saturation"
-
-struct PositionSettings {
-  std::string controller = "cascade";
-  std::string trajectory = "setpoint";
-  double bumpless_time = 0.05;
-  CascadeGains cascade;
-  TraditionalPidGains traditional;
-  PositionLimits limits;
-  double thrust_min_fraction = 0.1;
-  double thrust_max_fraction = 0.9;
-  double circle_radius = 2.0;
-  double circle_speed = 1.0;
-  double circle_ramp_time = 2.0;
-};
 
 struct PositionStage {
   CascadePositionController cascade;
@@ -153,79 +139,13 @@ class PositionNodelet : public nodelet::Nodelet {
     return s;
   }
 
-  static double limitOrNone(double v) { return v > 0.0 ? v : kNoLimit; }
-  static double noneAsZero(double v) { return v >= kNoLimit ? 0.0 : v; }
-
-  PositionSettings settingsFromConfig(const Config& c) const {
-    PositionSettings s;
-    s.controller = c.controller;
-    s.trajectory = c.trajectory;
-    s.bumpless_time = c.bumpless_time;
-    s.cascade.position_p = Eigen::Vector3d(c.position_p_xy, c.position_p_xy, c.position_p_z);
-    s.cascade.velocity_p = Eigen::Vector3d(c.velocity_p_xy, c.velocity_p_xy, c.velocity_p_z);
-    s.cascade.velocity_i = Eigen::Vector3d(c.velocity_i_xy, c.velocity_i_xy, c.velocity_i_z);
-    s.cascade.velocity_d = Eigen::Vector3d(c.velocity_d_xy, c.velocity_d_xy, c.velocity_d_z);
-    s.cascade.integral_limit = c.integral_limit;
-    s.cascade.derivative_cutoff = c.derivative_cutoff;
-    s.cascade.tilt_compensation = c.tilt_compensation;
-    s.traditional.kp = Eigen::Vector3d(c.pd_kp_xy, c.pd_kp_xy, c.pd_kp_z);
-    s.traditional.kd = Eigen::Vector3d(c.pd_kd_xy, c.pd_kd_xy, c.pd_kd_z);
-    s.traditional.tilt_compensation = c.tilt_compensation;
-    s.limits.mode = c.saturation == "per_axis" ? SaturationMode::kPerAxis
-                                               : SaturationMode::kDirectionPreserving;
-    s.limits.tilt = c.tilt_limit;
-    s.limits.horizontal_velocity_error = limitOrNone(c.horizontal_velocity_error_limit);
-    s.limits.vertical_velocity_error = limitOrNone(c.vertical_velocity_error_limit);
-    s.limits.horizontal_acceleration = limitOrNone(c.horizontal_acceleration_limit);
-    s.limits.vertical_acceleration = limitOrNone(c.vertical_acceleration_limit);
-    s.thrust_min_fraction = c.thrust_min_fraction;
-    s.thrust_max_fraction = c.thrust_max_fraction;
-    s.circle_radius = c.circle_radius;
-    s.circle_speed = c.circle_speed;
-    s.circle_ramp_time = c.circle_ramp_time;
-    return withDerived(s);
-  }
-
-  static void configFromSettings(const PositionSettings& s, Config& c) {
-    c.controller = s.controller;
-    c.trajectory = s.trajectory;
-    c.bumpless_time = s.bumpless_time;
-    c.position_p_xy = s.cascade.position_p(0), c.position_p_z = s.cascade.position_p(2);
-    c.velocity_p_xy = s.cascade.velocity_p(0), c.velocity_p_z = s.cascade.velocity_p(2);
-    c.velocity_i_xy = s.cascade.velocity_i(0), c.velocity_i_z = s.cascade.velocity_i(2);
-    c.velocity_d_xy = s.cascade.velocity_d(0), c.velocity_d_z = s.cascade.velocity_d(2);
-    c.integral_limit = s.cascade.integral_limit;
-    c.derivative_cutoff = s.cascade.derivative_cutoff;
-    c.tilt_compensation = s.cascade.tilt_compensation;
-    c.pd_kp_xy = s.traditional.kp(0), c.pd_kp_z = s.traditional.kp(2);
-    c.pd_kd_xy = s.traditional.kd(0), c.pd_kd_z = s.traditional.kd(2);
-    c.saturation = s.limits.mode == SaturationMode::kPerAxis ? "per_axis" : "sat_gd";
-    c.tilt_limit = s.limits.tilt;
-    c.horizontal_velocity_error_limit = noneAsZero(s.limits.horizontal_velocity_error);
-    c.vertical_velocity_error_limit = noneAsZero(s.limits.vertical_velocity_error);
-    c.horizontal_acceleration_limit = noneAsZero(s.limits.horizontal_acceleration);
-    c.vertical_acceleration_limit = noneAsZero(s.limits.vertical_acceleration);
-    c.thrust_min_fraction = s.thrust_min_fraction;
-    c.thrust_max_fraction = s.thrust_max_fraction;
-    c.circle_radius = s.circle_radius;
-    c.circle_speed = s.circle_speed;
-    c.circle_ramp_time = s.circle_ramp_time;
-  }
-
   void onReconfigure(Config& config, uint32_t /*level*/) {
-    const PositionSettings s = settingsFromConfig(config);
+    PositionSettings s;
     try {
-      if (s.controller != "cascade" && s.controller != "traditional" &&
-          s.controller != "rotation_matrix")
-        throw std::invalid_argument(
-            "controller must be cascade, traditional or rotation_matrix, not '" + s.controller +
-            "'");
-      if (s.trajectory != "setpoint" && s.trajectory != "circle")
-        throw std::invalid_argument("trajectory must be setpoint or circle, not '" + s.trajectory +
-                                    "'");
-      if (config.saturation != "sat_gd" && config.saturation != "per_axis")
-        throw std::invalid_argument("saturation must be sat_gd or per_axis, not '" +
-                                    config.saturation + "'");
+      // The table refuses unknown controller, trajectory and saturation names.
+      s = withDerived(settingsFromConfig(config, positionSettingsCodec()));
+      if (!std::isfinite(s.bumpless_time))
+        throw std::invalid_argument("bumpless_time must be finite");
       validate(s.limits);
       validate(s.cascade);
       validate(s.traditional);
@@ -234,7 +154,7 @@ class PositionNodelet : public nodelet::Nodelet {
     } catch (const std::exception& e) {
       NODELET_ERROR("hexa_control/Position: reconfigure refused, previous values stay in force: %s",
                     e.what());
-      if (in_force_) configFromSettings(*in_force_, config);
+      if (in_force_) configFromSettings(*in_force_, positionSettingsCodec(), config);
       return;
     }
     {
@@ -242,7 +162,7 @@ class PositionNodelet : public nodelet::Nodelet {
       pending_ = s;
     }
     in_force_ = s;
-    configFromSettings(s, config);
+    configFromSettings(s, positionSettingsCodec(), config);
   }
 
   // Gains and limits are swapped keeping every integral (setGains keeps the state); a cascade or
@@ -313,13 +233,14 @@ class PositionNodelet : public nodelet::Nodelet {
     }
     target_ = SetpointTrajectory(p, yaw).sample(0.0);
     have_target_ = true;
-    timing_.received(msg->header.stamp);
+    timing_.received(nc::stampOf(msg->header.stamp));
   }
 
   void onState(const hexa_msgs::PlantState::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     std::string warning;
-    const nc::StateGuard::Use use = guard_.triage(*msg, last_output_ != nullptr, warning);
+    const nc::StateGuard::Use use =
+        nc::triageState(guard_, *msg, /*reads_orientation=*/true, last_output_ != nullptr, warning);
     if (use == nc::StateGuard::Use::kResendAnswer)
       attitude_pub_.publish(last_output_);  // not recomputed
     if (use == nc::StateGuard::Use::kDrop) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
@@ -329,9 +250,9 @@ class PositionNodelet : public nodelet::Nodelet {
 
   // ---------------------------------------------------------------- one step (under mutex_)
   void compute(const hexa_msgs::PlantState& x) {
-    const double dt = guard_.accept(x);
-    if (timing_.lateAt(x.header.stamp))
-      NODELET_WARN_THROTTLE(1.0, "%s", timing_.lateMessage("position_setpoint", x).c_str());
+    const double dt = nc::acceptState(guard_, x);
+    const std::string late = nc::lateWarning(timing_, "position_setpoint", x);
+    if (!late.empty()) NODELET_WARN_THROTTLE(1.0, "%s", late.c_str());
     const double t = x.header.stamp.toSec();
     if (!have_target_) {
       target_ = SetpointTrajectory(hexa_msgs::toEigen(x.position), x.euler.z).sample(0.0);
@@ -433,8 +354,8 @@ class PositionNodelet : public nodelet::Nodelet {
   std::optional<PositionSettings> pending_;
   std::optional<PositionSettings> in_force_;
   bool trajectory_change_ = false;
-  nc::BumplessFade<3> fade_;
-  nc::StateGuard guard_{/*reads_orientation=*/true};
+  BumplessFade<3> fade_;
+  nc::StateGuard guard_;
   hexa_msgs::AttitudeSetpoint::ConstPtr
       last_output_;  // answer of the last computed step (re-sent on a republish)
   TrajectorySample target_;

@@ -35,8 +35,9 @@
 
 #include "hexa_control/RateConfig.h"
 #include "hexa_control/altitude_pid.h"
-#include "hexa_control/euler_pid.h"
-#include "hexa_control/rate_di.h"
+#include "hexa_control/registry.h"
+#include "hexa_control/ros/config_codec.h"
+#include "hexa_control/settings.h"
 #include "hexa_control/vehicle_model.h"
 #include "nodelet_common.h"
 
@@ -44,25 +45,11 @@ namespace hexa_control {
 
 namespace nc = nodelet_common;
 
-// Everything dynamic_reconfigure can change, as plain library structs.
-struct RateSettings {
-  std::string controller = "di";
-  double bumpless_time = 0.05;
-  RateDiGains di;
-  RatePidGains pid;
-  AltitudeGains altitude;
-  double thrust_max_fraction = 1.0;
-  bool reset_adaptation = false;  // one-shot, consumed by the step that applies it
-};
-
-// The controllers and the memory that goes with them (copyable: the bumpless transfer evaluates
-// a copy of the old stage on the step of a change).
+// The controllers (one of each registered name) and the memory that goes with them (copyable:
+// the bumpless transfer evaluates a copy of the old stage on the step of a change).
 struct RateStage {
-  RateDi di;
-  RatePid pid;
-  nc::ThrustLoop thrust;
-  bool restart_di = false;  // first step after (re)activation: derivative memory restarts
-  bool restart_pid = false;
+  ControllerSet<RateController> controllers;
+  ThrustLoop thrust;
 };
 
 struct RateStepInput {
@@ -79,8 +66,7 @@ struct RateStepOutput {
 };
 
 // One step of the inner loop with the given stage and settings. dt: sim-time step (s).
-static RateStepOutput runStage(RateStage& st, const RateSettings& s, const RateStepInput& in,
-                               double dt) {
+static RateStepOutput runStage(RateStage& st, const RateStepInput& in, double dt) {
   RateStepOutput out;
   const hexa_msgs::PlantState& x = *in.state;
   RateInput ri;
@@ -88,16 +74,12 @@ static RateStepOutput runStage(RateStage& st, const RateSettings& s, const RateS
   ri.rate = hexa_msgs::toEigen(x.angular_velocity);
   ri.rotor_speeds = hexa_msgs::toEigen(x.rotor_speeds);
   ri.axis_saturated = in.saturated;
-  if (s.controller == "pid") {
-    out.rate = st.pid.update(ri, st.restart_pid ? nc::kReactivationDt : dt);
-    st.restart_pid = false;
-  } else {
-    out.rate = st.di.update(ri, st.restart_di ? nc::kReactivationDt : dt);
-    st.restart_di = false;
-  }
+  // First step after (re)activation: the derivative memory restarts (nc::kReactivationDt).
+  const bool restart = st.controllers.takeRestart();
+  out.rate = st.controllers.active().update(ri, restart ? nc::kReactivationDt : dt);
   const hexa_msgs::RateSetpoint& sp = in.setpoint;
-  const double thrust =
-      st.thrust.update(sp.thrust_mode, sp.thrust, sp.altitude, x, dt, out.altitude);
+  const double thrust = st.thrust.update(nc::thrustSource(sp.thrust_mode), sp.thrust,
+                                         nc::altitudeInput(sp.altitude, x), dt, out.altitude);
   out.y << out.rate.torque, thrust;
   return out;
 }
@@ -122,9 +104,10 @@ class RateNodelet : public nodelet::Nodelet {
       max_dt_ = nc::readMaxDt(pnh);
       initial_altitude_ = nc::readInitialAltitude(pnh, limits_);
       body_frame_ = nc::readBodyFrame(pnh);
+      // Library defaults first; the start-up settings are applied below like any later change.
       stage_ = std::make_unique<RateStage>(
-          RateStage{RateDi(rateModelFromVehicle(vehicle_)), RatePid(),
-                    nc::ThrustLoop(altitudeModelFromVehicle(vehicle_))});
+          RateStage{makeRateControllerSet(rateModelFromVehicle(vehicle_), resolved(RateSettings())),
+                    ThrustLoop(altitudeModelFromVehicle(vehicle_))});
     } catch (const std::exception& e) {
       NODELET_FATAL("hexa_control/Rate: %s", e.what());
       throw;
@@ -167,105 +150,27 @@ class RateNodelet : public nodelet::Nodelet {
   }
 
   // ---------------------------------------------------------------- dynamic_reconfigure
-  RateSettings settingsFromConfig(const Config& c) const {
-    RateSettings s;
-    s.controller = c.controller;
-    s.bumpless_time = c.bumpless_time;
-    s.di.kp = Eigen::Vector3d(c.K_p_roll, c.K_p_pitch, c.K_p_yaw);
-    s.di.kd = Eigen::Vector3d(c.K_d_roll, c.K_d_pitch, c.K_d_yaw);
-    s.di.derivative_filter_time_constant = c.derivative_filter;
-    s.di.gyro_compensation = c.gyro_compensation;
-    s.di.adaptive_enabled = c.adaptive;
-    s.di.adaptation_law =
-        c.adaptation_law == "printed" ? AdaptationLaw::kPrinted : AdaptationLaw::kStable;
-    s.di.adaptation_error = c.adaptation_error == "tracking_error"
-                                ? AdaptationError::kTrackingError
-                                : AdaptationError::kReferenceModel;
-    s.di.gamma = Eigen::Vector3d(c.gamma_roll, c.gamma_pitch, c.gamma_yaw);
-    s.di.v_ad_limit = Eigen::Vector3d(c.v_ad_limit_roll, c.v_ad_limit_pitch, c.v_ad_limit_yaw);
-    s.di.max_dt = max_dt_;
-    s.pid.kp = Eigen::Vector3d(c.pid_K_p_roll, c.pid_K_p_pitch, c.pid_K_p_yaw);
-    s.pid.ki = Eigen::Vector3d(c.pid_K_i_roll, c.pid_K_i_pitch, c.pid_K_i_yaw);
-    s.pid.kd = Eigen::Vector3d(c.pid_K_d_roll, c.pid_K_d_pitch, c.pid_K_d_yaw);
-    s.pid.derivative_filter_time_constant = c.pid_derivative_filter;
-    s.pid.integral_limit = Eigen::Vector3d(c.pid_integral_limit_roll, c.pid_integral_limit_pitch,
-                                           c.pid_integral_limit_yaw);
-    s.pid.max_dt = max_dt_;
-    s.altitude.kp = c.altitude_K_p;
-    s.altitude.ki = c.altitude_K_i;
-    s.altitude.kd = c.altitude_K_d;
-    s.altitude.integral_limit = c.altitude_integral_limit;
-    s.altitude.max_climb_acceleration = c.max_climb_acceleration;
-    s.altitude.max_descent_acceleration = c.max_descent_acceleration;
-    s.altitude.min_tilt_cosine = c.min_tilt_cosine;
-    s.altitude.thrust_min = c.thrust_min;
-    s.thrust_max_fraction = c.thrust_max_fraction;
-    s.altitude.thrust_max = c.thrust_max_fraction * max_total_thrust_;
-    s.altitude.max_dt = max_dt_;
-    s.reset_adaptation = c.reset_adaptive;
+  // The values that come from the airframe and ~max_dt, not from the cfg.
+  RateSettings resolved(RateSettings s) const {
+    s.di.max_dt = s.pid.max_dt = s.altitude.max_dt = max_dt_;
+    s.altitude.thrust_max = s.thrust_max_fraction * max_total_thrust_;
     return s;
-  }
-
-  static void configFromSettings(const RateSettings& s, Config& c) {
-    c.controller = s.controller;
-    c.bumpless_time = s.bumpless_time;
-    c.K_p_roll = s.di.kp(0), c.K_p_pitch = s.di.kp(1), c.K_p_yaw = s.di.kp(2);
-    c.K_d_roll = s.di.kd(0), c.K_d_pitch = s.di.kd(1), c.K_d_yaw = s.di.kd(2);
-    c.derivative_filter = s.di.derivative_filter_time_constant;
-    c.gyro_compensation = s.di.gyro_compensation;
-    c.adaptive = s.di.adaptive_enabled;
-    c.adaptation_law = s.di.adaptation_law == AdaptationLaw::kPrinted ? "printed" : "stable";
-    c.adaptation_error = s.di.adaptation_error == AdaptationError::kTrackingError
-                             ? "tracking_error"
-                             : "reference_model";
-    c.gamma_roll = s.di.gamma(0), c.gamma_pitch = s.di.gamma(1), c.gamma_yaw = s.di.gamma(2);
-    c.v_ad_limit_roll = s.di.v_ad_limit(0), c.v_ad_limit_pitch = s.di.v_ad_limit(1);
-    c.v_ad_limit_yaw = s.di.v_ad_limit(2);
-    c.pid_K_p_roll = s.pid.kp(0), c.pid_K_p_pitch = s.pid.kp(1), c.pid_K_p_yaw = s.pid.kp(2);
-    c.pid_K_i_roll = s.pid.ki(0), c.pid_K_i_pitch = s.pid.ki(1), c.pid_K_i_yaw = s.pid.ki(2);
-    c.pid_K_d_roll = s.pid.kd(0), c.pid_K_d_pitch = s.pid.kd(1), c.pid_K_d_yaw = s.pid.kd(2);
-    c.pid_derivative_filter = s.pid.derivative_filter_time_constant;
-    c.pid_integral_limit_roll = s.pid.integral_limit(0),
-    c.pid_integral_limit_pitch = s.pid.integral_limit(1);
-    c.pid_integral_limit_yaw = s.pid.integral_limit(2);
-    c.altitude_K_p = s.altitude.kp, c.altitude_K_i = s.altitude.ki, c.altitude_K_d = s.altitude.kd;
-    c.altitude_integral_limit = s.altitude.integral_limit;
-    c.max_climb_acceleration = s.altitude.max_climb_acceleration;
-    c.max_descent_acceleration = s.altitude.max_descent_acceleration;
-    c.min_tilt_cosine = s.altitude.min_tilt_cosine;
-    c.thrust_min = s.altitude.thrust_min;
-    c.thrust_max_fraction = s.thrust_max_fraction;
-    c.reset_adaptive = false;  // a button: always reads back false
   }
 
   // Validates the whole set on scratch controllers (the library throws on invalid values); only a
   // valid set is handed to the compute path, which applies it at the start of the next step.
   void onReconfigure(Config& config, uint32_t /*level*/) {
-    RateSettings s = settingsFromConfig(config);
+    RateSettings s;
     try {
-      if (s.controller != "di" && s.controller != "pid")
-        throw std::invalid_argument("controller must be 'di' or 'pid', not '" + s.controller + "'");
-      if (config.adaptation_law != "stable" && config.adaptation_law != "printed")
-        throw std::invalid_argument("adaptation_law must be 'stable' or 'printed', not '" +
-                                    config.adaptation_law + "'");
-      if (config.adaptation_error != "reference_model" &&
-          config.adaptation_error != "tracking_error")
-        throw std::invalid_argument(
-            "adaptation_error must be 'reference_model' or 'tracking_error', not '" +
-            config.adaptation_error + "'");
-      for (int i = 0; i < 3; ++i) {
-        if (s.di.kd(i) >= 1.0 && s.di.derivative_filter_time_constant <= 0.0)
-          throw std::invalid_argument(
-              "K_d >= 1 needs derivative_filter > 0 (the discrete loop is unstable, rate_di.h)");
-      }
-      RateDi(rateModelFromVehicle(vehicle_), s.di);
-      RatePid pid_check(s.pid);
+      s = resolved(settingsFromConfig(config, rateSettingsCodec()));
+      if (!std::isfinite(s.bumpless_time))
+        throw std::invalid_argument("bumpless_time must be finite");
+      makeRateControllerSet(rateModelFromVehicle(vehicle_), s);  // each law checks its gains
       AltitudePid(altitudeModelFromVehicle(vehicle_), s.altitude);
-      (void)pid_check;
     } catch (const std::exception& e) {
       NODELET_ERROR("hexa_control/Rate: reconfigure refused, previous values stay in force: %s",
                     e.what());
-      if (in_force_) configFromSettings(*in_force_, config);
+      if (in_force_) configFromSettings(*in_force_, rateSettingsCodec(), config);
       return;
     }
     {
@@ -274,8 +179,8 @@ class RateNodelet : public nodelet::Nodelet {
       pending_ = s;
     }
     in_force_ = s;
-    in_force_->reset_adaptation = false;
-    configFromSettings(*in_force_, config);
+    in_force_->reset_adaptation = false;  // a button: reads back false
+    configFromSettings(*in_force_, rateSettingsCodec(), config);
   }
 
   // Applies pending settings (under mutex_) to the stage. Bumpless rules (README "Live tuning"):
@@ -284,16 +189,12 @@ class RateNodelet : public nodelet::Nodelet {
   // derivative memory; the altitude loop keeps K_i * integral (nc::ThrustLoop::setGains).
   void applySettings(const RateSettings& s) {
     RateStage& st = *stage_;
-    st.di.setGains(s.di);
-    if (s.reset_adaptation) st.di.resetAdaptation();
-    st.pid.setGains(s.pid);
-    st.thrust.setGains(s.altitude);
-    if (s.controller != active_.controller) {
-      if (s.controller == "pid")
-        st.restart_pid = true;
-      else
-        st.restart_di = true;
+    for (const auto& c : st.controllers.all()) {
+      configureRateController(*c, s);
+      if (s.reset_adaptation) resetRateAdaptation(*c);
     }
+    st.thrust.setGains(s.altitude);
+    st.controllers.select(s.controller);
     active_ = s;
     active_.reset_adaptation = false;
   }
@@ -330,7 +231,8 @@ class RateNodelet : public nodelet::Nodelet {
       }
     }
     std::string warning;
-    const nc::StateGuard::Use use = guard_.triage(*msg, last_output_ != nullptr, warning);
+    const nc::StateGuard::Use use = nc::triageState(guard_, *msg, /*reads_orientation=*/false,
+                                                    last_output_ != nullptr, warning);
     if (use == nc::StateGuard::Use::kResendAnswer)
       torque_pub_.publish(last_output_);  // not recomputed
     if (use == nc::StateGuard::Use::kDrop) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
@@ -376,7 +278,7 @@ class RateNodelet : public nodelet::Nodelet {
     if (bad.empty()) {
       held_ = sp;
       have_setpoint_ = true;
-      timing_.received(sp.header.stamp);
+      timing_.received(nc::stampOf(sp.header.stamp));
       return;
     }
     ++rejected_setpoints_;
@@ -388,7 +290,7 @@ class RateNodelet : public nodelet::Nodelet {
   // ---------------------------------------------------------------- one step (under mutex_)
   void compute(const StatePtr& state, const SetpointPtr& setpoint, bool use_feedback) {
     const hexa_msgs::PlantState& x = *state;
-    if (guard_.check(x) != nc::StateGuard::Verdict::kFresh) return;  // e.g. computed meanwhile
+    if (!nc::isFresh(guard_, x)) return;  // e.g. computed meanwhile
     if (setpoint) acceptSetpoint(*setpoint);
     if (!have_setpoint_) {
       // Rate mode before the first setpoint: zero rates, hold the initial altitude.
@@ -398,9 +300,9 @@ class RateNodelet : public nodelet::Nodelet {
       initial_altitude_ = held_.altitude;
       have_setpoint_ = true;
     }
-    const double dt = guard_.accept(x);
-    if (timing_.lateAt(x.header.stamp))
-      NODELET_WARN_THROTTLE(1.0, "%s", timing_.lateMessage("rate_setpoint", x).c_str());
+    const double dt = nc::acceptState(guard_, x);
+    const std::string late = nc::lateWarning(timing_, "rate_setpoint", x);
+    if (!late.empty()) NODELET_WARN_THROTTLE(1.0, "%s", late.c_str());
 
     RateStepInput in;
     in.rate_cmd = hexa_msgs::toEigen(held_.body_rate);
@@ -412,8 +314,8 @@ class RateNodelet : public nodelet::Nodelet {
     auto previous = nc::applyPending(
         pending_, *stage_, active_, [this](const RateSettings& s) { applySettings(s); }, error);
     if (!error.empty()) NODELET_ERROR("hexa_control/Rate: settings not applied: %s", error.c_str());
-    const RateStepOutput out = runStage(*stage_, active_, in, dt);
-    if (previous) fade_.addJump(runStage(previous->stage, previous->settings, in, dt).y - out.y);
+    const RateStepOutput out = runStage(*stage_, in, dt);
+    if (previous) fade_.addJump(runStage(previous->stage, in, dt).y - out.y);
     Eigen::Vector4d y = out.y + fade_.take(dt, active_.bumpless_time);
     y(3) = std::clamp(y(3), 0.0, max_total_thrust_);
     if (!y.allFinite()) {  // cannot happen with finite inputs; never publish it
@@ -421,8 +323,7 @@ class RateNodelet : public nodelet::Nodelet {
       NODELET_ERROR_THROTTLE(
           1.0, "non-finite torque/thrust at step %lu replaced by zero torque and hover thrust",
           static_cast<unsigned long>(x.step));
-      stage_->di.reset();
-      stage_->pid.reset();
+      for (const auto& c : stage_->controllers.all()) c->reset();
       y << 0.0, 0.0, 0.0, vehicle_.mass * vehicle_.gravity;
     }
 
@@ -470,7 +371,7 @@ class RateNodelet : public nodelet::Nodelet {
   std::optional<RateSettings> pending_;  // accepted by the reconfigure callback, applied next step
   std::optional<RateSettings>
       in_force_;  // what the reconfigure server reports (reconfigure thread)
-  nc::BumplessFade<4> fade_;
+  BumplessFade<4> fade_;
   nc::StateGuard guard_;
   hexa_msgs::TorqueThrust::ConstPtr
       last_output_;  // answer of the last computed step (re-sent on a republish)

@@ -32,6 +32,7 @@
 #include "hexa_control/attitude_di.h"
 #include "hexa_control/euler_pid.h"
 #include "hexa_control/rate_di.h"
+#include "hexa_control/registry.h"
 #include "hexa_control/step_metrics.h"
 #include "hexa_control/vehicle_model.h"
 
@@ -133,18 +134,23 @@ inline hexa_model::VehicleParams paperVehicle() {
   return hexa_model::loadVehicleParams(std::string(HEXA_CONFIG_DIR) + "/hexa_x_paper.yaml");
 }
 
+// The controllers of the registry (hexa_control/registry.h), as the nodelets make them.
 inline std::unique_ptr<AttitudeController> makeAttitudeController(const LoopOptions& o) {
-  if (o.controller == ControllerKind::kPid)
-    return std::make_unique<EulerPidAttitude>(o.attitude_pid);
-  return std::make_unique<AttitudeDi>(o.attitude_di);
+  AttitudeSettings s;
+  s.di = o.attitude_di;
+  s.pid = o.attitude_pid;
+  return hexa_control::makeAttitudeController(o.controller == ControllerKind::kPid ? "pid" : "di",
+                                              s);
 }
 
 inline std::unique_ptr<RateController> makeRateController(const LoopOptions& o,
                                                           const RateModel& model) {
-  if (o.controller == ControllerKind::kPid) return std::make_unique<RatePid>(o.rate_pid);
-  RateDiGains g = o.rate_di;
-  if (o.controller == ControllerKind::kDiNoAdaptation) g.adaptive_enabled = false;
-  return std::make_unique<RateDi>(model, g);
+  RateSettings s;
+  s.di = o.rate_di;
+  s.pid = o.rate_pid;
+  if (o.controller == ControllerKind::kDiNoAdaptation) s.di.adaptive_enabled = false;
+  return hexa_control::makeRateController(o.controller == ControllerKind::kPid ? "pid" : "di",
+                                          model, s);
 }
 
 // Flies `scenario`; the controllers use `vehicle` (the model), the plant uses `vehicle` with

@@ -1,0 +1,111 @@
+// Live settings of the controller stages and the one table per stage that maps them to the
+// dynamic_reconfigure fields of cfg/Attitude.cfg, cfg/Rate.cfg and cfg/Position.cfg, both ways.
+//
+// The nodelets (through hexa_control/ros/config_codec.h), the library loop tools and the tests
+// all go through these tables, so a cfg field and the gain it sets are written down once. A
+// field is addressed by its cfg name; its value is a double, a bool or a string (the three cfg
+// types the stages use). String fields list their choices: decoding refuses anything else.
+//
+// Pure C++17 + Eigen: no ROS here.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "hexa_control/altitude_pid.h"
+#include "hexa_control/attitude_di.h"
+#include "hexa_control/euler_pid.h"
+#include "hexa_control/position_control.h"
+#include "hexa_control/rate_di.h"
+
+namespace hexa_control {
+
+// Attitude stage (hexa_control/Attitude): outer loop and, in attitude mode, the altitude loop.
+struct AttitudeSettings {
+  std::string controller = "di";  // a name of attitudeControllerNames() (registry.h)
+  double bumpless_time = 0.05;    // s, output fade after a change of settings
+  AttitudeDiGains di;
+  EulerPidAttitudeGains pid;
+  AltitudeGains altitude;  // thrust_max and max_dt are set by the stage (airframe, ~max_dt)
+  double thrust_max_fraction = 1.0;  // of n c_T w_max^2
+};
+
+// Rate stage (hexa_control/Rate): inner loop and, in rate mode, the altitude loop.
+struct RateSettings {
+  std::string controller = "di";  // a name of rateControllerNames() (registry.h)
+  double bumpless_time = 0.05;
+  RateDiGains di;
+  RatePidGains pid;
+  AltitudeGains altitude;
+  double thrust_max_fraction = 1.0;
+  bool reset_adaptation = false;  // one-shot button, consumed by the step that applies it
+};
+
+// Position stage (hexa_control/Position).
+struct PositionSettings {
+  std::string controller = "cascade";   // cascade, traditional or rotation_matrix
+  std::string trajectory = "setpoint";  // setpoint or circle
+  double bumpless_time = 0.05;
+  CascadeGains cascade;
+  TraditionalPidGains traditional;
+  // thrust_min/max are set by the stage from the fractions below. The stage's tilt limit is
+  // 0.35 rad (20 deg), tighter than the library's 0.5 rad default (cfg/Position.cfg).
+  PositionLimits limits = [] {
+    PositionLimits l;
+    l.tilt = 0.35;
+    return l;
+  }();
+  double thrust_min_fraction = 0.1;  // of m g
+  double thrust_max_fraction = 0.9;  // of n c_T w_max^2
+  double circle_radius = 2.0;        // m
+  double circle_speed = 1.0;         // m/s
+  double circle_ramp_time = 2.0;     // s
+};
+
+using SettingValue = std::variant<double, bool, std::string>;
+
+// One cfg field: how to read it from the settings and how to write it into them.
+template <class Settings>
+struct SettingField {
+  std::string name;
+  SettingValue default_value;        // its kind (double/bool/string) and the library default
+  std::vector<std::string> choices;  // string fields: the accepted values
+  std::function<SettingValue(const Settings&)> get;
+  std::function<void(Settings&, const SettingValue&)> set;  // value of the field's kind
+};
+
+template <class Settings>
+class SettingsCodec {
+ public:
+  explicit SettingsCodec(std::vector<SettingField<Settings>> fields);
+
+  const std::vector<SettingField<Settings>>& fields() const { return fields_; }
+  // nullptr for a name that is not a field.
+  const SettingField<Settings>* find(const std::string& name) const;
+  // Writes one field. Throws std::invalid_argument for an unknown name, a value of another kind
+  // or a string outside the field's choices.
+  void set(Settings& s, const std::string& name, const SettingValue& value) const;
+  // As set(), from text ("1.5", "true"/"false"/"1"/"0", or a choice).
+  void setFromText(Settings& s, const std::string& name, const std::string& text) const;
+  // Every field's value, by name.
+  std::map<std::string, SettingValue> encode(const Settings& s) const;
+  // `base` with every given field written (others unchanged). Throws as set().
+  Settings decode(const std::map<std::string, SettingValue>& values, Settings base = {}) const;
+
+ private:
+  std::vector<SettingField<Settings>> fields_;
+  std::map<std::string, std::size_t> index_;
+};
+
+// The tables of the three stages (built once).
+const SettingsCodec<AttitudeSettings>& attitudeSettingsCodec();
+const SettingsCodec<RateSettings>& rateSettingsCodec();
+const SettingsCodec<PositionSettings>& positionSettingsCodec();
+
+// "1.5" / "true" as in setFromText, for messages: the value printed as text.
+std::string toText(const SettingValue& v);
+
+}  // namespace hexa_control

@@ -1,0 +1,349 @@
+#include "hexa_control/settings.h"
+
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "hexa_control/registry.h"
+
+namespace hexa_control {
+
+namespace {
+
+const char* kindName(std::size_t index) {
+  static const char* kNames[] = {"a number", "a boolean", "a string"};
+  return index < 3 ? kNames[index] : "?";
+}
+
+// A double field read and written through one member reference.
+template <class S, class Ref>
+SettingField<S> number(const char* name, Ref ref) {
+  SettingField<S> f;
+  f.name = name;
+  // Reading through the non-const reference only; nothing is written.
+  f.get = [ref](const S& s) -> SettingValue { return ref(const_cast<S&>(s)); };
+  f.set = [ref](S& s, const SettingValue& v) { ref(s) = std::get<double>(v); };
+  f.default_value = f.get(S{});
+  return f;
+}
+
+template <class S, class Ref>
+SettingField<S> flag(const char* name, Ref ref) {
+  SettingField<S> f;
+  f.name = name;
+  f.get = [ref](const S& s) -> SettingValue { return ref(const_cast<S&>(s)); };
+  f.set = [ref](S& s, const SettingValue& v) { ref(s) = std::get<bool>(v); };
+  f.default_value = f.get(S{});
+  return f;
+}
+
+// A field with its own reader and writer (one cfg field feeding two gains, an enum, a limit
+// whose "none" is 0 in the cfg).
+template <class S, class Get, class Set>
+SettingField<S> custom(const char* name, Get get, Set set, std::vector<std::string> choices = {}) {
+  SettingField<S> f;
+  f.name = name;
+  f.choices = std::move(choices);
+  f.get = [get](const S& s) -> SettingValue { return get(s); };
+  f.set = std::move(set);
+  f.default_value = f.get(S{});
+  return f;
+}
+
+constexpr const char* kAxes[] = {"roll", "pitch", "yaw"};
+
+// Fields of the altitude loop, shared by the attitude and rate stages (same cfg names).
+template <class S>
+void addAltitudeFields(std::vector<SettingField<S>>& f) {
+  f.push_back(number<S>("altitude_K_p", [](S& s) -> double& { return s.altitude.kp; }));
+  f.push_back(number<S>("altitude_K_i", [](S& s) -> double& { return s.altitude.ki; }));
+  f.push_back(number<S>("altitude_K_d", [](S& s) -> double& { return s.altitude.kd; }));
+  f.push_back(number<S>("altitude_integral_limit",
+                        [](S& s) -> double& { return s.altitude.integral_limit; }));
+  f.push_back(number<S>("max_climb_acceleration",
+                        [](S& s) -> double& { return s.altitude.max_climb_acceleration; }));
+  f.push_back(number<S>("max_descent_acceleration",
+                        [](S& s) -> double& { return s.altitude.max_descent_acceleration; }));
+  f.push_back(
+      number<S>("min_tilt_cosine", [](S& s) -> double& { return s.altitude.min_tilt_cosine; }));
+  f.push_back(number<S>("thrust_min", [](S& s) -> double& { return s.altitude.thrust_min; }));
+  f.push_back(
+      number<S>("thrust_max_fraction", [](S& s) -> double& { return s.thrust_max_fraction; }));
+}
+
+template <class S>
+void addCommonFields(std::vector<SettingField<S>>& f, std::vector<std::string> controllers) {
+  f.push_back(custom<S>(
+      "controller", [](const S& s) { return s.controller; },
+      [](S& s, const SettingValue& v) { s.controller = std::get<std::string>(v); },
+      std::move(controllers)));
+  f.push_back(number<S>("bumpless_time", [](S& s) -> double& { return s.bumpless_time; }));
+}
+
+std::vector<SettingField<AttitudeSettings>> attitudeFields() {
+  using S = AttitudeSettings;
+  std::vector<SettingField<S>> f;
+  addCommonFields(f, attitudeControllerNames());
+  const char* di_names[] = {"K_phi", "K_theta", "K_psi"};
+  const char* pid_names[] = {"pid_K_phi", "pid_K_theta", "pid_K_psi"};
+  for (int a = 0; a < 3; ++a)
+    f.push_back(number<S>(di_names[a], [a](S& s) -> double& { return s.di.bandwidth(a); }));
+  f.push_back(
+      flag<S>("euler_rate_feedforward", [](S& s) -> bool& { return s.di.euler_rate_feedforward; }));
+  for (int a = 0; a < 3; ++a)
+    f.push_back(number<S>(pid_names[a], [a](S& s) -> double& { return s.pid.k_theta(a); }));
+  f.push_back(flag<S>("pid_euler_rate_feedforward",
+                      [](S& s) -> bool& { return s.pid.euler_rate_feedforward; }));
+  // One set of rate limits serves both laws.
+  for (int a = 0; a < 3; ++a) {
+    f.push_back(custom<S>((std::string("rate_limit_") + kAxes[a]).c_str(),
+                          [a](const S& s) { return s.di.rate_limit(a); },
+                          [a](S& s, const SettingValue& v) {
+                            s.di.rate_limit(a) = s.pid.rate_limit(a) = std::get<double>(v);
+                          }));
+  }
+  addAltitudeFields(f);
+  return f;
+}
+
+std::vector<SettingField<RateSettings>> rateFields() {
+  using S = RateSettings;
+  std::vector<SettingField<S>> f;
+  addCommonFields(f, rateControllerNames());
+  for (int a = 0; a < 3; ++a) {
+    const std::string ax = kAxes[a];
+    f.push_back(number<S>(("K_p_" + ax).c_str(), [a](S& s) -> double& { return s.di.kp(a); }));
+    f.push_back(number<S>(("K_d_" + ax).c_str(), [a](S& s) -> double& { return s.di.kd(a); }));
+    f.push_back(number<S>(("gamma_" + ax).c_str(), [a](S& s) -> double& { return s.di.gamma(a); }));
+    f.push_back(number<S>(("v_ad_limit_" + ax).c_str(),
+                          [a](S& s) -> double& { return s.di.v_ad_limit(a); }));
+    f.push_back(number<S>(("pid_K_p_" + ax).c_str(), [a](S& s) -> double& { return s.pid.kp(a); }));
+    f.push_back(number<S>(("pid_K_i_" + ax).c_str(), [a](S& s) -> double& { return s.pid.ki(a); }));
+    f.push_back(number<S>(("pid_K_d_" + ax).c_str(), [a](S& s) -> double& { return s.pid.kd(a); }));
+    f.push_back(number<S>(("pid_integral_limit_" + ax).c_str(),
+                          [a](S& s) -> double& { return s.pid.integral_limit(a); }));
+  }
+  f.push_back(number<S>("derivative_filter",
+                        [](S& s) -> double& { return s.di.derivative_filter_time_constant; }));
+  f.push_back(flag<S>("gyro_compensation", [](S& s) -> bool& { return s.di.gyro_compensation; }));
+  f.push_back(flag<S>("adaptive", [](S& s) -> bool& { return s.di.adaptive_enabled; }));
+  f.push_back(custom<S>(
+      "adaptation_law",
+      [](const S& s) {
+        return std::string(s.di.adaptation_law == AdaptationLaw::kPrinted ? "printed" : "stable");
+      },
+      [](S& s, const SettingValue& v) {
+        s.di.adaptation_law = std::get<std::string>(v) == "printed" ? AdaptationLaw::kPrinted
+                                                                    : AdaptationLaw::kStable;
+      },
+      {"stable", "printed"}));
+  f.push_back(custom<S>(
+      "adaptation_error",
+      [](const S& s) {
+        return std::string(s.di.adaptation_error == AdaptationError::kTrackingError
+                               ? "tracking_error"
+                               : "reference_model");
+      },
+      [](S& s, const SettingValue& v) {
+        s.di.adaptation_error = std::get<std::string>(v) == "tracking_error"
+                                    ? AdaptationError::kTrackingError
+                                    : AdaptationError::kReferenceModel;
+      },
+      {"reference_model", "tracking_error"}));
+  // A button: it reads back false once the step that applies it has consumed it.
+  f.push_back(flag<S>("reset_adaptive", [](S& s) -> bool& { return s.reset_adaptation; }));
+  f.push_back(number<S>("pid_derivative_filter",
+                        [](S& s) -> double& { return s.pid.derivative_filter_time_constant; }));
+  addAltitudeFields(f);
+  return f;
+}
+
+std::vector<SettingField<PositionSettings>> positionFields() {
+  using S = PositionSettings;
+  // The library's "no saturation" is 1e300; the cfg says 0.
+  constexpr double kNoLimit = 1e300;
+  const auto limit_or_none = [](double v) { return v > 0.0 ? v : kNoLimit; };
+  const auto none_as_zero = [](double v) { return v >= kNoLimit ? 0.0 : v; };
+  std::vector<SettingField<S>> f;
+  addCommonFields(f, {"cascade", "traditional", "rotation_matrix"});
+  f.push_back(custom<S>(
+      "trajectory", [](const S& s) { return s.trajectory; },
+      [](S& s, const SettingValue& v) { s.trajectory = std::get<std::string>(v); },
+      {"setpoint", "circle"}));
+  f.push_back(custom<S>(
+      "saturation",
+      [](const S& s) {
+        return std::string(s.limits.mode == SaturationMode::kPerAxis ? "per_axis" : "sat_gd");
+      },
+      [](S& s, const SettingValue& v) {
+        s.limits.mode = std::get<std::string>(v) == "per_axis"
+                            ? SaturationMode::kPerAxis
+                            : SaturationMode::kDirectionPreserving;
+      },
+      {"sat_gd", "per_axis"}));
+  // (x, y) share one gain: the "_xy" field writes both and reads x.
+  struct Pair {
+    const char* xy;
+    const char* z;
+    Eigen::Vector3d CascadeGains::*cascade;
+    Eigen::Vector3d TraditionalPidGains::*traditional;
+  };
+  const Pair pairs[] = {
+      {"position_p_xy", "position_p_z", &CascadeGains::position_p, nullptr},
+      {"velocity_p_xy", "velocity_p_z", &CascadeGains::velocity_p, nullptr},
+      {"velocity_i_xy", "velocity_i_z", &CascadeGains::velocity_i, nullptr},
+      {"velocity_d_xy", "velocity_d_z", &CascadeGains::velocity_d, nullptr},
+      {"pd_kp_xy", "pd_kp_z", nullptr, &TraditionalPidGains::kp},
+      {"pd_kd_xy", "pd_kd_z", nullptr, &TraditionalPidGains::kd},
+  };
+  for (const Pair& p : pairs) {
+    const auto vec = [p](S& s) -> Eigen::Vector3d& {
+      return p.cascade ? s.cascade.*(p.cascade) : s.traditional.*(p.traditional);
+    };
+    f.push_back(custom<S>(
+        p.xy, [vec](const S& s) { return vec(const_cast<S&>(s))(0); },
+        [vec](S& s, const SettingValue& v) { vec(s)(0) = vec(s)(1) = std::get<double>(v); }));
+    f.push_back(number<S>(p.z, [vec](S& s) -> double& { return vec(s)(2); }));
+  }
+  f.push_back(
+      number<S>("integral_limit", [](S& s) -> double& { return s.cascade.integral_limit; }));
+  f.push_back(
+      number<S>("derivative_cutoff", [](S& s) -> double& { return s.cascade.derivative_cutoff; }));
+  // One switch for both laws that have it.
+  f.push_back(custom<S>(
+      "tilt_compensation", [](const S& s) { return s.cascade.tilt_compensation; },
+      [](S& s, const SettingValue& v) {
+        s.cascade.tilt_compensation = s.traditional.tilt_compensation = std::get<bool>(v);
+      }));
+  f.push_back(number<S>("tilt_limit", [](S& s) -> double& { return s.limits.tilt; }));
+  const std::pair<const char*, double PositionLimits::*> limits[] = {
+      {"horizontal_velocity_error_limit", &PositionLimits::horizontal_velocity_error},
+      {"vertical_velocity_error_limit", &PositionLimits::vertical_velocity_error},
+      {"horizontal_acceleration_limit", &PositionLimits::horizontal_acceleration},
+      {"vertical_acceleration_limit", &PositionLimits::vertical_acceleration},
+  };
+  for (const auto& [name, member] : limits) {
+    f.push_back(custom<S>(
+        name, [m = member, none_as_zero](const S& s) { return none_as_zero(s.limits.*m); },
+        [m = member, limit_or_none](S& s, const SettingValue& v) {
+          s.limits.*m = limit_or_none(std::get<double>(v));
+        }));
+  }
+  f.push_back(
+      number<S>("thrust_min_fraction", [](S& s) -> double& { return s.thrust_min_fraction; }));
+  f.push_back(
+      number<S>("thrust_max_fraction", [](S& s) -> double& { return s.thrust_max_fraction; }));
+  f.push_back(number<S>("circle_radius", [](S& s) -> double& { return s.circle_radius; }));
+  f.push_back(number<S>("circle_speed", [](S& s) -> double& { return s.circle_speed; }));
+  f.push_back(number<S>("circle_ramp_time", [](S& s) -> double& { return s.circle_ramp_time; }));
+  return f;
+}
+
+}  // namespace
+
+template <class Settings>
+SettingsCodec<Settings>::SettingsCodec(std::vector<SettingField<Settings>> fields)
+    : fields_(std::move(fields)) {
+  for (std::size_t i = 0; i < fields_.size(); ++i) {
+    if (!index_.emplace(fields_[i].name, i).second)
+      throw std::logic_error("settings field '" + fields_[i].name + "' defined twice");
+  }
+}
+
+template <class Settings>
+const SettingField<Settings>* SettingsCodec<Settings>::find(const std::string& name) const {
+  const auto it = index_.find(name);
+  return it == index_.end() ? nullptr : &fields_[it->second];
+}
+
+template <class Settings>
+void SettingsCodec<Settings>::set(Settings& s, const std::string& name,
+                                  const SettingValue& value) const {
+  const SettingField<Settings>* f = find(name);
+  if (!f) throw std::invalid_argument("unknown setting '" + name + "'");
+  if (value.index() != f->default_value.index())
+    throw std::invalid_argument(name + " must be " + kindName(f->default_value.index()) + ", not " +
+                                kindName(value.index()));
+  if (!f->choices.empty()) {
+    const std::string& text = std::get<std::string>(value);
+    bool known = false;
+    std::string list;
+    for (const std::string& c : f->choices) {
+      known = known || c == text;
+      list += (list.empty() ? "" : ", ") + c;
+    }
+    if (!known)
+      throw std::invalid_argument(name + " must be one of " + list + ", not '" + text + "'");
+  }
+  f->set(s, value);
+}
+
+template <class Settings>
+void SettingsCodec<Settings>::setFromText(Settings& s, const std::string& name,
+                                          const std::string& text) const {
+  const SettingField<Settings>* f = find(name);
+  if (!f) throw std::invalid_argument("unknown setting '" + name + "'");
+  switch (f->default_value.index()) {
+    case 0: {
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      if (text.empty() || *end != '\0')
+        throw std::invalid_argument(name + ": not a number: '" + text + "'");
+      set(s, name, v);
+      return;
+    }
+    case 1:
+      if (text == "true" || text == "True" || text == "1") return set(s, name, true);
+      if (text == "false" || text == "False" || text == "0") return set(s, name, false);
+      throw std::invalid_argument(name + ": not a boolean: '" + text + "'");
+    default:
+      set(s, name, text);
+  }
+}
+
+template <class Settings>
+std::map<std::string, SettingValue> SettingsCodec<Settings>::encode(const Settings& s) const {
+  std::map<std::string, SettingValue> out;
+  for (const auto& f : fields_) out.emplace(f.name, f.get(s));
+  return out;
+}
+
+template <class Settings>
+Settings SettingsCodec<Settings>::decode(const std::map<std::string, SettingValue>& values,
+                                         Settings base) const {
+  for (const auto& [name, value] : values) set(base, name, value);
+  return base;
+}
+
+template class SettingsCodec<AttitudeSettings>;
+template class SettingsCodec<RateSettings>;
+template class SettingsCodec<PositionSettings>;
+
+const SettingsCodec<AttitudeSettings>& attitudeSettingsCodec() {
+  static const SettingsCodec<AttitudeSettings> codec(attitudeFields());
+  return codec;
+}
+
+const SettingsCodec<RateSettings>& rateSettingsCodec() {
+  static const SettingsCodec<RateSettings> codec(rateFields());
+  return codec;
+}
+
+const SettingsCodec<PositionSettings>& positionSettingsCodec() {
+  static const SettingsCodec<PositionSettings> codec(positionFields());
+  return codec;
+}
+
+std::string toText(const SettingValue& v) {
+  if (const double* d = std::get_if<double>(&v)) {
+    std::ostringstream os;
+    os.precision(17);
+    os << *d;
+    return os.str();
+  }
+  if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+  return std::get<std::string>(v);
+}
+
+}  // namespace hexa_control

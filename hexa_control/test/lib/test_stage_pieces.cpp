@@ -1,0 +1,163 @@
+// Pieces every controller stage shares: the controller registry and its ControllerSet, the thrust
+// loop (direct thrust <-> altitude PID hand-over, gain changes without a thrust step) and the
+// bumpless output fade.
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include <gtest/gtest.h>
+
+#include "hexa_control/bumpless_fade.h"
+#include "hexa_control/registry.h"
+#include "hexa_control/thrust_loop.h"
+
+using namespace hexa_control;
+
+namespace {
+const AltitudeModel kModel{6.08, 9.81};
+
+RateModel rateModel() {
+  RateModel m;
+  m.inertia = Eigen::Vector3d(0.0367, 0.0367, 0.0632).asDiagonal();
+  m.rotor_inertia = 5e-5;
+  m.spin = (Eigen::VectorXd(6) << -1, 1, -1, 1, 1, -1).finished();
+  return m;
+}
+
+AltitudeInput hoverAt(double cmd, double z) {
+  AltitudeInput in;
+  in.altitude_cmd = cmd;
+  in.altitude = z;
+  return in;
+}
+}  // namespace
+
+TEST(Registry, EveryNameMakesItsControllerAndUnknownNamesAreRefused) {
+  ASSERT_EQ(attitudeControllerNames(), (std::vector<std::string>{"di", "pid"}));
+  ASSERT_EQ(rateControllerNames(), (std::vector<std::string>{"di", "pid"}));
+  for (const std::string& n : attitudeControllerNames())
+    EXPECT_EQ(makeAttitudeController(n, AttitudeSettings())->name(), n);
+  for (const std::string& n : rateControllerNames())
+    EXPECT_EQ(makeRateController(n, rateModel(), RateSettings())->name(), n);
+  EXPECT_THROW(makeAttitudeController("indi", AttitudeSettings()), std::invalid_argument);
+  EXPECT_THROW(makeRateController("", rateModel(), RateSettings()), std::invalid_argument);
+}
+
+TEST(Registry, InvalidGainsAreRefusedByMakeAndConfigure) {
+  RateSettings s;
+  s.di.kd(0) = 1.5;  // K_d >= 1 without a derivative filter: unstable discrete loop
+  EXPECT_THROW(makeRateController("di", rateModel(), s), std::invalid_argument);
+  auto di = makeRateController("di", rateModel(), RateSettings());
+  EXPECT_THROW(configureRateController(*di, s), std::invalid_argument);
+  s.di.derivative_filter_time_constant = 0.01;
+  EXPECT_NO_THROW(configureRateController(*di, s));
+  AttitudeSettings a;
+  a.pid.rate_limit(2) = -1.0;
+  EXPECT_THROW(makeAttitudeController("pid", a), std::invalid_argument);
+}
+
+TEST(Registry, ConfigureKeepsTheControllersMemory) {
+  RateInput in;
+  in.rate_cmd = Eigen::Vector3d(0.2, 0.0, 0.0);
+  in.rotor_speeds = Eigen::VectorXd::Constant(6, 600.0);
+  auto di = makeRateController("di", rateModel(), RateSettings());
+  for (int k = 0; k < 50; ++k) di->update(in, 0.001);
+  const RateOutput before = di->clone()->update(in, 0.001);
+  ASSERT_GT(before.v_ad.norm(), 0.0);            // the adaptive vector has moved
+  configureRateController(*di, RateSettings());  // same gains again
+  const RateOutput after = di->update(in, 0.001);
+  EXPECT_EQ(after.v_ad, before.v_ad);
+  resetRateAdaptation(*di);
+  EXPECT_EQ(di->update(in, 0.0).v_ad, Eigen::Vector3d::Zero());
+}
+
+TEST(ControllerSet, SelectsRestartsAndCopiesDeeply) {
+  RateSettings s;
+  s.controller = "pid";
+  ControllerSet<RateController> set = makeRateControllerSet(rateModel(), s);
+  EXPECT_EQ(set.active().name(), "pid");
+  EXPECT_FALSE(set.takeRestart());  // nothing to restart at construction
+  set.select("pid");
+  EXPECT_FALSE(set.takeRestart());  // no change
+  set.select("di");
+  EXPECT_TRUE(set.takeRestart());
+  EXPECT_FALSE(set.takeRestart());  // once
+  EXPECT_THROW(set.select("nope"), std::invalid_argument);
+  EXPECT_EQ(set.active().name(), "di");
+
+  // A copy runs on its own memory: stepping it leaves the original untouched.
+  RateInput in;
+  in.rate_cmd = Eigen::Vector3d(0.0, 0.3, 0.0);
+  in.rotor_speeds = Eigen::VectorXd::Constant(6, 600.0);
+  ControllerSet<RateController> copy = set;
+  for (int k = 0; k < 20; ++k) copy.active().update(in, 0.001);
+  EXPECT_EQ(set.active().clone()->update(in, 0.0).v_ad, Eigen::Vector3d::Zero());
+  EXPECT_NE(copy.active().update(in, 0.0).v_ad, Eigen::Vector3d::Zero());
+  EXPECT_EQ(copy.all().size(), set.all().size());
+}
+
+TEST(ThrustLoop, DirectThrustPassesThrough) {
+  ThrustLoop loop(kModel);
+  std::optional<AltitudeOutput> alt;
+  EXPECT_EQ(loop.update(ThrustSource::kDirect, 42.0, hoverAt(1.0, 1.0), 0.001, alt), 42.0);
+  EXPECT_FALSE(alt);
+}
+
+TEST(ThrustLoop, AltitudeTakesOverFromTheLastDirectThrustWithoutAStep) {
+  ThrustLoop loop(kModel);
+  std::optional<AltitudeOutput> alt;
+  // 61 N: 0.22 m/s^2 above hover, inside the integral bound (0.3 m/s^2) that the preset obeys.
+  loop.update(ThrustSource::kDirect, 61.0, hoverAt(1.0, 1.0), 0.001, alt);
+  // At the altitude command, level: the PID's first output is the thrust it took over.
+  const double first = loop.update(ThrustSource::kAltitude, 0.0, hoverAt(1.0, 1.0), 0.0, alt);
+  ASSERT_TRUE(alt);
+  EXPECT_NEAR(first, 61.0, 1e-9);
+  // Beyond the bound the preset is clamped: 70 N starts at hover + 0.3 m/s^2.
+  ThrustLoop high(kModel);
+  high.update(ThrustSource::kDirect, 70.0, hoverAt(1.0, 1.0), 0.001, alt);
+  EXPECT_NEAR(high.update(ThrustSource::kAltitude, 0.0, hoverAt(1.0, 1.0), 0.0, alt),
+              kModel.mass * (kModel.gravity + AltitudeGains().integral_limit), 1e-9);
+}
+
+TEST(ThrustLoop, StartsFromHoverThrust) {
+  ThrustLoop loop(kModel);
+  std::optional<AltitudeOutput> alt;
+  EXPECT_NEAR(loop.update(ThrustSource::kAltitude, 0.0, hoverAt(2.0, 2.0), 0.0, alt),
+              kModel.mass * kModel.gravity, 1e-9);
+}
+
+TEST(ThrustLoop, NewIntegralGainKeepsTheIntegralTerm) {
+  ThrustLoop loop(kModel);
+  std::optional<AltitudeOutput> alt;
+  loop.update(ThrustSource::kDirect, 65.0, hoverAt(1.0, 1.0), 0.001, alt);
+  const double before = loop.update(ThrustSource::kAltitude, 0.0, hoverAt(1.0, 1.0), 0.0, alt);
+  AltitudeGains g;
+  g.ki = 3.0 * g.ki;
+  loop.setGains(g);
+  const double after = loop.update(ThrustSource::kAltitude, 0.0, hoverAt(1.0, 1.0), 0.0, alt);
+  EXPECT_NEAR(after, before, 1e-9);
+  g.kp = -1.0;
+  EXPECT_THROW(loop.setGains(g), std::invalid_argument);
+}
+
+TEST(BumplessFade, JumpDecaysWithTheTimeConstant) {
+  BumplessFade<2> fade;
+  fade.addJump(Eigen::Vector2d(1.0, -2.0));
+  EXPECT_EQ(fade.take(0.01, 0.05), Eigen::Vector2d(1.0, -2.0));  // continuous at the change
+  EXPECT_NEAR(fade.take(0.01, 0.05)(0), std::exp(-0.01 / 0.05), 1e-15);
+  // Unusable dt: no decay.
+  const Eigen::Vector2d held = fade.offset();
+  EXPECT_EQ(fade.take(std::numeric_limits<double>::quiet_NaN(), 0.05), held);
+  EXPECT_EQ(fade.offset(), held);
+  // tau = 0: the jump applies at once.
+  EXPECT_EQ(fade.take(0.01, 0.0), Eigen::Vector2d::Zero());
+}
+
+TEST(BumplessFade, NonFiniteJumpOrTimeConstantNeverReachTheOutput) {
+  BumplessFade<1> fade;
+  fade.addJump(Eigen::Matrix<double, 1, 1>(std::numeric_limits<double>::infinity()));
+  EXPECT_EQ(fade.offset()(0), 0.0);
+  fade.addJump(Eigen::Matrix<double, 1, 1>(0.5));
+  EXPECT_TRUE(fade.take(0.001, std::numeric_limits<double>::quiet_NaN()).allFinite());
+  EXPECT_EQ(fade.offset()(0), 0.0);
+}

@@ -1,0 +1,158 @@
+// Lockstep rules a stage applies to the states and setpoints it receives (docs/ARCHITECTURE.md,
+// "Lockstep protocol"), ROS-free so that they are unit-tested (test/test_lockstep.cpp):
+//   - StateGuard: a state is computed once; a republish of the last computed state is answered
+//     with the cached answer; anything older, repeated or going back in time is dropped and
+//     counted;
+//   - SetpointTiming: a setpoint first used at a later step than its stamp is counted as late.
+// Stamps are the (sec, nsec) pairs of the message headers, and differences are converted to
+// seconds exactly as ros::Duration::toSec() does, so results are the same bits as with ros::Time.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <sstream>
+#include <string>
+
+namespace hexa_msgs {
+
+// A header stamp (std_msgs/Header.stamp: sec, nsec).
+struct Stamp {
+  std::int64_t sec = 0;
+  std::int64_t nsec = 0;
+
+  // As ros::Time::toSec().
+  double toSec() const { return static_cast<double>(sec) + 1e-9 * static_cast<double>(nsec); }
+  bool isZero() const { return sec == 0 && nsec == 0; }
+  bool operator==(const Stamp& o) const { return sec == o.sec && nsec == o.nsec; }
+  bool operator<(const Stamp& o) const { return sec < o.sec || (sec == o.sec && nsec < o.nsec); }
+};
+
+// (a - b) in seconds, as (ros::Time a - ros::Time b).toSec(): the difference is normalised to
+// nsec in [0, 1e9) before the conversion.
+inline double secondsBetween(const Stamp& a, const Stamp& b) {
+  std::int64_t sec = a.sec - b.sec;
+  std::int64_t nsec = a.nsec - b.nsec;
+  sec += nsec / 1000000000;
+  nsec %= 1000000000;
+  if (nsec < 0) {
+    nsec += 1000000000;
+    --sec;
+  }
+  return static_cast<double>(sec) + 1e-9 * static_cast<double>(nsec);
+}
+
+// Decides whether a state may be computed with, and gives its dt. A state is STALE when its step
+// was already computed (step <= last computed step) or its stamp goes backwards; a stale state,
+// like one with a non-finite field the stage reads, is not used (no output, nothing integrates)
+// and is counted (notUsed(), the status' stale_states).
+class StateGuard {
+ public:
+  enum class Verdict { kFresh, kRepeatedStep, kStampBackwards };
+  // What an arriving state is used for.
+  enum class Use { kCompute, kResendAnswer, kDrop };
+
+  // Sorts an arriving state. `bad`: empty when every field the stage reads is finite, else why
+  // not. kCompute: fresh and finite. kResendAnswer: a republish of the last computed state while
+  // `have_answer` (see isRepeatOfLast). kDrop: not finite or stale, and `warning` says why (the
+  // caller logs it, throttled). Counts every state that is not kCompute.
+  Use triage(std::uint64_t step, const Stamp& stamp, const std::string& bad, bool have_answer,
+             std::string& warning) {
+    if (!bad.empty()) {
+      ++not_used_;
+      warning = "state step " + std::to_string(step) + " not used (" + bad + "); " +
+                std::to_string(not_used_) + " states not used so far";
+      return Use::kDrop;
+    }
+    const Verdict verdict = check(step, stamp);
+    if (verdict == Verdict::kFresh) return Use::kCompute;
+    ++not_used_;
+    if (have_answer && isRepeatOfLast(step, stamp)) return Use::kResendAnswer;
+    warning = "state step " + std::to_string(step) + " not used: " + verdictName(verdict) +
+              " (last computed step " + std::to_string(last_step_) + "); " +
+              std::to_string(not_used_) + " stale so far";
+    return Use::kDrop;
+  }
+
+  Verdict check(std::uint64_t step, const Stamp& stamp) const {
+    if (!has_last_) return Verdict::kFresh;
+    if (step <= last_step_) return Verdict::kRepeatedStep;
+    if (stamp < last_stamp_) return Verdict::kStampBackwards;
+    return Verdict::kFresh;
+  }
+
+  // Records the state as computed; returns dt = its stamp - the previous computed stamp (s), or
+  // NaN for the first state (the controllers then integrate nothing).
+  double accept(std::uint64_t step, const Stamp& stamp) {
+    const double dt =
+        has_last_ ? secondsBetween(stamp, last_stamp_) : std::numeric_limits<double>::quiet_NaN();
+    has_last_ = true;
+    last_step_ = step;
+    last_stamp_ = stamp;
+    return dt;
+  }
+
+  // The plant republishes state k (same step, same stamp) when no answer reached it in time, e.g.
+  // because the stage below this one was not connected yet when we answered. Such a state is not
+  // computed again (nothing integrates); the stage re-sends its cached answer of step k instead,
+  // so the loop starts whatever the load order.
+  bool isRepeatOfLast(std::uint64_t step, const Stamp& stamp) const {
+    return has_last_ && step == last_step_ && stamp == last_stamp_;
+  }
+
+  bool hasComputed() const { return has_last_; }
+  std::uint64_t lastStep() const { return last_step_; }
+  std::uint64_t notUsed() const { return not_used_; }
+
+ private:
+  static const char* verdictName(Verdict v) {
+    switch (v) {
+      case Verdict::kRepeatedStep:
+        return "its step was already computed";
+      case Verdict::kStampBackwards:
+        return "its stamp goes backwards";
+      default:
+        return "fresh";
+    }
+  }
+
+  std::uint64_t not_used_ = 0;
+  bool has_last_ = false;
+  std::uint64_t last_step_ = 0;
+  Stamp last_stamp_;
+};
+
+// Counts setpoints first used at a later step than their stamp says. The scenario player (in
+// lockstep) stamps each event with the time of the step it is due at, so a non-zero count means
+// an event missed its step. Stamp 0 (rostopic pub without a header) is not judged; a setpoint
+// stamped "now" by a user's node is usually a step or so late and counts too.
+class SetpointTiming {
+ public:
+  void received(const Stamp& stamp) {
+    stamp_ = stamp;
+    unused_ = true;
+  }
+  // At each computed step; true once for a setpoint whose first step is after its stamp.
+  bool lateAt(const Stamp& step_stamp) {
+    if (!unused_) return false;
+    unused_ = false;
+    // 1 us: stamps are nanosecond roundings of float sums; steps are >= 10 us apart.
+    if (stamp_.isZero() || stamp_.toSec() + 1e-6 >= step_stamp.toSec()) return false;
+    ++late_;
+    return true;
+  }
+  std::uint64_t late() const { return late_; }
+  // The warning for the step lateAt() found late.
+  std::string lateMessage(const char* topic, std::uint64_t step, const Stamp& step_stamp) const {
+    std::ostringstream text;
+    text << topic << " stamped " << stamp_.toSec() << " s first used at step " << step << " ("
+         << step_stamp.toSec() << " s): late (" << late_ << " so far)";
+    return text.str();
+  }
+
+ private:
+  Stamp stamp_;
+  bool unused_ = false;
+  std::uint64_t late_ = 0;
+};
+
+}  // namespace hexa_msgs
