@@ -24,7 +24,9 @@ catkin_package(
 # Pure library: standard library + Eigen only. Every .cpp in src/lib belongs to it.
 file(GLOB HEXA_CONTROL_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/lib/*.cpp)
 add_library(hexa_control ${HEXA_CONTROL_LIB_SOURCES})
-target_include_directories(hexa_control PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+# hexa_model's header-only rotation helpers (the one angle wrap and Euler extraction); nothing is
+# linked from it.
+target_include_directories(hexa_control PUBLIC include ${hexa_model_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 # Thin ROS wrappers (src/nodelets): message/parameter conversion around the library.
 add_library(hexa_control_nodelets

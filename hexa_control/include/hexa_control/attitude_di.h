@@ -22,9 +22,6 @@
 
 namespace hexa_control {
 
-// Wraps an angle to (-pi, pi] (pi maps to pi, -pi maps to pi).
-double wrapToPi(double angle);
-
 // Euler-angle error command - measured with the yaw component wrapped to (-pi, pi] (roll and
 // pitch errors are plain differences: their ranges are (-pi, pi] and [-pi/2, pi/2]).
 Eigen::Vector3d eulerError(const Eigen::Vector3d& euler_cmd, const Eigen::Vector3d& euler);

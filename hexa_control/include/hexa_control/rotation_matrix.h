@@ -51,8 +51,7 @@ Eigen::Vector3d vee(const Eigen::Matrix3d& m);
 
 // R = Rz(yaw) Ry(pitch) Rx(roll) (body -> world). rpy = (roll, pitch, yaw).
 Eigen::Matrix3d rotationFromEulerZYX(const Eigen::Vector3d& rpy);
-// (roll, pitch, yaw) of R, pitch in [-pi/2, pi/2], roll and yaw in (-pi, pi].
-Eigen::Vector3d eulerZYXFromRotation(const Eigen::Matrix3d& r);
+// Its inverse is hexa_model::eulerZYXFromRotation (hexa_model/rotation.h), the one extraction.
 
 // Frame conversion (see the header comment).
 Eigen::Matrix3d nedFromEnu();  // T, also enuFromNed (T = T^T = T^-1)

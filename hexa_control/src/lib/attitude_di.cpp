@@ -1,21 +1,16 @@
 #include "hexa_control/attitude_di.h"
 
+#include <hexa_model/rotation.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace hexa_control {
 
-double wrapToPi(double angle) {
-  if (!std::isfinite(angle)) return angle;
-  double wrapped = std::remainder(angle, 2.0 * M_PI);  // [-pi, pi]
-  if (wrapped <= -M_PI) wrapped += 2.0 * M_PI;
-  return wrapped;
-}
-
 Eigen::Vector3d eulerError(const Eigen::Vector3d& euler_cmd, const Eigen::Vector3d& euler) {
   Eigen::Vector3d e = euler_cmd - euler;
-  e(kYaw) = wrapToPi(e(kYaw));
+  e(kYaw) = hexa_model::wrapAngle(e(kYaw));
   return e;
 }
 

@@ -1,7 +1,9 @@
 #include "hexa_control/position_control.h"
 
-#include "hexa_control/attitude_di.h"  // wrapToPi
-#include "hexa_control/controller.h"   // usableDt, kDefaultMaxDt
+#include <hexa_model/rotation.h>
+
+#include "hexa_control/attitude_di.h"
+#include "hexa_control/controller.h"  // usableDt, kDefaultMaxDt
 
 #include <cmath>
 #include <stdexcept>
@@ -26,8 +28,8 @@ bool inputsFinite(const PositionReference& ref, const PositionMeasurement& meas)
 }
 
 double safeYaw(const PositionReference& ref, const PositionMeasurement& meas) {
-  if (std::isfinite(ref.yaw)) return wrapToPi(ref.yaw);
-  if (std::isfinite(meas.yaw)) return wrapToPi(meas.yaw);
+  if (std::isfinite(ref.yaw)) return hexa_model::wrapAngle(ref.yaw);
+  if (std::isfinite(meas.yaw)) return hexa_model::wrapAngle(meas.yaw);
   return 0.0;
 }
 
@@ -55,7 +57,7 @@ void eulerFromAcceleration(const Eigen::Vector3d& accel, double meas_yaw, double
   out->tilt_saturated = (theta_h - theta_raw).norm() > 1e-12;
   out->roll = theta_h.x();
   out->pitch = theta_h.y();
-  out->yaw = wrapToPi(ref_yaw);
+  out->yaw = hexa_model::wrapAngle(ref_yaw);
   out->acceleration_d = accel;
   double f_raw = plant.mass * (plant.gravity + accel.z());
   if (tilt_compensation) {
@@ -299,11 +301,11 @@ RotationCommand RotationMatrixPositionController::fromAcceleration(
   const Eigen::Vector3d r3 = thrustDirectionEnu(accel, plant.gravity, &degenerate);
   out.thrust_direction = r3;
 
-  const double yaw = wrapToPi(yaw_d);
+  const double yaw = hexa_model::wrapAngle(yaw_d);
   if (construction == RotationConstruction::kSmallAngle) {
     out.rotation = desiredRotationSmallAngle(r3, yaw);
     out.branch = 0;
-    const Eigen::Vector3d rpy = eulerZYXFromRotation(out.rotation);
+    const Eigen::Vector3d rpy = hexa_model::eulerZYXFromRotation(out.rotation);
     out.roll = rpy.x();
     out.pitch = rpy.y();
     out.yaw = rpy.z();

@@ -1,6 +1,8 @@
 #include "hexa_control/rotation_matrix.h"
 
-#include "hexa_control/attitude_di.h"  // wrapToPi
+#include <hexa_model/rotation.h>
+
+#include "hexa_control/attitude_di.h"
 
 #include <algorithm>
 #include <cmath>
@@ -29,20 +31,6 @@ Eigen::Matrix3d rotationFromEulerZYX(const Eigen::Vector3d& rpy) {
       sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //
       -sp, cp * sr, cp * cr;
   return r;
-}
-
-Eigen::Vector3d eulerZYXFromRotation(const Eigen::Matrix3d& r) {
-  const double pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
-  double roll = 0.0;
-  double yaw = 0.0;
-  if (std::abs(r(2, 0)) < 1.0 - 1e-12) {
-    roll = std::atan2(r(2, 1), r(2, 2));
-    yaw = std::atan2(r(1, 0), r(0, 0));
-  } else {
-    // Gimbal lock: roll reported 0, yaw carries the remaining rotation.
-    yaw = std::atan2(-r(0, 1), r(1, 1));
-  }
-  return Eigen::Vector3d(wrapToPi(roll), pitch, wrapToPi(yaw));
 }
 
 Eigen::Matrix3d nedFromEnu() {
@@ -90,7 +78,7 @@ Eigen::Matrix3d desiredRotationSmallAngle(const Eigen::Vector3d& r3_d, double ya
 EulerBranches desiredEulerLargeAngle(const Eigen::Vector3d& r3_d, double yaw_d) {
   const Eigen::Vector3d r3 = r3_d.normalized();
   const double a11 = r3.x(), a12 = r3.y(), a13 = r3.z();
-  const double psi = wrapToPi(yaw_d);
+  const double psi = hexa_model::wrapAngle(yaw_d);
   const double c = std::cos(psi), s = std::sin(psi);
   const double along = c * a11 + s * a12;   // sin(theta) cos(phi)
   const double across = s * a11 - c * a12;  // sin(phi)

@@ -9,6 +9,8 @@
 // point is flown from the next step on; position setpoints are then ignored (warned) until
 // ~trajectory is set back to setpoint, which holds the circle's current point.
 #include <memory>
+
+#include <hexa_model/rotation.h>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -206,9 +208,7 @@ class PositionNodelet : public nodelet::Nodelet {
     if (std::abs(q.norm() - 1.0) > 0.01)
       return "orientation is not a unit quaternion (norm " + std::to_string(q.norm()) +
              "); give e.g. orientation: {w: 1.0} for yaw 0";
-    const Eigen::Quaterniond u = q.normalized();
-    yaw = std::atan2(2.0 * (u.w() * u.z() + u.x() * u.y()),
-                     1.0 - 2.0 * (u.y() * u.y() + u.z() * u.z()));
+    yaw = hexa_model::eulerZYXFromQuaternion(q).z();
     return "";
   }
 
@@ -319,7 +319,7 @@ class PositionNodelet : public nodelet::Nodelet {
     cmd->step = x.step;
     cmd->roll = y(0);
     cmd->pitch = y(1);
-    cmd->yaw = wrapToPi(yaw);
+    cmd->yaw = hexa_model::wrapAngle(yaw);
     cmd->thrust_mode = hexa_msgs::AttitudeSetpoint::THRUST_DIRECT;
     cmd->thrust = y(2);
     cmd->altitude = ref.position.z();  // informative only (THRUST_DIRECT)

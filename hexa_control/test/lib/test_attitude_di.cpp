@@ -30,19 +30,19 @@ Eigen::Vector3d eulerRatesByKinematics(const Eigen::Vector3d& rpy, const Eigen::
   const Eigen::Vector3d plus = hexa_model::eulerZYXFromQuaternion(rotate(q, omega, h));
   const Eigen::Vector3d minus = hexa_model::eulerZYXFromQuaternion(rotate(q, omega, -h));
   Eigen::Vector3d d = plus - minus;
-  d(2) = wrapToPi(d(2));
+  d(2) = hexa_model::wrapAngle(d(2));
   return d / (2.0 * h);
 }
 }  // namespace
 
 TEST(WrapToPi, RangeIsHalfOpenAtMinusPi) {
-  EXPECT_DOUBLE_EQ(wrapToPi(M_PI), M_PI);
-  EXPECT_DOUBLE_EQ(wrapToPi(-M_PI), M_PI);
-  EXPECT_NEAR(wrapToPi(3.0 * M_PI), M_PI, 1e-12);
-  EXPECT_NEAR(wrapToPi(2.0 * M_PI + 0.1), 0.1, 1e-12);
-  EXPECT_NEAR(wrapToPi(-2.0 * M_PI - 0.1), -0.1, 1e-12);
-  EXPECT_DOUBLE_EQ(wrapToPi(0.0), 0.0);
-  EXPECT_TRUE(std::isnan(wrapToPi(std::nan(""))));
+  EXPECT_DOUBLE_EQ(hexa_model::wrapAngle(M_PI), M_PI);
+  EXPECT_DOUBLE_EQ(hexa_model::wrapAngle(-M_PI), M_PI);
+  EXPECT_NEAR(hexa_model::wrapAngle(3.0 * M_PI), M_PI, 1e-12);
+  EXPECT_NEAR(hexa_model::wrapAngle(2.0 * M_PI + 0.1), 0.1, 1e-12);
+  EXPECT_NEAR(hexa_model::wrapAngle(-2.0 * M_PI - 0.1), -0.1, 1e-12);
+  EXPECT_DOUBLE_EQ(hexa_model::wrapAngle(0.0), 0.0);
+  EXPECT_TRUE(std::isnan(hexa_model::wrapAngle(std::nan(""))));
 }
 
 TEST(EulerError, YawTakesTheShortWayAcrossPi) {

@@ -1,6 +1,8 @@
 // Desired rotation matrix from the thrust direction (lecture 11 section 2), the ENU <-> NED
 // conversion, and the Euler branch choice.
 #include <cmath>
+
+#include <hexa_model/rotation.h>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -41,14 +43,14 @@ TEST(RotationMatrix, HatVeeAndEuler) {
   const Eigen::Vector3d rpy(0.2, -0.4, 2.5);
   const Eigen::Matrix3d r = rotationFromEulerZYX(rpy);
   EXPECT_LT(maxAbs(r - rz(rpy.z()) * ry(rpy.y()) * rx(rpy.x())), 1e-15);
-  EXPECT_LT((eulerZYXFromRotation(r) - rpy).norm(), 1e-12);
+  EXPECT_LT((hexa_model::eulerZYXFromRotation(r) - rpy).norm(), 1e-12);
 }
 
 TEST(RotationMatrix, NedEnuConversionOfEulerAngles) {
   // R_ned = T R_enu F: roll kept, pitch negated (FLU pitch > 0 is nose down), yaw -> pi/2 - yaw.
   const Eigen::Vector3d rpy_enu(0.3, 0.2, 0.7);
   const Eigen::Matrix3d r_ned = rotationNedFromEnu(rotationFromEulerZYX(rpy_enu));
-  const Eigen::Vector3d rpy_ned = eulerZYXFromRotation(r_ned);
+  const Eigen::Vector3d rpy_ned = hexa_model::eulerZYXFromRotation(r_ned);
   EXPECT_NEAR(rpy_ned.x(), rpy_enu.x(), 1e-12);
   EXPECT_NEAR(rpy_ned.y(), -rpy_enu.y(), 1e-12);
   EXPECT_NEAR(rpy_ned.z(), M_PI / 2 - rpy_enu.z(), 1e-12);
