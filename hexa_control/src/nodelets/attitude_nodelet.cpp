@@ -13,11 +13,9 @@
 #include <optional>
 #include <string>
 
-#include <dynamic_reconfigure/server.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <boost/make_shared.hpp>
-#include <boost/thread/recursive_mutex.hpp>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <hexa_msgs/AttitudeSetpoint.h>
@@ -31,7 +29,7 @@
 #include "hexa_control/AttitudeConfig.h"
 #include "hexa_control/altitude_pid.h"
 #include "hexa_control/registry.h"
-#include "hexa_control/ros/config_codec.h"
+#include "hexa_control/ros/live_settings.h"
 #include "hexa_control/settings.h"
 #include "hexa_control/vehicle_model.h"
 #include "nodelet_common.h"
@@ -71,7 +69,6 @@ static AttitudeStepOutput runStage(AttitudeStage& st, const hexa_msgs::AttitudeS
 class AttitudeNodelet : public nodelet::Nodelet {
  private:
   using Config = hexa_control::AttitudeConfig;
-  using ReconfigureServer = dynamic_reconfigure::Server<Config>;
   using StatePtr = hexa_msgs::PlantState::ConstPtr;
   using SetpointPtr = hexa_msgs::AttitudeSetpoint::ConstPtr;
 
@@ -99,29 +96,22 @@ class AttitudeNodelet : public nodelet::Nodelet {
     rate_pub_ = nh.advertise<hexa_msgs::RateSetpoint>(hexa_msgs::topics::kRateSetpoint, 10);
     status_pub_ = nh.advertise<hexa_msgs::ControllerStatus>(hexa_msgs::topics::kAttitudeStatus, 10);
 
-    // The server reads every tunable from the parameter server, clamps it to the .cfg bounds and
-    // calls onReconfigure at once (the values in force from the first step; `dynparam get`).
-    reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh);
-    reconfigure_->setCallback(boost::bind(&AttitudeNodelet::onReconfigure, this,
-                                          boost::placeholders::_1, boost::placeholders::_2));
-    if (!in_force_) {
-      NODELET_FATAL(
-          "hexa_control/Attitude: the initial parameters were refused (see the error above)");
-      throw std::invalid_argument("hexa_control/Attitude: invalid initial parameters");
-    }
+    const AttitudeSettings initial =
+        settings_.start(pnh, attitudeSettingsCodec(), "hexa_control/Attitude",
+                        {[this](AttitudeSettings s) { return resolved(std::move(s)); },
+                         [this](const AttitudeSettings& s) { validate(s); }, nullptr, nullptr},
+                        mutex_);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      applySettings(*pending_);  // the start-up values: nothing to fade from
-      pending_.reset();
+      applySettings(initial);  // the start-up values: nothing to fade from
     }
-
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     state_sub_ =
         nh.subscribe(hexa_msgs::topics::kState, 10, &AttitudeNodelet::onState, this, hints);
     setpoint_sub_ = nh.subscribe(hexa_msgs::topics::kAttitudeSetpoint, 10,
                                  &AttitudeNodelet::onSetpoint, this, hints);
     NODELET_INFO("hexa_control/Attitude: %s, controller %s, %s setpoint, %s", vehicle_.name.c_str(),
-                 in_force_->controller.c_str(), setpoint_stream_ ? "streamed" : "user (held)",
+                 initial.controller.c_str(), setpoint_stream_ ? "streamed" : "user (held)",
                  lockstep_ ? "lockstep" : "free-running");
   }
 
@@ -133,26 +123,12 @@ class AttitudeNodelet : public nodelet::Nodelet {
     return s;
   }
 
-  void onReconfigure(Config& config, uint32_t /*level*/) {
-    AttitudeSettings s;
-    try {
-      s = resolved(settingsFromConfig(config, attitudeSettingsCodec()));
-      if (!std::isfinite(s.bumpless_time))
-        throw std::invalid_argument("bumpless_time must be finite");
-      makeAttitudeControllerSet(s);  // each law checks its gains
-      AltitudePid altitude_check(altitudeModelFromVehicle(vehicle_), s.altitude);
-    } catch (const std::exception& e) {
-      NODELET_ERROR("hexa_control/Attitude: reconfigure refused, previous values stay in force: %s",
-                    e.what());
-      if (in_force_) configFromSettings(*in_force_, attitudeSettingsCodec(), config);
-      return;
-    }
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      pending_ = s;
-    }
-    in_force_ = s;
-    configFromSettings(s, attitudeSettingsCodec(), config);
+  // Checks a whole new set on scratch controllers (the library throws on invalid values).
+  void validate(const AttitudeSettings& s) const {
+    if (!std::isfinite(s.bumpless_time))
+      throw std::invalid_argument("bumpless_time must be finite");
+    makeAttitudeControllerSet(s);  // each law checks its gains
+    AltitudePid(altitudeModelFromVehicle(vehicle_), s.altitude);
   }
 
   // Applies settings (under mutex_). Both attitude laws are static; the altitude loop keeps its
@@ -225,7 +201,8 @@ class AttitudeNodelet : public nodelet::Nodelet {
 
     std::string error;
     auto previous = nc::applyPending(
-        pending_, *stage_, active_, [this](const AttitudeSettings& s) { applySettings(s); }, error);
+        settings_.pending(), *stage_, active_,
+        [this](const AttitudeSettings& s) { applySettings(s); }, error);
     if (!error.empty())
       NODELET_ERROR("hexa_control/Attitude: settings not applied: %s", error.c_str());
     const AttitudeStepOutput out = runStage(*stage_, held_, x, dt);
@@ -279,11 +256,10 @@ class AttitudeNodelet : public nodelet::Nodelet {
   double max_dt_ = kDefaultMaxDt;
   std::string body_frame_;
 
-  std::mutex mutex_;  // guards everything below except in_force_ (reconfigure thread only)
+  std::mutex mutex_;  // guards everything below (settings_: its pending() only)
+  LiveSettings<Config, AttitudeSettings> settings_;
   std::unique_ptr<AttitudeStage> stage_;
   AttitudeSettings active_;
-  std::optional<AttitudeSettings> pending_;
-  std::optional<AttitudeSettings> in_force_;
   BumplessFade<4> fade_;
   nc::StateGuard guard_;
   hexa_msgs::RateSetpoint::ConstPtr
@@ -297,8 +273,6 @@ class AttitudeNodelet : public nodelet::Nodelet {
 
   ros::Publisher rate_pub_, status_pub_;
   ros::Subscriber state_sub_, setpoint_sub_;
-  boost::recursive_mutex reconfigure_mutex_;
-  std::shared_ptr<ReconfigureServer> reconfigure_;
 };
 
 }  // namespace hexa_control

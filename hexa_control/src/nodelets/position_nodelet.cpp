@@ -15,12 +15,10 @@
 #include <optional>
 #include <string>
 
-#include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <boost/make_shared.hpp>
-#include <boost/thread/recursive_mutex.hpp>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <hexa_msgs/AttitudeSetpoint.h>
@@ -33,7 +31,7 @@
 #include "hexa_control/PositionConfig.h"
 #include "hexa_control/attitude_di.h"
 #include "hexa_control/position_control.h"
-#include "hexa_control/ros/config_codec.h"
+#include "hexa_control/ros/live_settings.h"
 #include "hexa_control/settings.h"
 #include "hexa_control/trajectory.h"
 #include "hexa_control/vehicle_model.h"
@@ -81,7 +79,6 @@ static PositionStepOutput runStage(PositionStage& st, const PositionSettings& s,
 class PositionNodelet : public nodelet::Nodelet {
  private:
   using Config = hexa_control::PositionConfig;
-  using ReconfigureServer = dynamic_reconfigure::Server<Config>;
 
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
@@ -111,18 +108,14 @@ class PositionNodelet : public nodelet::Nodelet {
         nh.advertise<hexa_msgs::AttitudeSetpoint>(hexa_msgs::topics::kAttitudeSetpoint, 10);
     status_pub_ = nh.advertise<hexa_msgs::ControllerStatus>("position_status", 10);
 
-    reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh);
-    reconfigure_->setCallback(boost::bind(&PositionNodelet::onReconfigure, this,
-                                          boost::placeholders::_1, boost::placeholders::_2));
-    if (!in_force_) {
-      NODELET_FATAL(
-          "hexa_control/Position: the initial parameters were refused (see the error above)");
-      throw std::invalid_argument("hexa_control/Position: invalid initial parameters");
-    }
+    const PositionSettings initial =
+        settings_.start(pnh, positionSettingsCodec(), "hexa_control/Position",
+                        {[this](PositionSettings s) { return withDerived(std::move(s)); },
+                         [this](const PositionSettings& s) { validate(s); }, nullptr, nullptr},
+                        mutex_);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      applySettings(*pending_);
-      pending_.reset();
+      applySettings(initial);  // the start-up values: nothing to fade from
     }
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     state_sub_ =
@@ -130,8 +123,8 @@ class PositionNodelet : public nodelet::Nodelet {
     setpoint_sub_ = nh.subscribe(hexa_msgs::topics::kPositionSetpoint, 10,
                                  &PositionNodelet::onSetpoint, this, hints);
     NODELET_INFO("hexa_control/Position: %s, controller %s, saturation %s", vehicle_.name.c_str(),
-                 in_force_->controller.c_str(),
-                 in_force_->limits.mode == SaturationMode::kPerAxis ? "per_axis" : "sat_gd");
+                 initial.controller.c_str(),
+                 initial.limits.mode == SaturationMode::kPerAxis ? "per_axis" : "sat_gd");
   }
 
   // Fills the values that depend on the airframe (thrust limits in N).
@@ -141,30 +134,16 @@ class PositionNodelet : public nodelet::Nodelet {
     return s;
   }
 
-  void onReconfigure(Config& config, uint32_t /*level*/) {
-    PositionSettings s;
-    try {
-      // The table refuses unknown controller, trajectory and saturation names.
-      s = withDerived(settingsFromConfig(config, positionSettingsCodec()));
-      if (!std::isfinite(s.bumpless_time))
-        throw std::invalid_argument("bumpless_time must be finite");
-      validate(s.limits);
-      validate(s.cascade);
-      validate(s.traditional);
-      CircleTrajectory(Eigen::Vector3d::Zero(), s.circle_radius, s.circle_speed, 0.0,
-                       s.circle_ramp_time, 0.0);
-    } catch (const std::exception& e) {
-      NODELET_ERROR("hexa_control/Position: reconfigure refused, previous values stay in force: %s",
-                    e.what());
-      if (in_force_) configFromSettings(*in_force_, positionSettingsCodec(), config);
-      return;
-    }
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      pending_ = s;
-    }
-    in_force_ = s;
-    configFromSettings(s, positionSettingsCodec(), config);
+  // Checks a whole new set (the table already refused unknown controller, trajectory and
+  // saturation names; the library throws on invalid values).
+  void validate(const PositionSettings& s) const {
+    if (!std::isfinite(s.bumpless_time))
+      throw std::invalid_argument("bumpless_time must be finite");
+    hexa_control::validate(s.limits);
+    hexa_control::validate(s.cascade);
+    hexa_control::validate(s.traditional);
+    CircleTrajectory(Eigen::Vector3d::Zero(), s.circle_radius, s.circle_speed, 0.0,
+                     s.circle_ramp_time, 0.0);
   }
 
   // Gains and limits are swapped keeping every integral (setGains keeps the state); a cascade or
@@ -260,7 +239,8 @@ class PositionNodelet : public nodelet::Nodelet {
     }
     std::string error;
     auto previous = nc::applyPending(
-        pending_, *stage_, active_, [this](const PositionSettings& s) { applySettings(s); }, error);
+        settings_.pending(), *stage_, active_,
+        [this](const PositionSettings& s) { applySettings(s); }, error);
     if (!error.empty())
       NODELET_ERROR("hexa_control/Position: settings not applied: %s", error.c_str());
     if (trajectory_change_) {
@@ -348,11 +328,10 @@ class PositionNodelet : public nodelet::Nodelet {
   bool lockstep_ = true;
   std::string world_frame_, body_frame_;
 
-  std::mutex mutex_;
+  std::mutex mutex_;  // guards everything below (settings_: its pending() only)
+  LiveSettings<Config, PositionSettings> settings_;
   std::unique_ptr<PositionStage> stage_;
   PositionSettings active_;
-  std::optional<PositionSettings> pending_;
-  std::optional<PositionSettings> in_force_;
   bool trajectory_change_ = false;
   BumplessFade<3> fade_;
   nc::StateGuard guard_;
@@ -367,8 +346,6 @@ class PositionNodelet : public nodelet::Nodelet {
 
   ros::Publisher attitude_pub_, status_pub_;
   ros::Subscriber state_sub_, setpoint_sub_;
-  boost::recursive_mutex reconfigure_mutex_;
-  std::shared_ptr<ReconfigureServer> reconfigure_;
 };
 
 }  // namespace hexa_control

@@ -17,11 +17,9 @@
 #include <optional>
 #include <string>
 
-#include <dynamic_reconfigure/server.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <boost/make_shared.hpp>
-#include <boost/thread/recursive_mutex.hpp>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <hexa_msgs/AllocationStatus.h>
@@ -36,7 +34,7 @@
 #include "hexa_control/RateConfig.h"
 #include "hexa_control/altitude_pid.h"
 #include "hexa_control/registry.h"
-#include "hexa_control/ros/config_codec.h"
+#include "hexa_control/ros/live_settings.h"
 #include "hexa_control/settings.h"
 #include "hexa_control/vehicle_model.h"
 #include "nodelet_common.h"
@@ -87,7 +85,6 @@ static RateStepOutput runStage(RateStage& st, const RateStepInput& in, double dt
 class RateNodelet : public nodelet::Nodelet {
  private:
   using Config = hexa_control::RateConfig;
-  using ReconfigureServer = dynamic_reconfigure::Server<Config>;
   using StatePtr = hexa_msgs::PlantState::ConstPtr;
   using SetpointPtr = hexa_msgs::RateSetpoint::ConstPtr;
 
@@ -117,20 +114,22 @@ class RateNodelet : public nodelet::Nodelet {
     torque_pub_ = nh.advertise<hexa_msgs::TorqueThrust>(hexa_msgs::topics::kTorqueThrust, 10);
     status_pub_ = nh.advertise<hexa_msgs::ControllerStatus>(hexa_msgs::topics::kRateStatus, 10);
 
-    // The server reads every tunable from the parameter server (what launch files set), clamps
-    // it to the .cfg bounds and calls onReconfigure at once: the settings in force at the first
-    // step are those, and `dynparam get` shows them.
-    reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh);
-    reconfigure_->setCallback(boost::bind(&RateNodelet::onReconfigure, this,
-                                          boost::placeholders::_1, boost::placeholders::_2));
-    if (!in_force_) {
-      NODELET_FATAL("hexa_control/Rate: the initial parameters were refused (see the error above)");
-      throw std::invalid_argument("hexa_control/Rate: invalid initial parameters");
-    }
+    const RateSettings initial = settings_.start(
+        pnh, rateSettingsCodec(), "hexa_control/Rate",
+        {[this](RateSettings s) { return resolved(std::move(s)); },
+         [this](const RateSettings& s) { validate(s); },
+         // A reset_adaptive press not yet applied survives a second change.
+         [](const RateSettings& pending, RateSettings& next) {
+           next.reset_adaptation = next.reset_adaptation || pending.reset_adaptation;
+         },
+         [](RateSettings s) {
+           s.reset_adaptation = false;  // a button: reads back false
+           return s;
+         }},
+        mutex_);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      applySettings(*pending_);  // the start-up values: nothing to fade from
-      pending_.reset();
+      applySettings(initial);  // the start-up values: nothing to fade from
     }
 
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
@@ -142,7 +141,7 @@ class RateNodelet : public nodelet::Nodelet {
                                    &RateNodelet::onAllocationStatus, this, hints);
     }
     NODELET_INFO("hexa_control/Rate: %s, controller %s, %s setpoint, %s%s", vehicle_.name.c_str(),
-                 in_force_->controller.c_str(), setpoint_stream_ ? "streamed" : "user (held)",
+                 initial.controller.c_str(), setpoint_stream_ ? "streamed" : "user (held)",
                  lockstep_ ? "lockstep" : "free-running",
                  use_allocation_feedback_ ? (wait_feedback_ ? ", waits for allocation feedback"
                                                             : ", allocation feedback")
@@ -157,30 +156,12 @@ class RateNodelet : public nodelet::Nodelet {
     return s;
   }
 
-  // Validates the whole set on scratch controllers (the library throws on invalid values); only a
-  // valid set is handed to the compute path, which applies it at the start of the next step.
-  void onReconfigure(Config& config, uint32_t /*level*/) {
-    RateSettings s;
-    try {
-      s = resolved(settingsFromConfig(config, rateSettingsCodec()));
-      if (!std::isfinite(s.bumpless_time))
-        throw std::invalid_argument("bumpless_time must be finite");
-      makeRateControllerSet(rateModelFromVehicle(vehicle_), s);  // each law checks its gains
-      AltitudePid(altitudeModelFromVehicle(vehicle_), s.altitude);
-    } catch (const std::exception& e) {
-      NODELET_ERROR("hexa_control/Rate: reconfigure refused, previous values stay in force: %s",
-                    e.what());
-      if (in_force_) configFromSettings(*in_force_, rateSettingsCodec(), config);
-      return;
-    }
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (pending_ && pending_->reset_adaptation) s.reset_adaptation = true;  // not yet consumed
-      pending_ = s;
-    }
-    in_force_ = s;
-    in_force_->reset_adaptation = false;  // a button: reads back false
-    configFromSettings(*in_force_, rateSettingsCodec(), config);
+  // Checks a whole new set on scratch controllers (the library throws on invalid values).
+  void validate(const RateSettings& s) const {
+    if (!std::isfinite(s.bumpless_time))
+      throw std::invalid_argument("bumpless_time must be finite");
+    makeRateControllerSet(rateModelFromVehicle(vehicle_), s);  // each law checks its gains
+    AltitudePid(altitudeModelFromVehicle(vehicle_), s.altitude);
   }
 
   // Applies pending settings (under mutex_) to the stage. Bumpless rules (README "Live tuning"):
@@ -312,7 +293,8 @@ class RateNodelet : public nodelet::Nodelet {
 
     std::string error;
     auto previous = nc::applyPending(
-        pending_, *stage_, active_, [this](const RateSettings& s) { applySettings(s); }, error);
+        settings_.pending(), *stage_, active_, [this](const RateSettings& s) { applySettings(s); },
+        error);
     if (!error.empty()) NODELET_ERROR("hexa_control/Rate: settings not applied: %s", error.c_str());
     const RateStepOutput out = runStage(*stage_, in, dt);
     if (previous) fade_.addJump(runStage(previous->stage, in, dt).y - out.y);
@@ -365,12 +347,10 @@ class RateNodelet : public nodelet::Nodelet {
   double max_dt_ = kDefaultMaxDt;
   std::string body_frame_;
 
-  std::mutex mutex_;  // guards everything below except in_force_ (reconfigure thread only)
+  std::mutex mutex_;  // guards everything below (settings_: its pending() only)
+  LiveSettings<Config, RateSettings> settings_;
   std::unique_ptr<RateStage> stage_;
-  RateSettings active_;                  // in force in the compute path
-  std::optional<RateSettings> pending_;  // accepted by the reconfigure callback, applied next step
-  std::optional<RateSettings>
-      in_force_;  // what the reconfigure server reports (reconfigure thread)
+  RateSettings active_;  // in force in the compute path
   BumplessFade<4> fade_;
   nc::StateGuard guard_;
   hexa_msgs::TorqueThrust::ConstPtr
@@ -389,8 +369,6 @@ class RateNodelet : public nodelet::Nodelet {
 
   ros::Publisher torque_pub_, status_pub_;
   ros::Subscriber state_sub_, setpoint_sub_, feedback_sub_;
-  boost::recursive_mutex reconfigure_mutex_;
-  std::shared_ptr<ReconfigureServer> reconfigure_;
 };
 
 }  // namespace hexa_control
