@@ -31,40 +31,13 @@
 #include "hexa_control/registry.h"
 #include "hexa_control/ros/live_settings.h"
 #include "hexa_control/settings.h"
+#include "hexa_control/stages.h"
 #include "hexa_control/vehicle_model.h"
 #include "nodelet_common.h"
 
 namespace hexa_control {
 
 namespace nc = nodelet_common;
-
-// Controllers (one of each registered name) and the memory that goes with them (copyable for
-// the bumpless transfer).
-struct AttitudeStage {
-  ControllerSet<AttitudeController> controllers;
-  ThrustLoop thrust;
-};
-
-struct AttitudeStepOutput {
-  Eigen::Vector4d y = Eigen::Vector4d::Zero();  // body-rate command (rad/s) and thrust (N)
-  AttitudeOutput attitude;
-  std::optional<AltitudeOutput> altitude;  // when the altitude loop gave the thrust
-};
-
-static AttitudeStepOutput runStage(AttitudeStage& st, const hexa_msgs::AttitudeSetpoint& sp,
-                                   const hexa_msgs::PlantState& x, double dt) {
-  AttitudeStepOutput out;
-  AttitudeInput ai;
-  ai.euler_cmd = Eigen::Vector3d(sp.roll, sp.pitch, sp.yaw);
-  ai.euler_rate_cmd = hexa_msgs::toEigen(sp.euler_rate);
-  ai.euler = hexa_msgs::toEigen(x.euler);
-  // The attitude laws are static: no memory restarts on a switch (dt is not used by them).
-  out.attitude = st.controllers.active().update(ai, dt);
-  const double thrust = st.thrust.update(nc::thrustSource(sp.thrust_mode), sp.thrust,
-                                         nc::altitudeInput(sp.altitude, x), dt, out.altitude);
-  out.y << out.attitude.rate_cmd, thrust;
-  return out;
-}
 
 class AttitudeNodelet : public nodelet::Nodelet {
  private:
@@ -84,10 +57,6 @@ class AttitudeNodelet : public nodelet::Nodelet {
       max_dt_ = nc::readMaxDt(pnh);
       initial_altitude_ = nc::readInitialAltitude(pnh, limits_);
       body_frame_ = nc::readBodyFrame(pnh);
-      // Library defaults first; the start-up settings are applied below like any later change.
-      stage_ = std::make_unique<AttitudeStage>(
-          AttitudeStage{makeAttitudeControllerSet(resolved(AttitudeSettings())),
-                        ThrustLoop(altitudeModelFromVehicle(vehicle_))});
     } catch (const std::exception& e) {
       NODELET_FATAL("hexa_control/Attitude: %s", e.what());
       throw;
@@ -103,7 +72,8 @@ class AttitudeNodelet : public nodelet::Nodelet {
                         mutex_);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      applySettings(initial);  // the start-up values: nothing to fade from
+      stage_ = std::make_unique<AttitudeStage>(altitudeModelFromVehicle(vehicle_),
+                                               max_total_thrust_, initial);
     }
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     state_sub_ =
@@ -129,16 +99,6 @@ class AttitudeNodelet : public nodelet::Nodelet {
       throw std::invalid_argument("bumpless_time must be finite");
     makeAttitudeControllerSet(s);  // each law checks its gains
     AltitudePid(altitudeModelFromVehicle(vehicle_), s.altitude);
-  }
-
-  // Applies settings (under mutex_). Both attitude laws are static; the altitude loop keeps its
-  // K_i * integral (nc::ThrustLoop::setGains).
-  void applySettings(const AttitudeSettings& s) {
-    AttitudeStage& st = *stage_;
-    for (const auto& c : st.controllers.all()) configureAttitudeController(*c, s);
-    st.thrust.setGains(s.altitude);
-    st.controllers.select(s.controller);
-    active_ = s;
   }
 
   // ---------------------------------------------------------------- inputs
@@ -199,25 +159,20 @@ class AttitudeNodelet : public nodelet::Nodelet {
     const std::string late = nc::lateWarning(timing_, "attitude_setpoint", x);
     if (!late.empty()) NODELET_WARN_THROTTLE(1.0, "%s", late.c_str());
 
-    std::string error;
-    auto previous = nc::applyPending(
-        settings_.pending(), *stage_, active_,
-        [this](const AttitudeSettings& s) { applySettings(s); }, error);
-    if (!error.empty())
-      NODELET_ERROR("hexa_control/Attitude: settings not applied: %s", error.c_str());
-    const AttitudeStepOutput out = runStage(*stage_, held_, x, dt);
-    if (previous) fade_.addJump(runStage(previous->stage, held_, x, dt).y - out.y);
-    Eigen::Vector4d y = out.y + fade_.take(dt, active_.bumpless_time);
-    // One set of rate limits serves both laws (settings.cpp writes both).
-    const Eigen::Vector3d& limit = active_.di.rate_limit;
-    for (int i = 0; i < 3; ++i) y(i) = std::clamp(y(i), -limit(i), limit(i));
-    y(3) = std::clamp(y(3), 0.0, max_total_thrust_);
-    if (!y.allFinite()) {  // cannot happen with finite inputs; never publish it
+    AttitudeStageInput in;
+    in.euler_cmd = Eigen::Vector3d(held_.roll, held_.pitch, held_.yaw);
+    in.euler_rate_cmd = hexa_msgs::toEigen(held_.euler_rate);
+    in.euler = hexa_msgs::toEigen(x.euler);
+    in.thrust = nc::thrustInput(held_.thrust_mode, held_.thrust, held_.altitude, x);
+    const AttitudeStageOutput out = stage_->step(in, dt, settings_.pending());
+    if (!out.settings_error.empty())
+      NODELET_ERROR("hexa_control/Attitude: settings not applied: %s", out.settings_error.c_str());
+    if (out.replaced_nonfinite) {  // cannot happen with finite inputs; never published
       NODELET_ERROR_THROTTLE(
           1.0, "non-finite rate command at step %lu replaced by zero rates and hover thrust",
           static_cast<unsigned long>(x.step));
-      y << 0.0, 0.0, 0.0, vehicle_.mass * vehicle_.gravity;
     }
+    const Eigen::Vector4d& y = out.y;
 
     auto cmd = boost::make_shared<hexa_msgs::RateSetpoint>();
     cmd->header.stamp = x.header.stamp;
@@ -234,9 +189,9 @@ class AttitudeNodelet : public nodelet::Nodelet {
     auto status = boost::make_shared<hexa_msgs::ControllerStatus>();
     status->header = cmd->header;
     status->step = x.step;
-    status->controller = active_.controller;
+    status->controller = stage_->active().controller;
     status->stage = "attitude";
-    status->attitude_error = hexa_msgs::toVector3Msg(out.attitude.euler_error);
+    status->attitude_error = hexa_msgs::toVector3Msg(out.law.euler_error);
     status->rate_command = cmd->body_rate;
     status->rate_error =
         hexa_msgs::toVector3Msg(y.head<3>() - hexa_msgs::toEigen(x.angular_velocity));
@@ -259,8 +214,6 @@ class AttitudeNodelet : public nodelet::Nodelet {
   std::mutex mutex_;  // guards everything below (settings_: its pending() only)
   LiveSettings<Config, AttitudeSettings> settings_;
   std::unique_ptr<AttitudeStage> stage_;
-  AttitudeSettings active_;
-  BumplessFade<4> fade_;
   nc::StateGuard guard_;
   hexa_msgs::RateSetpoint::ConstPtr
       last_output_;  // answer of the last computed step (re-sent on a republish)

@@ -29,15 +29,10 @@
 #include "hexa_control/altitude_pid.h"
 #include "hexa_control/bumpless_fade.h"
 #include "hexa_control/controller.h"
-#include "hexa_control/thrust_loop.h"
+#include "hexa_control/stages.h"
 
 namespace hexa_control {
 namespace nodelet_common {
-
-// dt handed to a controller on the first step after it becomes active again (DI <-> PID): a
-// finite dt > max_dt is the library's "gap" (controller.h), so the derivative memory restarts
-// from the current measurement and nothing integrates over the time the controller was idle.
-constexpr double kReactivationDt = 1e9;
 
 // ~max_dt (s): a longer gap between two states restarts the controllers' memory (controller.h).
 inline double readMaxDt(ros::NodeHandle& pnh) {
@@ -195,19 +190,19 @@ inline std::string lateWarning(SetpointTiming& timing, const char* topic,
   return timing.lateAt(stamp) ? timing.lateMessage(topic, x.step, stamp) : std::string();
 }
 
-// The thrust loop's inputs from a setpoint's thrust source and the state.
-inline ThrustSource thrustSource(std::uint8_t thrust_mode) {
-  return thrust_mode == hexa_msgs::RateSetpoint::THRUST_DIRECT ? ThrustSource::kDirect
-                                                               : ThrustSource::kAltitude;
-}
-
-inline AltitudeInput altitudeInput(double altitude_cmd, const hexa_msgs::PlantState& x) {
-  AltitudeInput in;
-  in.altitude_cmd = altitude_cmd;
-  in.altitude = x.position.z;
-  in.vertical_velocity = x.velocity.z;
-  in.roll = x.euler.x;
-  in.pitch = x.euler.y;
+// The thrust source of a setpoint (thrust_mode, direct thrust, altitude command) with the
+// state's altitude, vertical velocity and tilt, for the library stages.
+inline ThrustInput thrustInput(std::uint8_t thrust_mode, double thrust, double altitude,
+                               const hexa_msgs::PlantState& x) {
+  ThrustInput in;
+  in.source = thrust_mode == hexa_msgs::RateSetpoint::THRUST_DIRECT ? ThrustSource::kDirect
+                                                                    : ThrustSource::kAltitude;
+  in.direct_thrust = thrust;
+  in.altitude.altitude_cmd = altitude;
+  in.altitude.altitude = x.position.z;
+  in.altitude.vertical_velocity = x.velocity.z;
+  in.altitude.roll = x.euler.x;
+  in.altitude.pitch = x.euler.y;
   return in;
 }
 

@@ -36,51 +36,13 @@
 #include "hexa_control/registry.h"
 #include "hexa_control/ros/live_settings.h"
 #include "hexa_control/settings.h"
+#include "hexa_control/stages.h"
 #include "hexa_control/vehicle_model.h"
 #include "nodelet_common.h"
 
 namespace hexa_control {
 
 namespace nc = nodelet_common;
-
-// The controllers (one of each registered name) and the memory that goes with them (copyable:
-// the bumpless transfer evaluates a copy of the old stage on the step of a change).
-struct RateStage {
-  ControllerSet<RateController> controllers;
-  ThrustLoop thrust;
-};
-
-struct RateStepInput {
-  Eigen::Vector3d rate_cmd = Eigen::Vector3d::Zero();
-  hexa_msgs::RateSetpoint setpoint;  // thrust source
-  const hexa_msgs::PlantState* state = nullptr;
-  std::array<bool, 3> saturated{{false, false, false}};
-};
-
-struct RateStepOutput {
-  Eigen::Vector4d y = Eigen::Vector4d::Zero();  // torque (N m, FLU) and thrust (N)
-  RateOutput rate;
-  std::optional<AltitudeOutput> altitude;  // when the altitude loop gave the thrust
-};
-
-// One step of the inner loop with the given stage and settings. dt: sim-time step (s).
-static RateStepOutput runStage(RateStage& st, const RateStepInput& in, double dt) {
-  RateStepOutput out;
-  const hexa_msgs::PlantState& x = *in.state;
-  RateInput ri;
-  ri.rate_cmd = in.rate_cmd;
-  ri.rate = hexa_msgs::toEigen(x.angular_velocity);
-  ri.rotor_speeds = hexa_msgs::toEigen(x.rotor_speeds);
-  ri.axis_saturated = in.saturated;
-  // First step after (re)activation: the derivative memory restarts (nc::kReactivationDt).
-  const bool restart = st.controllers.takeRestart();
-  out.rate = st.controllers.active().update(ri, restart ? nc::kReactivationDt : dt);
-  const hexa_msgs::RateSetpoint& sp = in.setpoint;
-  const double thrust = st.thrust.update(nc::thrustSource(sp.thrust_mode), sp.thrust,
-                                         nc::altitudeInput(sp.altitude, x), dt, out.altitude);
-  out.y << out.rate.torque, thrust;
-  return out;
-}
 
 class RateNodelet : public nodelet::Nodelet {
  private:
@@ -101,10 +63,6 @@ class RateNodelet : public nodelet::Nodelet {
       max_dt_ = nc::readMaxDt(pnh);
       initial_altitude_ = nc::readInitialAltitude(pnh, limits_);
       body_frame_ = nc::readBodyFrame(pnh);
-      // Library defaults first; the start-up settings are applied below like any later change.
-      stage_ = std::make_unique<RateStage>(
-          RateStage{makeRateControllerSet(rateModelFromVehicle(vehicle_), resolved(RateSettings())),
-                    ThrustLoop(altitudeModelFromVehicle(vehicle_))});
     } catch (const std::exception& e) {
       NODELET_FATAL("hexa_control/Rate: %s", e.what());
       throw;
@@ -129,7 +87,9 @@ class RateNodelet : public nodelet::Nodelet {
         mutex_);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      applySettings(initial);  // the start-up values: nothing to fade from
+      stage_ = std::make_unique<RateStage>(rateModelFromVehicle(vehicle_),
+                                           altitudeModelFromVehicle(vehicle_), max_total_thrust_,
+                                           initial);
     }
 
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
@@ -162,22 +122,6 @@ class RateNodelet : public nodelet::Nodelet {
       throw std::invalid_argument("bumpless_time must be finite");
     makeRateControllerSet(rateModelFromVehicle(vehicle_), s);  // each law checks its gains
     AltitudePid(altitudeModelFromVehicle(vehicle_), s.altitude);
-  }
-
-  // Applies pending settings (under mutex_) to the stage. Bumpless rules (README "Live tuning"):
-  // gains are swapped keeping v_ad, integrals and derivative memory; a controller that becomes
-  // active keeps its adaptive/integral state from when it was last active and restarts its
-  // derivative memory; the altitude loop keeps K_i * integral (nc::ThrustLoop::setGains).
-  void applySettings(const RateSettings& s) {
-    RateStage& st = *stage_;
-    for (const auto& c : st.controllers.all()) {
-      configureRateController(*c, s);
-      if (s.reset_adaptation) resetRateAdaptation(*c);
-    }
-    st.thrust.setGains(s.altitude);
-    st.controllers.select(s.controller);
-    active_ = s;
-    active_.reset_adaptation = false;
   }
 
   // ---------------------------------------------------------------- inputs
@@ -285,29 +229,22 @@ class RateNodelet : public nodelet::Nodelet {
     const std::string late = nc::lateWarning(timing_, "rate_setpoint", x);
     if (!late.empty()) NODELET_WARN_THROTTLE(1.0, "%s", late.c_str());
 
-    RateStepInput in;
+    RateStageInput in;
     in.rate_cmd = hexa_msgs::toEigen(held_.body_rate);
-    in.setpoint = held_;
-    in.state = &x;
+    in.rate = hexa_msgs::toEigen(x.angular_velocity);
+    in.rotor_speeds = hexa_msgs::toEigen(x.rotor_speeds);
     if (use_feedback || (!lockstep_ && have_feedback_)) in.saturated = feedback_saturated_;
-
-    std::string error;
-    auto previous = nc::applyPending(
-        settings_.pending(), *stage_, active_, [this](const RateSettings& s) { applySettings(s); },
-        error);
-    if (!error.empty()) NODELET_ERROR("hexa_control/Rate: settings not applied: %s", error.c_str());
-    const RateStepOutput out = runStage(*stage_, in, dt);
-    if (previous) fade_.addJump(runStage(previous->stage, in, dt).y - out.y);
-    Eigen::Vector4d y = out.y + fade_.take(dt, active_.bumpless_time);
-    y(3) = std::clamp(y(3), 0.0, max_total_thrust_);
-    if (!y.allFinite()) {  // cannot happen with finite inputs; never publish it
+    in.thrust = nc::thrustInput(held_.thrust_mode, held_.thrust, held_.altitude, x);
+    const RateStageOutput out = stage_->step(in, dt, settings_.pending());
+    if (!out.settings_error.empty())
+      NODELET_ERROR("hexa_control/Rate: settings not applied: %s", out.settings_error.c_str());
+    if (out.replaced_nonfinite) {  // cannot happen with finite inputs; never published
       ++nonfinite_outputs_;
       NODELET_ERROR_THROTTLE(
           1.0, "non-finite torque/thrust at step %lu replaced by zero torque and hover thrust",
           static_cast<unsigned long>(x.step));
-      for (const auto& c : stage_->controllers.all()) c->reset();
-      y << 0.0, 0.0, 0.0, vehicle_.mass * vehicle_.gravity;
     }
+    const Eigen::Vector4d& y = out.y;
 
     auto cmd = boost::make_shared<hexa_msgs::TorqueThrust>();
     cmd->header.stamp = x.header.stamp;
@@ -321,13 +258,13 @@ class RateNodelet : public nodelet::Nodelet {
     auto status = boost::make_shared<hexa_msgs::ControllerStatus>();
     status->header = cmd->header;
     status->step = x.step;
-    status->controller = active_.controller;
+    status->controller = stage_->active().controller;
     status->stage = "rate";
     status->rate_command = hexa_msgs::toVector3Msg(in.rate_cmd);
-    status->rate_error = hexa_msgs::toVector3Msg(out.rate.rate_error);
-    status->v_pd = hexa_msgs::toVector3Msg(out.rate.v_pd);
-    status->v_ad = hexa_msgs::toVector3Msg(out.rate.v_ad);
-    for (int i = 0; i < 3; ++i) status->adaptation_frozen[i] = out.rate.adaptation_frozen[i];
+    status->rate_error = hexa_msgs::toVector3Msg(out.law.rate_error);
+    status->v_pd = hexa_msgs::toVector3Msg(out.law.v_pd);
+    status->v_ad = hexa_msgs::toVector3Msg(out.law.v_ad);
+    for (int i = 0; i < 3; ++i) status->adaptation_frozen[i] = out.law.adaptation_frozen[i];
     status->altitude_error = out.altitude ? out.altitude->error : 0.0;
     status->thrust = y(3);
     status->rejected_setpoints = rejected_setpoints_;
@@ -350,8 +287,6 @@ class RateNodelet : public nodelet::Nodelet {
   std::mutex mutex_;  // guards everything below (settings_: its pending() only)
   LiveSettings<Config, RateSettings> settings_;
   std::unique_ptr<RateStage> stage_;
-  RateSettings active_;  // in force in the compute path
-  BumplessFade<4> fade_;
   nc::StateGuard guard_;
   hexa_msgs::TorqueThrust::ConstPtr
       last_output_;  // answer of the last computed step (re-sent on a republish)

@@ -1,0 +1,112 @@
+// The attitude and rate stages of the chain as library objects: what one nodelet step computes
+// once its inputs are sorted and paired (hexa_control/Attitude and hexa_control/Rate are adapters
+// around these; an in-process loop can chain them without ROS).
+//
+// A stage holds one controller of each registered name (registry.h), the thrust loop, the
+// settings in force and the bumpless fade. step():
+//   1. applies the settings handed over since the last step, if any; if the new set throws, the
+//      previous one stays (error in the output);
+//   2. runs the active controller and the thrust loop;
+//   3. adds the output jump of a settings change to the fade (old stage evaluated once more);
+//   4. clamps (attitude: rate limits; both: 0 <= thrust <= n c_T w_max^2) and replaces a
+//      non-finite output by the safe one (zero rates/torque, hover thrust).
+//
+// Pure C++17 + Eigen: no ROS here.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "hexa_control/bumpless_fade.h"
+#include "hexa_control/registry.h"
+#include "hexa_control/settings.h"
+#include "hexa_control/thrust_loop.h"
+
+namespace hexa_control {
+
+// What a stage needs of its setpoint's thrust source and of the state.
+struct ThrustInput {
+  ThrustSource source = ThrustSource::kAltitude;
+  double direct_thrust = 0.0;  // N (kDirect)
+  AltitudeInput altitude;      // command (kAltitude) and measurement
+};
+
+struct RateStageInput {
+  Eigen::Vector3d rate_cmd = Eigen::Vector3d::Zero();    // rad/s, body FLU
+  Eigen::Vector3d rate = Eigen::Vector3d::Zero();        // rad/s, measured
+  Eigen::VectorXd rotor_speeds;                          // rad/s, measured
+  std::array<bool, 3> saturated{{false, false, false}};  // allocation feedback of step k-1
+  ThrustInput thrust;
+};
+
+struct AttitudeStageInput {
+  Eigen::Vector3d euler_cmd = Eigen::Vector3d::Zero();       // rad
+  Eigen::Vector3d euler_rate_cmd = Eigen::Vector3d::Zero();  // rad/s
+  Eigen::Vector3d euler = Eigen::Vector3d::Zero();           // rad, measured
+  ThrustInput thrust;
+};
+
+template <class LawOutput>
+struct StageOutput {
+  Eigen::Vector4d y = Eigen::Vector4d::Zero();  // rate stage: torque (N m) + thrust (N);
+                                                // attitude stage: body rates (rad/s) + thrust
+  LawOutput law;                                // the active controller's own output
+  std::optional<AltitudeOutput> altitude;       // when the altitude loop gave the thrust
+  bool replaced_nonfinite = false;              // y was not finite: the safe output instead
+  std::string settings_error;                   // the handed-over settings were not applied
+};
+
+using RateStageOutput = StageOutput<RateOutput>;
+using AttitudeStageOutput = StageOutput<AttitudeOutput>;
+
+class RateStage {
+ public:
+  // initial: applied at once (nothing to fade from); throws std::invalid_argument if refused.
+  RateStage(const RateModel& model, const AltitudeModel& altitude_model, double max_total_thrust,
+            const RateSettings& initial);
+  // dt: sim-time step (s). `pending`: settings handed over since the last step (consumed).
+  RateStageOutput step(const RateStageInput& in, double dt, std::optional<RateSettings>& pending);
+  const RateSettings& active() const { return active_; }
+
+ private:
+  struct Laws {
+    ControllerSet<RateController> controllers;
+    ThrustLoop thrust;
+  };
+  static RateStageOutput run(Laws& laws, const RateStageInput& in, double dt);
+  void apply(const RateSettings& s);
+
+  Laws laws_;
+  RateSettings active_;
+  double max_total_thrust_;
+  double hover_thrust_;
+  BumplessFade<4> fade_;
+};
+
+class AttitudeStage {
+ public:
+  AttitudeStage(const AltitudeModel& altitude_model, double max_total_thrust,
+                const AttitudeSettings& initial);
+  AttitudeStageOutput step(const AttitudeStageInput& in, double dt,
+                           std::optional<AttitudeSettings>& pending);
+  const AttitudeSettings& active() const { return active_; }
+
+ private:
+  struct Laws {
+    ControllerSet<AttitudeController> controllers;
+    ThrustLoop thrust;
+  };
+  static AttitudeStageOutput run(Laws& laws, const AttitudeStageInput& in, double dt);
+  void apply(const AttitudeSettings& s);
+
+  Laws laws_;
+  AttitudeSettings active_;
+  double max_total_thrust_;
+  double hover_thrust_;
+  BumplessFade<4> fade_;
+};
+
+}  // namespace hexa_control
