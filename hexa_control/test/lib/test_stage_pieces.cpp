@@ -9,6 +9,7 @@
 
 #include "hexa_control/bumpless_fade.h"
 #include "hexa_control/registry.h"
+#include "hexa_control/stages.h"
 #include "hexa_control/thrust_loop.h"
 
 using namespace hexa_control;
@@ -160,4 +161,72 @@ TEST(BumplessFade, NonFiniteJumpOrTimeConstantNeverReachTheOutput) {
   fade.addJump(Eigen::Matrix<double, 1, 1>(0.5));
   EXPECT_TRUE(fade.take(0.001, std::numeric_limits<double>::quiet_NaN()).allFinite());
   EXPECT_EQ(fade.offset()(0), 0.0);
+}
+
+namespace {
+RateStageInput rateStep(double p_cmd) {
+  RateStageInput in;
+  in.rate_cmd = Eigen::Vector3d(p_cmd, 0.0, 0.0);
+  in.rotor_speeds = Eigen::VectorXd::Constant(6, 600.0);
+  in.thrust = ThrustInput{ThrustSource::kDirect, 50.0, AltitudeInput()};
+  return in;
+}
+}  // namespace
+
+TEST(RateStage, ASwitchOfControllerIsBumplessThenFadesToTheNewLaw) {
+  const double max_thrust = 200.0;
+  RateStage switched(rateModel(), kModel, max_thrust, RateSettings());
+  RateStage kept(rateModel(), kModel, max_thrust, RateSettings());
+  std::optional<RateSettings> none;
+  for (int k = 0; k < 100; ++k) {
+    switched.step(rateStep(0.3), 0.001, none);
+    kept.step(rateStep(0.3), 0.001, none);
+  }
+  RateSettings pid;
+  pid.controller = "pid";
+  std::optional<RateSettings> pending = pid;
+  const RateStageOutput at_switch = switched.step(rateStep(0.3), 0.001, pending);
+  const RateStageOutput old_law = kept.step(rateStep(0.3), 0.001, none);
+  EXPECT_FALSE(pending);  // consumed
+  EXPECT_EQ(switched.active().controller, "pid");
+  EXPECT_LT((at_switch.y - old_law.y).norm(), 1e-12);  // continuous at the change
+  // After many bumpless_time constants the output is the new law's alone.
+  RateStage fresh_pid(rateModel(), kModel, max_thrust, pid);
+  RateStageOutput a, b;
+  for (int k = 0; k < 2000; ++k) a = switched.step(rateStep(0.0), 0.001, none);
+  for (int k = 0; k < 2000; ++k) b = fresh_pid.step(rateStep(0.0), 0.001, none);
+  EXPECT_LT((a.y - b.y).norm(), 1e-6);
+}
+
+TEST(RateStage, RefusedSettingsLeaveThePreviousInForce) {
+  RateStage stage(rateModel(), kModel, 200.0, RateSettings());
+  RateSettings bad;
+  bad.controller = "pid";
+  bad.pid.kp(0) = -1.0;
+  std::optional<RateSettings> pending = bad;
+  const RateStageOutput out = stage.step(rateStep(0.1), 0.001, pending);
+  EXPECT_FALSE(out.settings_error.empty());
+  EXPECT_EQ(stage.active().controller, "di");
+  EXPECT_TRUE(out.y.allFinite());
+}
+
+TEST(RateStage, ThrustIsClampedToTheAirframe) {
+  RateStage stage(rateModel(), kModel, 40.0, RateSettings());
+  std::optional<RateSettings> none;
+  EXPECT_EQ(stage.step(rateStep(0.0), 0.001, none).y(3), 40.0);  // 50 N asked
+}
+
+TEST(AttitudeStage, RateCommandIsLimitedAndThrustFollowsTheAltitudeLoop) {
+  AttitudeSettings s;
+  AttitudeStage stage(kModel, 200.0, s);
+  AttitudeStageInput in;
+  in.euler_cmd = Eigen::Vector3d(1.0, -1.0, 3.0);  // far: the DI law asks for more than the limit
+  in.thrust.altitude.altitude_cmd = 1.0;
+  in.thrust.altitude.altitude = 1.0;
+  std::optional<AttitudeSettings> none;
+  const AttitudeStageOutput out = stage.step(in, 0.001, none);
+  EXPECT_EQ(out.y.head<3>(),
+            Eigen::Vector3d(s.di.rate_limit(0), -s.di.rate_limit(1), s.di.rate_limit(2)));
+  ASSERT_TRUE(out.altitude);
+  EXPECT_NEAR(out.y(3), kModel.mass * kModel.gravity, 1e-9);  // at the command: hover
 }
