@@ -6,6 +6,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
+add_compile_options(-Wall -Wextra -Werror)
 
 find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib hexa_msgs geometry_msgs nav_msgs
   rosgraph_msgs std_msgs tf2_ros)
@@ -26,8 +27,12 @@ add_library(hexa_model
   src/lib/rotation.cpp
   src/lib/motor_model.cpp
   src/lib/multirotor_plant.cpp
+  src/lib/lockstep_scheduler.cpp
+  src/lib/timed_input_queue.cpp
+  src/lib/plant_input_checks.cpp
 )
-target_include_directories(hexa_model PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+target_include_directories(hexa_model PUBLIC include)
+target_include_directories(hexa_model SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS})
 target_link_libraries(hexa_model PRIVATE yaml-cpp)
 
 # Thin ROS wrappers.
@@ -35,7 +40,8 @@ add_library(hexa_model_nodelets
   src/nodelets/plant_nodelet.cpp
   src/nodelets/command_echo_nodelet.cpp
 )
-target_include_directories(hexa_model_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
+target_include_directories(hexa_model_nodelets PRIVATE include)
+target_include_directories(hexa_model_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(hexa_model_nodelets hexa_model ${catkin_LIBRARIES})
 add_dependencies(hexa_model_nodelets ${catkin_EXPORTED_TARGETS})
 
@@ -55,7 +61,8 @@ catkin_install_python(PROGRAMS scripts/benchmark_plant.py DESTINATION ${CATKIN_P
 if(CATKIN_ENABLE_TESTING)
   # The airframe files live in hexa_bringup/config (DESIGN.md); tests read them from the source tree.
   set(HEXA_CONFIG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../hexa_bringup/config)
-  foreach(test_name test_vehicle_params test_rotation_motor test_plant)
+  foreach(test_name test_vehicle_params test_rotation_motor test_plant test_lockstep_scheduler
+      test_timed_input_queue test_plant_input_checks)
     catkin_add_gtest(${test_name} test/${test_name}.cpp)
     target_link_libraries(${test_name} hexa_model gtest_main)
     target_compile_definitions(${test_name} PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
@@ -69,7 +76,8 @@ if(CATKIN_ENABLE_TESTING)
   # gtest nodes with their own main() (ros::init): test/<name>.test runs test/test_<name>.cpp.
   foreach(name plant_lockstep plant_bad_input)
     add_rostest_gtest(test_${name} test/${name}.test test/test_${name}.cpp)
-    target_include_directories(test_${name} PRIVATE include ${catkin_INCLUDE_DIRS})
+    target_include_directories(test_${name} PRIVATE include)
+    target_include_directories(test_${name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
     target_link_libraries(test_${name} hexa_model ${catkin_LIBRARIES} gtest)
     add_dependencies(test_${name} hexa_model_nodelets ${catkin_EXPORTED_TARGETS})
   endforeach()
