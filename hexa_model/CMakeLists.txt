@@ -29,7 +29,7 @@ add_library(hexa_model
   src/lib/multirotor_plant.cpp
   src/lib/lockstep_scheduler.cpp
   src/lib/timed_input_queue.cpp
-  src/lib/plant_input_checks.cpp
+  src/lib/plant_inputs.cpp
 )
 target_include_directories(hexa_model PUBLIC include)
 target_include_directories(hexa_model SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS})
@@ -62,7 +62,7 @@ if(CATKIN_ENABLE_TESTING)
   # The airframe files live in hexa_bringup/config (DESIGN.md); tests read them from the source tree.
   set(HEXA_CONFIG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../hexa_bringup/config)
   foreach(test_name test_vehicle_params test_rotation_motor test_plant test_lockstep_scheduler
-      test_timed_input_queue test_plant_input_checks)
+      test_timed_input_queue test_plant_inputs)
     catkin_add_gtest(${test_name} test/${test_name}.cpp)
     target_link_libraries(${test_name} hexa_model gtest_main)
     target_compile_definitions(${test_name} PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")

@@ -6,22 +6,11 @@
 #include <cstddef>
 #include <deque>
 #include <string>
-#include <variant>
 #include <vector>
 
-#include <Eigen/Core>
+#include "hexa_model/plant_inputs.h"
 
 namespace hexa_model {
-
-struct ExternalWrenchInput {
-  Eigen::Vector3d force;   // N, body axes, at the centre of mass
-  Eigen::Vector3d torque;  // N m, body axes
-};
-struct RotorFaultInput {
-  int rotor;          // 1..n (message numbering)
-  double efficiency;  // [0, 1]
-};
-using PlantInput = std::variant<ExternalWrenchInput, RotorFaultInput>;
 
 class TimedInputQueue {
  public:

@@ -1,13 +1,16 @@
-// Checks of what reaches the plant from outside (motor commands, disturbances, rotor faults),
-// before the library sees it. Each says why it refuses; the plant nodelet counts and warns.
+// What reaches the plant from outside (motor commands, disturbances, rotor faults): the checks
+// it passes before the library sees it (each says why it refuses; the plant nodelet counts and
+// warns), and how it is then applied.
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "hexa_model/multirotor_plant.h"
 #include "hexa_model/vehicle_params.h"
 
 namespace hexa_model {
@@ -32,6 +35,9 @@ struct CommandCheck {
 CommandCheck checkCommand(const std::vector<double>& values, int num_rotors,
                           const CommandRange& range);
 
+// The plant's setter for `input`.
+void applyCommand(MultirotorPlant& plant, MotorInput input, const Eigen::VectorXd& command);
+
 // plant_status' command counters: a clamped command is also accepted (it is used).
 struct CommandTally {
   std::uint64_t accepted = 0;
@@ -55,5 +61,19 @@ std::string checkDisturbance(const DisturbanceRules& rules, const std::string& f
 
 // Rotor 1..num_rotors and efficiency in [0, 1].
 bool rotorFaultValid(int rotor, double efficiency, int num_rotors);
+
+struct ExternalWrenchInput {
+  Eigen::Vector3d force;   // N, body axes, at the centre of mass
+  Eigen::Vector3d torque;  // N m, body axes
+};
+struct RotorFaultInput {
+  int rotor;          // 1..n (message numbering)
+  double efficiency;  // [0, 1]
+};
+using PlantInput = std::variant<ExternalWrenchInput, RotorFaultInput>;
+
+// Applies a checked disturbance or fault to the plant, from its next step on. Returns the fault
+// if it was one (worth a log line), else nullptr.
+const RotorFaultInput* applyInput(MultirotorPlant& plant, const PlantInput& input);
 
 }  // namespace hexa_model

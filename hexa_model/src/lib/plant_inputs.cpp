@@ -1,4 +1,4 @@
-#include "hexa_model/plant_input_checks.h"
+#include "hexa_model/plant_inputs.h"
 
 #include <algorithm>
 #include <cmath>
@@ -31,6 +31,14 @@ CommandCheck checkCommand(const std::vector<double>& values, int num_rotors,
         command.cwiseMax(range.lo).cwiseMin(range.hi)};
   }
   return {CommandVerdict::kAccepted, "", std::move(command)};
+}
+
+void applyCommand(MultirotorPlant& plant, MotorInput input, const Eigen::VectorXd& command) {
+  if (input == MotorInput::kThrottle) {
+    plant.setThrottle(command);
+  } else {
+    plant.setRotorSpeedCommand(command);
+  }
 }
 
 void CommandTally::add(CommandVerdict verdict) {
@@ -66,6 +74,16 @@ std::string checkDisturbance(const DisturbanceRules& rules, const std::string& f
 bool rotorFaultValid(int rotor, double efficiency, int num_rotors) {
   return rotor >= 1 && rotor <= num_rotors && std::isfinite(efficiency) && efficiency >= 0.0 &&
          efficiency <= 1.0;
+}
+
+const RotorFaultInput* applyInput(MultirotorPlant& plant, const PlantInput& input) {
+  if (const auto* wrench = std::get_if<ExternalWrenchInput>(&input)) {
+    plant.setExternalWrench(wrench->force, wrench->torque);
+    return nullptr;
+  }
+  const RotorFaultInput& fault = std::get<RotorFaultInput>(input);
+  plant.setRotorEfficiency(fault.rotor - 1, fault.efficiency);
+  return &fault;
 }
 
 }  // namespace hexa_model

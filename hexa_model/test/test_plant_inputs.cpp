@@ -6,7 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "hexa_model/plant_input_checks.h"
+#include "hexa_model/multirotor_plant.h"
+#include "hexa_model/plant_inputs.h"
 #include "hexa_model/vehicle_params_io.h"
 
 namespace hexa_model {
@@ -132,6 +133,41 @@ TEST(RotorFaultValid, RotorNumberedFromOneAndEfficiencyInTheUnitInterval) {
   EXPECT_FALSE(rotorFaultValid(1, 1.01, 6));
   EXPECT_FALSE(rotorFaultValid(1, kNaN, 6));
   EXPECT_FALSE(rotorFaultValid(1, kInf, 6));
+}
+
+VehicleParams paperHexa() {
+  return loadVehicleParams(std::string(HEXA_CONFIG_DIR) + "/hexa_x_paper.yaml");
+}
+
+TEST(ApplyCommand, ThrottleOrRotorSpeedAsConfigured) {
+  const VehicleParams params = paperHexa();
+  PlantOptions options;
+  options.ideal_motors = true;
+  MultirotorPlant plant(params, options);
+  applyCommand(plant, MotorInput::kThrottle, Eigen::VectorXd::Constant(6, 0.5));
+  EXPECT_EQ(plant.throttle(), Eigen::VectorXd::Constant(6, 0.5));
+  // A rotor speed command is the throttle that reaches it in steady state.
+  const double speed = params.motor.bias + 0.25 * params.motor.gain;
+  applyCommand(plant, MotorInput::kRotorSpeed, Eigen::VectorXd::Constant(6, speed));
+  EXPECT_NEAR(plant.throttle()[0], 0.25, 1e-12);
+}
+
+TEST(ApplyInput, WrenchOrFaultFromTheNextStep) {
+  const VehicleParams params = paperHexa();
+  PlantOptions options;
+  options.ground_contact = false;  // on the ground a sideways push would not move it
+  MultirotorPlant plant(params, options);
+  const PlantInput wrench =
+      ExternalWrenchInput{Eigen::Vector3d(20.0, 0.0, 0.0), Eigen::Vector3d::Zero()};
+  EXPECT_EQ(applyInput(plant, wrench), nullptr);
+  const PlantInput fault = RotorFaultInput{3, 0.25};
+  const RotorFaultInput* applied = applyInput(plant, fault);
+  ASSERT_NE(applied, nullptr);
+  EXPECT_EQ(applied->rotor, 3);
+  EXPECT_EQ(plant.rotorEfficiency()[2], 0.25);  // rotor 3 is index 2
+  EXPECT_EQ(plant.rotorEfficiency()[0], 1.0);
+  plant.step();
+  EXPECT_GT(plant.state().velocity.x(), 0.0);  // pushed along body x
 }
 
 }  // namespace

@@ -1,0 +1,153 @@
+// What the plant nodelet publishes, built from the library's state: state, /clock, odom, tf,
+// scenario_hold and plant_status. Header-only, included by plant_nodelet.cpp alone.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <boost/make_shared.hpp>
+
+#include <hexa_msgs/PlantState.h>
+#include <hexa_msgs/PlantStatus.h>
+#include <hexa_msgs/conversions.h>
+#include <hexa_msgs/topics.h>
+
+#include "hexa_model/lockstep_scheduler.h"
+#include "hexa_model/multirotor_plant.h"
+#include "hexa_model/plant_inputs.h"
+#include "plant_setup.h"
+
+namespace hexa_model {
+
+inline hexa_msgs::PlantState::Ptr toStateMsg(const MultirotorPlant& plant, bool with_throttle,
+                                             const std::string& world_frame) {
+  const PlantState& s = plant.state();
+  auto msg = boost::make_shared<hexa_msgs::PlantState>();
+  msg->header.stamp = ros::Time(s.time);
+  msg->header.frame_id = world_frame;
+  msg->step = s.step;
+  msg->position = hexa_msgs::toPointMsg(s.position);
+  msg->velocity = hexa_msgs::toVector3Msg(s.velocity);
+  msg->velocity_body = hexa_msgs::toVector3Msg(s.velocityBody());
+  msg->acceleration = hexa_msgs::toVector3Msg(plant.accelerationWorld());
+  msg->orientation = hexa_msgs::toQuaternionMsg(s.orientation);
+  msg->euler = hexa_msgs::toVector3Msg(s.eulerZYX());
+  msg->angular_velocity = hexa_msgs::toVector3Msg(s.angular_velocity);
+  msg->rotor_speeds = hexa_msgs::toStdVector(s.rotor_speeds);
+  if (with_throttle) msg->throttle = hexa_msgs::toStdVector(plant.throttle());
+  msg->on_ground = s.on_ground;
+  return msg;
+}
+
+// The plant's outputs: state every step, /clock, odom + tf every ~odom_decimation steps, and
+// the held state on scenario_hold.
+class PlantPublisher {
+ public:
+  void advertise(ros::NodeHandle& nh, const PlantSetup& setup) {
+    setup_ = setup;
+    state_pub_ = nh.advertise<hexa_msgs::PlantState>(hexa_msgs::topics::kState, 100);
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>(hexa_msgs::topics::kOdom, 10);
+    status_pub_ = nh.advertise<hexa_msgs::PlantStatus>(hexa_msgs::topics::kPlantStatus, 10);
+    // /clock is the process-wide ROS time source, on a handle without this nodelet's
+    // remappings: vehicle.launch remaps /clock away from the loader processes (which would each
+    // receive every step over TCP for nothing), and a loader's remappings reach its nodelets.
+    if (setup.publish_clock)
+      clock_pub_ = ros::NodeHandle().advertise<rosgraph_msgs::Clock>("/clock", 100);
+    tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
+    // Latched: a player that connects late still gets where the plant holds and the state it
+    // starts from (low rate: once per scenario event).
+    if (setup.loop.wait_for_clearance) {
+      hold_pub_ = nh.advertise<hexa_msgs::PlantState>(hexa_msgs::topics::kScenarioHold, 1,
+                                                      /*latch=*/true);
+    }
+    status_last_wall_ = ros::WallTime::now();
+  }
+
+  // False (nothing published) when the state is not finite.
+  bool publish(const MultirotorPlant& plant) {
+    const PlantState& s = plant.state();
+    if (!s.position.allFinite() || !s.velocity.allFinite() || !s.angular_velocity.allFinite())
+      return false;
+    const bool with_throttle = setup_.motor_input == MotorInput::kThrottle;
+    const hexa_msgs::PlantState::Ptr msg = toStateMsg(plant, with_throttle, setup_.world_frame);
+    last_state_ = msg;
+    state_pub_.publish(msg);
+    if (setup_.publish_clock) {
+      auto clock = boost::make_shared<rosgraph_msgs::Clock>();
+      clock->clock = msg->header.stamp;
+      clock_pub_.publish(clock);
+    }
+    if (s.step % static_cast<std::uint64_t>(setup_.odom_decimation) != 0) return true;
+    auto odom = boost::make_shared<nav_msgs::Odometry>();
+    odom->header.stamp = msg->header.stamp;
+    odom->header.frame_id = setup_.world_frame;
+    odom->child_frame_id = setup_.body_frame;
+    odom->pose.pose.position = msg->position;
+    odom->pose.pose.orientation = msg->orientation;
+    // nav_msgs/Odometry: twist in the child (body) frame.
+    odom->twist.twist.linear = msg->velocity_body;
+    odom->twist.twist.angular = msg->angular_velocity;
+    odom_pub_.publish(odom);
+    geometry_msgs::TransformStamped tf;
+    tf.header = odom->header;
+    tf.child_frame_id = setup_.body_frame;
+    tf.transform.translation.x = s.position.x();
+    tf.transform.translation.y = s.position.y();
+    tf.transform.translation.z = s.position.z();
+    tf.transform.rotation = msg->orientation;
+    tf_broadcaster_->sendTransform(tf);
+    return true;
+  }
+  // The last state again, same step and stamp (the lockstep stages drop it if they have
+  // answered it already); false when none is out yet.
+  bool republish() {
+    if (!last_state_) return false;
+    state_pub_.publish(last_state_);
+    return true;
+  }
+  void publishHold() { hold_pub_.publish(last_state_); }  // the state just answered
+
+  // plant_status: the refusals in `counters` and the loop's own counters, with the real-time
+  // factor measured since the last one.
+  void publishStatus(const hexa_msgs::PlantStatus& counters, const PlantState& state,
+                     const LockstepScheduler& loop, const CommandTally& commands,
+                     std::size_t inputs_pending) {
+    const ros::WallTime now = ros::WallTime::now();
+    const double wall = (now - status_last_wall_).toSec();
+    auto msg = boost::make_shared<hexa_msgs::PlantStatus>(counters);
+    msg->header.stamp = ros::Time(state.time);
+    msg->target_real_time_factor = setup_.loop.real_time_factor;
+    msg->lockstep = setup_.loop.lockstep;
+    msg->wait_for_clearance = setup_.loop.wait_for_clearance;
+    msg->step = state.step;
+    msg->sim_time = state.time;
+    msg->real_time_factor = wall > 0.0 ? (state.time - status_last_sim_) / wall : 0.0;
+    msg->commands_accepted = commands.accepted;
+    msg->commands_rejected = commands.rejected;
+    msg->commands_clamped = commands.clamped;
+    msg->commands_stale = loop.staleCommands();
+    msg->deadlines_missed = loop.deadlinesMissed();
+    msg->lockstep_timeouts = loop.timeouts();
+    msg->inputs_pending = inputs_pending;
+    msg->clearance = loop.clearance();
+    msg->held = loop.held();
+    status_last_sim_ = state.time;
+    status_last_wall_ = now;
+    status_pub_.publish(msg);
+  }
+
+ private:
+  PlantSetup setup_;
+  ros::Publisher state_pub_, odom_pub_, clock_pub_, hold_pub_, status_pub_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
+  hexa_msgs::PlantState::ConstPtr last_state_;
+  double status_last_sim_ = 0.0;
+  ros::WallTime status_last_wall_;
+};
+
+}  // namespace hexa_model
