@@ -87,6 +87,8 @@ TEST(TimedInputQueue, RefusesStampsMoreThanAnHourAhead) {
   TimedInputQueue queue;
   EXPECT_EQ(queue.add(10.0 + 3600.0, 10.0, fault(1)).admission,
             TimedInputQueue::Admission::kQueued);
+  EXPECT_EQ(queue.add(10.0 + 3600.5, 10.0, fault(1)).admission,
+            TimedInputQueue::Admission::kRejected);
   const TimedInputQueue::Result far = queue.add(7200.0, 0.1, fault(2));
   EXPECT_EQ(far.admission, TimedInputQueue::Admission::kRejected);
   EXPECT_EQ(far.reason, "stamped 7199.900000 s ahead of sim time (at most 3600 s)");
