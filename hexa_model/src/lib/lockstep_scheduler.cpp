@@ -8,9 +8,9 @@ namespace {
 
 constexpr std::int64_t kNanosPerSecond = 1000000000;
 
-// Seconds as a wall duration is turned into them by ros::WallDuration::toSec (whole seconds,
-// rounded down, plus 1e-9 x the non-negative nanoseconds), so that every comparison with a
-// threshold comes out as the nodelet's always did.
+// A wall duration in seconds, computed as ros::WallDuration::toSec does (whole seconds rounded
+// down, plus 1e-9 x the non-negative rest), so that every threshold compares as it did when the
+// nodelet used ROS time arithmetic.
 double toSeconds(WallNanos d) {
   std::int64_t sec = d / kNanosPerSecond;
   std::int64_t nsec = d % kNanosPerSecond;
