@@ -3,25 +3,29 @@ project(hexa_bringup)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# Every warning is an error in our code; ROS, Boost and Eigen headers are included as SYSTEM.
+add_compile_options(-Wall -Wextra -Werror)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib hexa_msgs geometry_msgs
-  rosbag rosbag_storage topic_tools nav_msgs rosgraph_msgs)
+find_package(catkin REQUIRED COMPONENTS geometry_msgs hexa_msgs nav_msgs nodelet pluginlib rosbag
+  rosbag_storage roscpp rosgraph_msgs topic_tools)
 
 catkin_package(
-  CATKIN_DEPENDS roscpp nodelet hexa_msgs geometry_msgs
+  CATKIN_DEPENDS geometry_msgs hexa_msgs nav_msgs nodelet roscpp rosgraph_msgs topic_tools
 )
 
+include_directories(include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
+
 # --- Recorder and benchmark nodelets (helper "record"; nodelet_plugins.xml) ---------------------
-add_library(hexa_bringup_nodelets
-  src/nodelets/recorder_nodelet.cpp
-  src/nodelets/bench_nodelets.cpp)
-target_include_directories(hexa_bringup_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
-target_link_libraries(hexa_bringup_nodelets ${catkin_LIBRARIES})
-add_dependencies(hexa_bringup_nodelets ${catkin_EXPORTED_TARGETS})
-install(TARGETS hexa_bringup_nodelets
+add_library(${PROJECT_NAME}_nodelets
+  src/nodelets/bench_nodelets.cpp
+  src/nodelets/recorder_nodelet.cpp)
+target_link_libraries(${PROJECT_NAME}_nodelets ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_nodelets ${catkin_EXPORTED_TARGETS})
+install(TARGETS ${PROJECT_NAME}_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -33,7 +37,7 @@ find_package(hexa_model REQUIRED)
 find_package(hexa_control REQUIRED)
 find_package(hexa_allocation REQUIRED)
 add_executable(benchmark_library_loop src/bench/benchmark_library_loop.cpp)
-target_include_directories(benchmark_library_loop PRIVATE ${hexa_control_INCLUDE_DIRS}
+target_include_directories(benchmark_library_loop SYSTEM PRIVATE ${hexa_control_INCLUDE_DIRS}
   ${hexa_allocation_INCLUDE_DIRS} ${hexa_model_INCLUDE_DIRS})
 target_link_libraries(benchmark_library_loop ${hexa_control_LIBRARIES} ${hexa_allocation_LIBRARIES}
   ${hexa_model_LIBRARIES})
@@ -42,18 +46,19 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 
 # --- Python tools (run with /usr/bin/python3; helper modules sit next to the scripts) -------------
 catkin_install_python(PROGRAMS
+  scripts/analyze
+  scripts/benchmark_graph
+  scripts/replay
   scripts/scenario_player
   scripts/status
-  scripts/analyze
-  scripts/replay
-  scripts/benchmark_graph
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES
   scripts/scenario_player_core.py
   scripts/status_core.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(DIRECTORY launch config scenarios DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# The airframe files are hexa_description's (launch files find them by package).
+install(DIRECTORY launch scenarios DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

@@ -4,7 +4,7 @@
   <version>0.1.0</version>
   <description>One-command simulation of the hexa nodelet suite: sim.launch (one vehicle, every
     control mode, one manager or one process per stage), multi.launch (several vehicles), the
-    airframe files, a scenario player (timed setpoints in sim time), a console status line, and
+    a scenario player (timed setpoints in sim time), a console status line, and
     the lossless recorder, bag analysis, replay and benchmark tools.</description>
   <maintainer email="dev@hexa.invalid">hexa developers</maintainer>
   <license>BSD-3-Clause</license>
@@ -26,12 +26,15 @@
   <depend>hexa_model</depend>
   <depend>hexa_allocation</depend>
   <depend>hexa_control</depend>
+  <!-- The airframe files (launch/vehicle.launch, tests, benchmark_graph). -->
+  <exec_depend>hexa_description</exec_depend>
   <exec_depend>hexa_rviz</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
 
+  <test_depend>hexa_description</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>roslaunch</test_depend>

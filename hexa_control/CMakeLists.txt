@@ -3,12 +3,14 @@ project(hexa_control)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# Every warning is an error in our code; ROS, Boost and Eigen headers are included as SYSTEM.
+add_compile_options(-Wall -Wextra -Werror)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS hexa_model hexa_msgs roscpp nodelet pluginlib
-  dynamic_reconfigure geometry_msgs)
+find_package(catkin REQUIRED COMPONENTS dynamic_reconfigure geometry_msgs hexa_model hexa_msgs
+  nodelet pluginlib roscpp)
 find_package(Eigen3 REQUIRED)
 
 # Live gains of the nodelets (cfg/*.cfg, README "Live tuning").
@@ -16,27 +18,28 @@ generate_dynamic_reconfigure_options(cfg/Attitude.cfg cfg/Rate.cfg cfg/Position.
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES hexa_control
-  CATKIN_DEPENDS hexa_model hexa_msgs roscpp nodelet dynamic_reconfigure geometry_msgs
+  LIBRARIES ${PROJECT_NAME}
+  CATKIN_DEPENDS dynamic_reconfigure geometry_msgs hexa_model hexa_msgs nodelet roscpp
   DEPENDS EIGEN3
 )
 
+include_directories(include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+
 # Pure library: standard library + Eigen only. Every .cpp in src/lib belongs to it.
 file(GLOB HEXA_CONTROL_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/lib/*.cpp)
-add_library(hexa_control ${HEXA_CONTROL_LIB_SOURCES})
-target_include_directories(hexa_control PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+add_library(${PROJECT_NAME} ${HEXA_CONTROL_LIB_SOURCES})
 
 # Thin ROS wrappers (src/nodelets): message/parameter conversion around the library.
-add_library(hexa_control_nodelets
+add_library(${PROJECT_NAME}_nodelets
   src/nodelets/attitude_nodelet.cpp
-  src/nodelets/rate_nodelet.cpp
   src/nodelets/position_nodelet.cpp
+  src/nodelets/rate_nodelet.cpp
 )
-target_include_directories(hexa_control_nodelets PRIVATE include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
-target_link_libraries(hexa_control_nodelets hexa_control ${catkin_LIBRARIES})
-add_dependencies(hexa_control_nodelets ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME} ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS hexa_control hexa_control_nodelets
+install(TARGETS ${PROJECT_NAME} ${PROJECT_NAME}_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -48,22 +51,25 @@ if(CATKIN_ENABLE_TESTING)
   # Library tests: each test/lib/test_*.cpp is one gtest executable. Closed-loop tests fly the
   # real plant and allocation libraries (hexa_model, hexa_allocation).
   find_package(hexa_allocation REQUIRED)
-  set(HEXA_CONFIG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../hexa_bringup/config)
+  # The airframe files belong to hexa_description (found by package, devel or install space).
+  find_package(hexa_description REQUIRED)
+  set(HEXA_CONFIG_DIR ${hexa_description_CONFIG_DIR})
   file(GLOB HEXA_CONTROL_LIB_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/lib/test_*.cpp)
   foreach(test_source ${HEXA_CONTROL_LIB_TESTS})
     get_filename_component(test_name ${test_source} NAME_WE)
     catkin_add_gtest(${test_name} ${test_source})
-    target_include_directories(${test_name} PRIVATE ${catkin_INCLUDE_DIRS} ${hexa_allocation_INCLUDE_DIRS}
-      ${CMAKE_CURRENT_SOURCE_DIR}/test/lib)
-    target_link_libraries(${test_name} hexa_control ${catkin_LIBRARIES} ${hexa_allocation_LIBRARIES} gtest_main)
+    target_include_directories(${test_name} PRIVATE test/lib)
+    target_include_directories(${test_name} SYSTEM PRIVATE ${hexa_allocation_INCLUDE_DIRS})
+    target_link_libraries(${test_name} ${PROJECT_NAME} ${catkin_LIBRARIES} ${hexa_allocation_LIBRARIES}
+      gtest_main)
     target_compile_definitions(${test_name} PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
   endforeach()
   # Comparison tool (not a test): DI / DI without adaptation / PID on every library scenario,
   # one table (scripts/compare_controllers.sh). Needs hexa_allocation, hence testing only.
   add_executable(compare_controllers test/lib/compare_controllers.cpp)
-  target_include_directories(compare_controllers PRIVATE ${catkin_INCLUDE_DIRS} ${hexa_allocation_INCLUDE_DIRS}
-    ${CMAKE_CURRENT_SOURCE_DIR}/test/lib)
-  target_link_libraries(compare_controllers hexa_control ${catkin_LIBRARIES} ${hexa_allocation_LIBRARIES})
+  target_include_directories(compare_controllers PRIVATE test/lib)
+  target_include_directories(compare_controllers SYSTEM PRIVATE ${hexa_allocation_INCLUDE_DIRS})
+  target_link_libraries(compare_controllers ${PROJECT_NAME} ${catkin_LIBRARIES} ${hexa_allocation_LIBRARIES})
   target_compile_definitions(compare_controllers PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
   install(TARGETS compare_controllers RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   install(PROGRAMS scripts/compare_controllers.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -73,11 +79,10 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   file(GLOB HEXA_CONTROL_ROS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/*.test)
   foreach(ros_test ${HEXA_CONTROL_ROS_TESTS})
-    add_rostest(${ros_test} DEPENDENCIES hexa_control_nodelets)
+    add_rostest(${ros_test} DEPENDENCIES ${PROJECT_NAME}_nodelets)
   endforeach()
   # .cfg defaults = library defaults (no master needed).
   catkin_add_gtest(test_cfg_defaults test/ros/test_cfg_defaults.cpp)
-  target_include_directories(test_cfg_defaults PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_cfg_defaults hexa_control ${catkin_LIBRARIES} gtest_main)
+  target_link_libraries(test_cfg_defaults ${PROJECT_NAME} ${catkin_LIBRARIES} gtest_main)
   add_dependencies(test_cfg_defaults ${PROJECT_NAME}_gencfg)
 endif()

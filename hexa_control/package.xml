@@ -19,6 +19,7 @@
   <depend>dynamic_reconfigure</depend>
   <depend>geometry_msgs</depend>
   <test_depend>hexa_allocation</test_depend>
+  <test_depend>hexa_description</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>rosunit</test_depend>

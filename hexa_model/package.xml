@@ -22,6 +22,9 @@
   <depend>tf2_ros</depend>
   <exec_depend>rospy</exec_depend>      <!-- scripts/benchmark_plant.py -->
   <exec_depend>roslaunch</exec_depend>
+  <exec_depend>hexa_description</exec_depend>  <!-- launch/benchmark_lockstep.launch -->
+  <test_depend>hexa_description</test_depend>
+  <test_depend>python3-rospkg</test_depend>  <!-- test/test_plant_startup.py -->
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
 

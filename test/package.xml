@@ -20,6 +20,7 @@
   <test_depend>hexa_allocation</test_depend>
   <test_depend>hexa_control</test_depend>
   <test_depend>hexa_bringup</test_depend>
+  <test_depend>hexa_description</test_depend>
   <test_depend>hexa_rviz</test_depend>
   <test_depend>eigen</test_depend>
   <test_depend>python3-numpy</test_depend>

@@ -6,7 +6,7 @@
 #include "hexa_model/vehicle_params_io.h"
 
 #ifndef HEXA_CONFIG_DIR
-#error "HEXA_CONFIG_DIR must point at hexa_bringup/config"
+#error "HEXA_CONFIG_DIR must point at the airframe files (hexa_description/config)"
 #endif
 
 inline hexa_model::VehicleParams airframe(const std::string& name) {

@@ -9,8 +9,8 @@
   <arg name="airframe" default="hexa_x_paper"/>
   <arg name="plant_airframe" default="$(arg airframe)"/>
   <!-- An airframe is a name in config/ or an absolute path of a YAML file. -->
-  <arg name="vehicle_file" default="$(eval airframe if str(airframe).startswith('/') else find('hexa_bringup') + '/config/' + str(airframe) + '.yaml')"/>
-  <arg name="plant_vehicle_file" default="$(eval plant_airframe if str(plant_airframe).startswith('/') else find('hexa_bringup') + '/config/' + str(plant_airframe) + '.yaml')"/>
+  <arg name="vehicle_file" default="$(eval airframe if str(airframe).startswith('/') else find('hexa_description') + '/config/' + str(airframe) + '.yaml')"/>
+  <arg name="plant_vehicle_file" default="$(eval plant_airframe if str(plant_airframe).startswith('/') else find('hexa_description') + '/config/' + str(plant_airframe) + '.yaml')"/>
   <arg name="mode" default="attitude"/>
   <arg name="controller" default="di"/>
   <arg name="real_time_factor" default="1.0"/>

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Offline tests of the scenario format and the sim-time schedule (no ROS master needed).
 
-Run: /usr/bin/python3 test/test_scenario_player.py [--text]
+Run, with the workspace sourced (the airframe file is found by package, hexa_description):
+  /usr/bin/python3 test/test_scenario_player.py [--text]
 """
 import glob
 import math
@@ -9,13 +10,15 @@ import os
 import sys
 import unittest
 
+import rospkg
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 PKG = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(PKG, "scripts"))
 import scenario_player_core as core  # noqa: E402
 
 SCENARIOS = os.path.join(PKG, "scenarios")
-PAPER_HEXA = os.path.join(PKG, "config", "hexa_x_paper.yaml")
+PAPER_HEXA = os.path.join(rospkg.RosPack().get_path("hexa_description"), "config", "hexa_x_paper.yaml")
 DEG = math.pi / 180.0
 
 

@@ -1,7 +1,7 @@
 <!-- Plant in lockstep at real_time_factor 0 with a trivial command echo (hexa_model/CommandEcho),
      either in one nodelet manager or as two processes. Used by scripts/benchmark_plant.py. -->
 <launch>
-  <arg name="vehicle_file" default="$(find hexa_bringup)/config/hexa_x_paper.yaml"/>
+  <arg name="vehicle_file" default="$(find hexa_description)/config/hexa_x_paper.yaml"/>
   <arg name="separate_processes" default="false"/>
   <arg name="odom_decimation" default="10"/>
   <arg name="publish_clock" default="true"/>

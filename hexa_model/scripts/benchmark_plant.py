@@ -34,7 +34,7 @@ def find_tool(name):
 
 
 def default_vehicle_file():
-    out = subprocess.run(["rospack", "find", "hexa_bringup"], capture_output=True, text=True)
+    out = subprocess.run(["rospack", "find", "hexa_description"], capture_output=True, text=True)
     return os.path.join(out.stdout.strip(), "config", "hexa_x_paper.yaml")
 
 

@@ -7,10 +7,10 @@ import sys
 import tempfile
 import unittest
 
+import rospkg
 import rostest
 
-CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "hexa_bringup", "config",
-                      "hexa_x_paper.yaml")
+CONFIG = os.path.join(rospkg.RosPack().get_path("hexa_description"), "config", "hexa_x_paper.yaml")
 
 
 def run_plant(name, *params):

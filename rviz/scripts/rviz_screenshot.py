@@ -169,8 +169,8 @@ def package_path(name, fallback):
 
 
 def default_vehicle_file():
-    bringup = package_path("hexa_bringup", os.path.join(PKG, "..", "hexa_bringup"))
-    return os.path.normpath(os.path.join(bringup, "config", "hexa_x_paper.yaml"))
+    description = package_path("hexa_description", os.path.join(PKG, "..", "hexa_description"))
+    return os.path.normpath(os.path.join(description, "config", "hexa_x_paper.yaml"))
 
 
 def default_config():

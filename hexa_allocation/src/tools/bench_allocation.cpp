@@ -28,7 +28,7 @@ double percentile(std::vector<double> v, double q) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: bench_allocation <hexa_bringup/config directory>\n");
+    std::fprintf(stderr, "usage: bench_allocation <hexa_description/config directory>\n");
     return 2;
   }
   const std::string dir = argv[1];

@@ -1,6 +1,6 @@
-// Reads a VehicleParams from one airframe YAML (hexa_bringup/config/<airframe>.yaml). Every
+// Reads a VehicleParams from one airframe YAML (hexa_description/config/<airframe>.yaml). Every
 // physical key is required: a missing or malformed key throws std::runtime_error naming the
-// file and the key. The file format is documented in hexa_bringup/config/README.md.
+// file and the key. The file format is documented in hexa_description/README.md.
 #pragma once
 
 #include <string>

@@ -24,7 +24,7 @@ inline std::string vehicleFileParam(const ros::NodeHandle& pnh) {
     throw std::runtime_error("~vehicle_file is required (parameter " +
                              pnh.resolveName("vehicle_file") +
                              "): the absolute path of an airframe YAML "
-                             "(hexa_bringup/config/<airframe>.yaml); there is no default");
+                             "(hexa_description/config/<airframe>.yaml); there is no default");
   }
   return file;
 }
