@@ -243,7 +243,7 @@ Eigen::VectorXd PseudoInverseAllocator::solve(const Eigen::Vector4d& wn) const {
 }
 
 Eigen::VectorXd SequentialDesaturationAllocator::solve(const Eigen::Vector4d& wn) const {
-  const Eigen::VectorXd x_full = p_ * wn;
+  Eigen::VectorXd x_full = p_ * wn;  // not const: returned by move
   if ((x_full.array() >= x_min_.array() - kTolerance).all() &&
       (x_full.array() <= x_max_.array() + kTolerance).all()) {
     return x_full;  // the whole demand fits

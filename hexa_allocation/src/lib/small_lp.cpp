@@ -12,13 +12,16 @@ namespace detail {
 
 std::uint64_t binomial(int n, int k) {
   if (k < 0 || k > n) return 0;
+  // 0 <= k <= n here, so the unsigned arithmetic below cannot wrap.
+  const auto n_u = static_cast<std::uint64_t>(n);
+  const auto k_u = static_cast<std::uint64_t>(k);
   std::uint64_t r = 1;
-  for (int i = 1; i <= k; ++i) {
-    const std::uint64_t num = static_cast<std::uint64_t>(n - k + i);
+  for (std::uint64_t i = 1; i <= k_u; ++i) {
+    const std::uint64_t num = n_u - k_u + i;
     if (r > std::numeric_limits<std::uint64_t>::max() / num) {
       return std::numeric_limits<std::uint64_t>::max();
     }
-    r = r * num / static_cast<std::uint64_t>(i);
+    r = r * num / i;
   }
   return r;
 }
