@@ -31,6 +31,16 @@ configure_workspace() {
       catkin config --cmake-args -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
         -DCATKIN_ENABLE_TESTING=ON >/dev/null)
   fi
+  # Arguments added since: appended when missing, so a workspace configured before them gets them
+  # too (catkin build sees the changed arguments and re-runs CMake in every package) and nothing
+  # set by hand is lost. compile_commands.json in each build/<pkg> is what lint.sh's clang-tidy
+  # reads.
+  local arg
+  for arg in -DCMAKE_EXPORT_COMPILE_COMMANDS=ON; do
+    if ! (cd "${HEXA_WS}" && catkin config) | grep -q -- "${arg}"; then
+      (cd "${HEXA_WS}" && catkin config --append-args --cmake-args "${arg}" >/dev/null)
+    fi
+  done
 }
 
 [ "${HEXA_SKIP_APT:-0}" = "1" ] || install_missing_packages
