@@ -35,9 +35,12 @@ configure_workspace() {
   # too (catkin build sees the changed arguments and re-runs CMake in every package) and nothing
   # set by hand is lost. compile_commands.json in each build/<pkg> is what lint.sh's clang-tidy
   # reads.
-  local arg
+  # (The configuration is read whole first: with pipefail, grep -q closing the pipe early would
+  # fail catkin with EPIPE and append the argument again on every run.)
+  local arg config
   for arg in -DCMAKE_EXPORT_COMPILE_COMMANDS=ON; do
-    if ! (cd "${HEXA_WS}" && catkin config) | grep -q -- "${arg}"; then
+    config=$(cd "${HEXA_WS}" && catkin config)
+    if ! grep -q -- "${arg}" <<<"${config}"; then
       (cd "${HEXA_WS}" && catkin config --append-args --cmake-args "${arg}" >/dev/null)
     fi
   done
