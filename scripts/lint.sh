@@ -2,17 +2,17 @@
 # Static checks, run by .ci/run after scripts/setup.sh has built the workspace. Every package
 # compiles with -Wall -Wextra -Werror, so a compiler warning has already failed that build; this
 # script checks the rest:
-#   build         the workspace is built and every C++ package wrote compile_commands.json
+#   build         the workspace is built, every C++ package wrote compile_commands.json and
+#                 compiled every file with -Wall -Wextra -Werror
 #   catkin_lint   catkin_lint -W2 --strict over every package: 0 problems (the few ignored ones
 #                 are listed with their reason in .catkin_lint and in CMakeLists pragmas)
 #   clang-format  clang-format --dry-run -Werror on every tracked *.cpp / *.h (.clang-format)
 #   clang-tidy    bugprone-* and performance-* (.clang-tidy) on every library source
 #                 (*/src/lib/*.cpp and the package headers they include)
 # Every check runs; the last lines name the failed ones and the exit status is non-zero.
-# Run time, measured 2026-12-17: 226 CPU seconds, nearly all clang-tidy (about 10 s per library
-# file, Eigen templates; the three other checks take about 2 s together), so about 2 minutes of
-# wall time with HEXA_LINT_JOBS=2 on an idle 2-core machine (12 min on the shared machine at a
-# load of 10).
+# Run time, measured 2026-12-17 with HEXA_LINT_JOBS=2: 190 CPU seconds, nearly all clang-tidy
+# (about 9 s per library file, Eigen templates; the other checks take about 2 s together);
+# 312 s wall on the shared 2-core machine at a load of 3 to 6, so about 100 s on an idle one.
 #   scripts/lint.sh                       (after scripts/setup.sh)
 #   HEXA_LINT_JOBS=1 scripts/lint.sh      clang-tidy on one core
 set -euo pipefail
@@ -38,8 +38,16 @@ for dir in "${package_dirs[@]}"; do
   name=$(package_name "${dir}")
   # Packages without C++ sources (hexa_description) have no compile commands.
   git ls-files "${dir}" | grep -q '\.cpp$' || continue
-  [ -f "${HEXA_WS}/build/${name}/compile_commands.json" ] ||
-    fail "build: ${HEXA_WS}/build/${name}/compile_commands.json missing: run scripts/setup.sh first"
+  commands="${HEXA_WS}/build/${name}/compile_commands.json"
+  if [ ! -f "${commands}" ]; then
+    fail "build: ${commands} missing: run scripts/setup.sh first"
+    continue
+  fi
+  # Every translation unit was compiled with the warning flags (none dropped by a target).
+  units=$(grep -c '"file":' "${commands}" || true)
+  strict=$(grep -c -e '-Wall -Wextra -Werror' "${commands}" || true)
+  [ "${units}" = "${strict}" ] ||
+    fail "build: ${name}: only ${strict} of ${units} files compiled with -Wall -Wextra -Werror"
 done
 
 # --- catkin_lint --------------------------------------------------------------------------------
