@@ -31,6 +31,19 @@ configure_workspace() {
       catkin config --cmake-args -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
         -DCATKIN_ENABLE_TESTING=ON >/dev/null)
   fi
+  # Arguments added since: appended when missing, so a workspace configured before them gets them
+  # too (catkin build sees the changed arguments and re-runs CMake in every package) and nothing
+  # set by hand is lost. compile_commands.json in each build/<pkg> is what lint.sh's clang-tidy
+  # reads.
+  # (The configuration is read whole first: with pipefail, grep -q closing the pipe early would
+  # fail catkin with EPIPE and append the argument again on every run.)
+  local arg config
+  for arg in -DCMAKE_EXPORT_COMPILE_COMMANDS=ON; do
+    config=$(cd "${HEXA_WS}" && catkin config)
+    if ! grep -q -- "${arg}" <<<"${config}"; then
+      (cd "${HEXA_WS}" && catkin config --append-args --cmake-args "${arg}" >/dev/null)
+    fi
+  done
 }
 
 [ "${HEXA_SKIP_APT:-0}" = "1" ] || install_missing_packages
