@@ -61,6 +61,12 @@ class CircleTrajectory : public Trajectory {
  public:
   CircleTrajectory(const Eigen::Vector3d& center, double radius, double speed, double phase0,
                    double ramp_time, double yaw);
+  // The same circle at full speed from the start, one turn per `period` s (> 0, counter-clockwise):
+  // phase(t) = phase0 + 2 pi t / period, evaluated in this order. It is the circle of the scenario
+  // files (hexa_bringup scenarios/README.md), whose streamed points must not move by a rounding
+  // (2 pi t / period and (speed / radius) t differ in the last bit).
+  static CircleTrajectory withPeriod(const Eigen::Vector3d& center, double radius, double period,
+                                     double phase0, double yaw);
   TrajectorySample sample(double t) const override;
   double duration() const override { return std::numeric_limits<double>::infinity(); }
   double phaseAt(double t) const;
@@ -68,6 +74,7 @@ class CircleTrajectory : public Trajectory {
  private:
   Eigen::Vector3d center_;
   double radius_, rate_, phase0_, ramp_time_, yaw_;
+  double period_ = 0.0;  // s, > 0 only for withPeriod()
 };
 
 // Straight segment p0 -> p1 in `duration` s with the minimum-jerk profile

@@ -23,14 +23,18 @@ double valueAt(const std::vector<double>& t, const std::vector<double>& y, doubl
 }
 
 // First time in [t0, t1] at which s(y - y0) >= level, linearly interpolated. NaN if never.
+// The first sample of the window is taken as is, also when it is the first of the series (the
+// loop used to start at k = 1 and then reported the second sample: analyze's definition).
 double firstCrossing(const std::vector<double>& t, const std::vector<double>& y, double t0,
                      double t1, double y0, double s, double level) {
-  for (size_t k = 1; k < t.size(); ++k) {
+  for (size_t k = 0; k < t.size(); ++k) {
     if (t[k] < t0) continue;
     if (t[k] > t1) break;
-    const double a = s * (y[k - 1] - y0), b = s * (y[k] - y0);
+    const double b = s * (y[k] - y0);
     if (b >= level) {
-      if (t[k - 1] < t0 || a >= level || b == a) return t[k];
+      if (k == 0 || t[k - 1] < t0) return t[k];
+      const double a = s * (y[k - 1] - y0);
+      if (a >= level || b == a) return t[k];
       return t[k - 1] + (level - a) / (b - a) * (t[k] - t[k - 1]);
     }
   }

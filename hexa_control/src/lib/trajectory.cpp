@@ -57,8 +57,19 @@ CircleTrajectory::CircleTrajectory(const Eigen::Vector3d& center, double radius,
   rate_ = speed / radius;
 }
 
+CircleTrajectory CircleTrajectory::withPeriod(const Eigen::Vector3d& center, double radius,
+                                              double period, double phase0, double yaw) {
+  require(std::isfinite(period) && period > 0.0, "circle period must be finite and > 0");
+  constexpr double kTwoPi = 2.0 * M_PI;
+  CircleTrajectory c(center, radius, kTwoPi * radius / period, phase0, 0.0, yaw);
+  c.rate_ = kTwoPi / period;
+  c.period_ = period;
+  return c;
+}
+
 double CircleTrajectory::phaseAt(double t) const {
   if (t <= 0.0) return phase0_;
+  if (period_ > 0.0) return phase0_ + 2.0 * M_PI * t / period_;
   if (t < ramp_time_) return phase0_ + rate_ * t * t / (2.0 * ramp_time_);
   return phase0_ + rate_ * (t - 0.5 * ramp_time_);
 }

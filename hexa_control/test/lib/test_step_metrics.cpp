@@ -79,3 +79,16 @@ TEST(StepMetrics, CouplingPeakAndRecovery) {
   EXPECT_LT(c.recovery_time, 0.1);
   EXPECT_THROW(computeCoupling(t, std::vector<double>(3), 0, 1, 0, 0.1), std::invalid_argument);
 }
+
+TEST(StepMetrics, FirstSampleAlreadyPastTheLevelIsTheCrossing) {
+  // Window from the first sample of the series with an explicit y0: the 10 % and 90 % levels
+  // are both reached at t[0] (the crossing is never later than a sample past the level).
+  const std::vector<double> t = {0.0, 0.1, 0.2, 0.3};
+  const std::vector<double> y = {0.95, 1.0, 1.0, 1.0};
+  StepWindow w;
+  w.t_end = 0.3;
+  w.target = 1.0;
+  w.initial = 0.0;
+  const StepMetrics m = computeStepMetrics(t, y, w);
+  EXPECT_EQ(m.rise_time, 0.0);
+}

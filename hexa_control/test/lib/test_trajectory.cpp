@@ -48,6 +48,24 @@ TEST(Trajectory, CircleGeometryAndFeedForward) {
   expectFeedForwardConsistent(fast, 0.01, 10.0, 1e-6, 1e-4);
 }
 
+TEST(Trajectory, CircleWithPeriodIsTheScenarioFormula) {
+  // The scenario files' circle (hexa_bringup): x = cx + r cos(2 pi t / T), y = cy + r sin(...),
+  // bit for bit, at full speed from t = 0.
+  const Eigen::Vector3d c(0.5, -1.0, 2.0);
+  const CircleTrajectory circle = CircleTrajectory::withPeriod(c, 1.5, 10.0, 0.0, 0.0);
+  for (int i = 0; i <= 500; ++i) {
+    const double t = i / 50.0;
+    const double angle = 2.0 * M_PI * t / 10.0;
+    const TrajectorySample s = circle.sample(t);
+    EXPECT_EQ(s.position.x(), c.x() + 1.5 * std::cos(angle));
+    EXPECT_EQ(s.position.y(), c.y() + 1.5 * std::sin(angle));
+    EXPECT_EQ(s.position.z(), c.z());
+  }
+  EXPECT_NEAR(circle.sample(0.0).velocity.norm(), 2.0 * M_PI * 1.5 / 10.0, 1e-12);
+  expectFeedForwardConsistent(circle, 0.01, 10.0, 1e-6, 1e-4);
+  EXPECT_THROW(CircleTrajectory::withPeriod(c, 1.0, 0.0, 0.0, 0.0), std::invalid_argument);
+}
+
 TEST(Trajectory, MinimumJerkFeedForwardAndEnds) {
   const Eigen::Vector3d p0(0, 0, 1), p1(8, 6, 2);
   const MinimumJerkSegment seg(p0, p1, 5.0, 0.0);
