@@ -10,6 +10,9 @@ endif()
 find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib hexa_msgs geometry_msgs
   rosbag rosbag_storage topic_tools nav_msgs rosgraph_msgs)
 
+# The tools' shared Python code: the hexa_bringup package in src/hexa_bringup (setup.py).
+catkin_python_setup()
+
 catkin_package(
   CATKIN_DEPENDS roscpp nodelet hexa_msgs geometry_msgs
 )
@@ -40,17 +43,28 @@ target_link_libraries(benchmark_library_loop ${hexa_control_LIBRARIES} ${hexa_al
 install(TARGETS benchmark_library_loop RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
-# --- Python tools (run with /usr/bin/python3; helper modules sit next to the scripts) -------------
+# --- hexa_bringup._native: the C++ step metrics and circle for the Python tools (pybind11) -------
+# Built next to the generated devel-space package so that `import hexa_bringup._native` works
+# from devel and install alike.
+# catkin has found Python3 (Interpreter only); pybind11 then builds with FindPython's
+# python3_add_library, which needs the Development component.
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
+find_package(pybind11 CONFIG REQUIRED)
+# NO_EXTRAS: no LTO (its lto-wrapper warns on every link).
+pybind11_add_module(hexa_bringup_native MODULE NO_EXTRAS src/python/native.cpp)
+set_target_properties(hexa_bringup_native PROPERTIES OUTPUT_NAME _native
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+target_include_directories(hexa_bringup_native PRIVATE ${hexa_control_INCLUDE_DIRS})
+target_link_libraries(hexa_bringup_native PRIVATE ${hexa_control_LIBRARIES})
+install(TARGETS hexa_bringup_native LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+
+# --- Python tools (run with /usr/bin/python3; their code is in the hexa_bringup package) --------
 catkin_install_python(PROGRAMS
   scripts/scenario_player
   scripts/status
   scripts/analyze
   scripts/replay
   scripts/benchmark_graph
-  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(FILES
-  scripts/scenario_player_core.py
-  scripts/status_core.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY launch config scenarios DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -84,6 +98,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sim_hover_processes.test)
   # Recording, analysis, replay (helper "record").
   hexa_add_pyunit(test/test_analyze.py)
+  # The C++ metrics and circle through the binding = the former Python definitions.
+  hexa_add_pyunit(test/test_metrics.py)
   add_rostest(test/test_record_bench.test)
   add_rostest(test/test_replay_allocation.test)
   add_rostest(test/test_record_sim.test)

@@ -6,8 +6,6 @@ Rate mode (Figs. 8-9 layout): P first order (tau = 20 ms: rise 10-90 % = tau ln 
 = 16.3 %) with a known bump on P, R first order that settles at 90 % of the command (steady-state
 error 10 %). Attitude mode (Fig. 10 layout) from held attitude setpoints.
 """
-import importlib.machinery
-import importlib.util
 import math
 import os
 import subprocess
@@ -20,12 +18,10 @@ import rosbag
 import rospy
 from hexa_msgs.msg import AllocationStatus, AttitudeSetpoint, ControllerStatus, MotorCommand, PlantState
 
+from hexa_bringup import analyze
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ANALYZE = os.path.join(HERE, "..", "scripts", "analyze")
-_loader = importlib.machinery.SourceFileLoader("hexa_analyze", ANALYZE)
-_spec = importlib.util.spec_from_loader("hexa_analyze", _loader)
-analyze = importlib.util.module_from_spec(_spec)
-_loader.exec_module(analyze)
 
 DT = 0.001
 TAU = 0.02

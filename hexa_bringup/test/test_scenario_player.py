@@ -9,13 +9,14 @@ import os
 import sys
 import unittest
 
+from hexa_bringup import airframe
+from hexa_bringup import scenario as core
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 PKG = os.path.dirname(HERE)
-sys.path.insert(0, os.path.join(PKG, "scripts"))
-import scenario_player_core as core  # noqa: E402
 
 SCENARIOS = os.path.join(PKG, "scenarios")
-PAPER_HEXA = os.path.join(PKG, "config", "hexa_x_paper.yaml")
+PAPER_HEXA = airframe.resolve("hexa_x_paper")
 DEG = math.pi / 180.0
 
 

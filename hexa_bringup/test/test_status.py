@@ -1,12 +1,9 @@
 #!/usr/bin/python3
 """Offline tests of the status line (formatting and the measured real-time factor)."""
-import os
 import sys
 import unittest
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(os.path.dirname(HERE), "scripts"))
-import status_core  # noqa: E402
+from hexa_bringup import status as status_core
 
 
 def state_at(sim, z=1.0, roll=0.0, on_ground=False):

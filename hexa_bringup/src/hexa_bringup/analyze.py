@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """analyze: a hexa bag -> step-response metrics per setpoint step and plots like the paper's
 Figs. 8-10 (Zhao, Wang & Dong 2016) plus rotor speeds.
 
@@ -6,8 +5,9 @@ Figs. 8-10 (Zhao, Wang & Dong 2016) plus rotor speeds.
   analyze --compare di.bag pid.bag [--labels DI PID] [--out DIR]
   analyze --check-steps run.bag       # one message per step on every per-step topic?
 
-Metric definitions are those of hexa_control/step_metrics.h (README "Analysis"); the numbers
-are computed from the recorded plant `state` against the command in force at each step.
+Metric definitions are those of hexa_control/step_metrics.h (README "Analysis"), computed by
+that C++ code (hexa_bringup.metrics); the numbers come from the recorded plant `state` against
+the command in force at each step. The script scripts/analyze calls main().
 """
 import argparse
 import collections
@@ -18,14 +18,14 @@ import sys
 
 import numpy as np
 
+from hexa_bringup import bags
+from hexa_bringup.metrics import coupling, rms_error, step_metrics  # noqa: F401 (tests use them)
+
 RATE_AXES = ["P", "Q", "R"]
 ATT_AXES = ["roll", "pitch", "yaw"]
 ALT_AXIS = "altitude"
-# Per-step topics of the lockstep chain (one message per plant step when streamed).
-PER_STEP_TOPICS = ["state", "rate_setpoint", "attitude_setpoint", "torque_thrust",
-                   "rotor_speed_cmd", "motor_cmd", "allocation_status", "rate_status",
-                   "attitude_status"]
-NOT_PER_STEP = {"plant_status"}  # carries `step` but is published at a low rate
+PER_STEP_TOPICS = bags.PER_STEP_TOPICS
+NOT_PER_STEP = bags.NOT_PER_STEP
 
 
 def wrap(a):
@@ -40,101 +40,6 @@ def display_scale(axis):
     if axis in ATT_AXES:
         return 180.0 / math.pi, "deg"
     return 1.0, "m"
-
-
-# --------------------------------------------------------------------------------------------
-# Metrics (same definitions as hexa_control::computeStepMetrics / computeCoupling)
-# --------------------------------------------------------------------------------------------
-def _first_crossing(t, s_dev, level, i0):
-    """First time at index >= i0 where s_dev reaches level, interpolated with the sample before."""
-    idx = np.nonzero(s_dev[i0:] >= level)[0]
-    if idx.size == 0:
-        return math.nan
-    j = i0 + int(idx[0])
-    if j == i0:
-        return float(t[j])
-    d = s_dev[j] - s_dev[j - 1]
-    frac = (level - s_dev[j - 1]) / d if d != 0 else 1.0
-    return float(t[j - 1] + frac * (t[j] - t[j - 1]))
-
-
-def step_metrics(t, y, t_step, t_end, target, settling_band=0.02, ss_window=0.1, initial=None):
-    """Step response metrics of y(t) for a step to `target` commanded at t_step.
-
-    y0 = `initial` or the sample at or just before t_step; A = target - y0, s = sign(A).
-    rise_time: t90 - t10, first times after t_step where s (y - y0) reaches 0.1|A| / 0.9|A|
-      (linear interpolation), NaN if not reached before t_end.
-    overshoot_percent: 100 max(0, max s (y - y1)) / |A| over [t_step, t_end].
-    settling_time: last time in [t_step, t_end] with |y - y1| > band |A|, from t_step (0 if
-      always inside, NaN if still outside at t_end).
-    steady_state_error: mean (y1 - y) over [t_end - ss_window, t_end]; also |.| in % of |A| and
-      the max |y1 - y| over that window.
-    """
-    t = np.asarray(t, float)
-    y = np.asarray(y, float)
-    nan = math.nan
-    out = dict(initial=nan, target=float(target), rise_time=nan, overshoot_percent=nan,
-               settling_time=nan, steady_state_error=nan, steady_state_error_percent=nan,
-               steady_state_max_abs_error=nan)
-    before = np.nonzero(t <= t_step)[0]
-    y0 = float(initial) if initial is not None else (float(y[before[-1]]) if before.size else nan)
-    out["initial"] = y0
-    amp = target - y0
-    win = (t >= t_step) & (t <= t_end)
-    if not np.isfinite(amp) or amp == 0.0 or not win.any():
-        return out
-    s = 1.0 if amp > 0 else -1.0
-    a = abs(amp)
-    i0 = int(np.nonzero(win)[0][0])
-    i1 = int(np.nonzero(win)[0][-1])
-    tw, yw = t[: i1 + 1], y[: i1 + 1]
-    s_dev = s * (yw - y0)
-    t10 = _first_crossing(tw, s_dev, 0.1 * a, i0)
-    t90 = _first_crossing(tw, s_dev, 0.9 * a, i0)
-    if np.isfinite(t10) and np.isfinite(t90):
-        out["rise_time"] = t90 - t10
-    out["overshoot_percent"] = 100.0 * max(0.0, float(np.max(s * (y[win] - target)))) / a
-    tin, yin = t[win], y[win]
-    outside = np.abs(yin - target) > settling_band * a
-    if outside[-1]:
-        out["settling_time"] = nan
-    elif not outside.any():
-        out["settling_time"] = 0.0
-    else:
-        j = int(np.nonzero(outside)[0][-1])
-        out["settling_time"] = float(tin[j] - t_step)
-    ss = win & (t >= t_end - ss_window)
-    if ss.any():
-        err = target - y[ss]
-        out["steady_state_error"] = float(np.mean(err))
-        out["steady_state_error_percent"] = 100.0 * abs(out["steady_state_error"]) / a
-        out["steady_state_max_abs_error"] = float(np.max(np.abs(err)))
-    return out
-
-
-def coupling(t, y, t_step, t_end, y_ref, recovery_band):
-    """Peak |y - y_ref| over [t_step, t_end] and the recovery time: last time |y - y_ref| >
-    recovery_band, from t_step (0 if never, NaN if still outside at t_end)."""
-    t = np.asarray(t, float)
-    y = np.asarray(y, float)
-    win = (t >= t_step) & (t <= t_end)
-    if not win.any():
-        return math.nan, math.nan
-    dev = np.abs(y[win] - y_ref)
-    out = np.nonzero(dev > recovery_band)[0]
-    if dev[-1] > recovery_band:
-        recovery = math.nan
-    else:
-        recovery = 0.0 if out.size == 0 else float(t[win][out[-1]] - t_step)
-    return float(np.max(dev)), recovery
-
-
-def rms_error(t, y, t_step, t_end, target):
-    win = (np.asarray(t) >= t_step) & (np.asarray(t) <= t_end)
-    if not win.any():
-        return math.nan
-    e = target - np.asarray(y)[win]
-    return float(math.sqrt(np.mean(e * e)))
 
 
 # --------------------------------------------------------------------------------------------
@@ -153,27 +58,6 @@ class Run:
         self.saturated = None  # bool per step (any axis or rotor saturated), None if not recorded
         self.v_ad = None       # (N, 3) adaptive vector, None if not recorded
         self.sources = {}      # where each command came from
-
-
-def _split_topics(bag, ns):
-    """Maps topic base name -> full topic name in namespace `ns` (or the only namespace)."""
-    info = bag.get_type_and_topic_info().topics
-    by_ns = {}
-    for full in info:
-        head, _, base = full.rpartition("/")
-        by_ns.setdefault(head if head else "/", {})[base] = full
-    if ns is not None:
-        key = "/" + ns.strip("/") if ns.strip("/") else "/"
-        if key not in by_ns:
-            raise SystemExit("analyze: namespace %s not in bag (have %s)" % (key, sorted(by_ns)))
-        return by_ns[key]
-    with_state = [k for k, v in by_ns.items() if "state" in v]
-    if len(with_state) > 1:
-        raise SystemExit("analyze: several vehicles in the bag (%s): choose one with --ns"
-                         % ", ".join(sorted(with_state)))
-    if not with_state:
-        raise SystemExit("analyze: no `state` topic in the bag")
-    return by_ns[with_state[0]]
 
 
 def _stamp(msg, bag_time):
@@ -206,7 +90,7 @@ def load_run(path, ns=None, label=None):
 
     run = Run(label or os.path.splitext(os.path.basename(path))[0])
     with rosbag.Bag(path) as bag:
-        topics = _split_topics(bag, ns)
+        _, topics = bags.topic_map(bag, ns, "analyze")
         want = {topics[b]: b for b in ("state", "rate_status", "attitude_status", "allocation_status",
                                        "rate_setpoint", "attitude_setpoint") if b in topics}
         data = {b: [] for b in want.values()}
@@ -214,14 +98,7 @@ def load_run(path, ns=None, label=None):
             data[want[topic]].append((msg, bt))
 
     # State: first message of each step (the plant republishes a state while unanswered).
-    seen = set()
-    rows = []
-    for msg, bt in data["state"]:
-        if msg.step in seen:
-            continue
-        seen.add(msg.step)
-        rows.append(msg)
-    rows.sort(key=lambda m: m.step)
+    rows = bags.first_per_step([msg for msg, _ in data["state"]])
     if len(rows) < 2:
         raise SystemExit("analyze: %s has fewer than 2 states" % path)
     run.t = np.array([m.header.stamp.to_sec() for m in rows])
@@ -488,25 +365,24 @@ def check_steps(path, out=sys.stdout):
     steps = {}
     with rosbag.Bag(path) as bag:
         for topic, msg, _ in bag.read_messages():
-            if hasattr(msg, "step") and topic.rsplit("/", 1)[-1] not in NOT_PER_STEP:
+            if hasattr(msg, "step") and bags.base_name(topic) not in NOT_PER_STEP:
                 steps.setdefault(topic, []).append(int(msg.step))
-    states = [t for t in steps if t.rsplit("/", 1)[-1] == "state"]
+    states = [t for t in steps if bags.base_name(t) == "state"]
     if not states:
         out.write("check-steps: no state topic in %s\n" % path)
         return False
     ok = True
     rows = [("topic", "messages", "steps", "first", "last", "missing", "resent", "extra", "result")]
     for state in sorted(states):
-        ns = state.rsplit("/", 1)[0]
+        ns = bags.namespace(state)
         streamed = [state]
-        for topic in sorted(t for t in steps if t.rsplit("/", 1)[0] == ns and t != state):
-            if len(set(steps[topic])) < 2:
+        for topic in sorted(t for t in steps if bags.namespace(t) == ns and t != state):
+            if not bags.is_streamed(topic, steps[topic]):
                 rows.append((topic, len(steps[topic]), len(set(steps[topic])), "-", "-", "-", "-", "-",
                              "not streamed"))
             else:
                 streamed.append(topic)
-        lo = max(min(steps[t]) for t in streamed)
-        hi = min(max(steps[t]) for t in streamed)
+        lo, hi = bags.common_window({t: steps[t] for t in streamed})
         state_count = collections.Counter(steps[state])
         for topic in streamed:
             s = steps[topic]
@@ -578,6 +454,3 @@ def main(argv=None):
             sys.stdout.write("wrote %s\n" % f)
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -15,6 +15,8 @@ import os
 
 import yaml
 
+from hexa_bringup import airframe, trajectory
+
 MODES = ("rate", "attitude", "position")
 
 # topic -> control mode whose entry point it is (None: valid in every mode)
@@ -214,12 +216,14 @@ def _expand_circle(origin, where, index, time, raw, circle):
     if count > MAX_CIRCLE_EVENTS:
         _fail(origin, where, "circle expands to %d setpoints (more than %d): lower 'rate'"
               % (count, MAX_CIRCLE_EVENTS))
+    # The points are hexa_control::CircleTrajectory's (the position controller's circle), at
+    # phase 2 pi t / period: x = cx + r cos, y = cy + r sin, z = cz (trajectory.circle_positions).
+    times = [i / rate for i in range(count + 1)]
+    points = trajectory.circle_positions((cx, cy, cz), radius, period, times)
     events = []
-    for i in range(count + 1):
-        t = i / rate
-        angle = 2.0 * math.pi * t / period
+    for t, (x, y, z) in zip(times, points.tolist()):
         values = dict(extra)
-        values.update(x=cx + radius * math.cos(angle), y=cy + radius * math.sin(angle), z=cz)
+        values.update(x=x, y=y, z=z)
         events.append(Event(time + t, "position_setpoint", values, index))
     return events
 
@@ -314,12 +318,11 @@ def resolve(name, scenario_dir):
 
 
 def count_rotors(vehicle_file):
-    """Number of rotors of an airframe file (for the rotor_fault index check)."""
-    with open(vehicle_file) as f:
-        rotors = (yaml.safe_load(f) or {}).get("rotors")
-    if not isinstance(rotors, list):
-        raise ScenarioError("%s: no 'rotors' list" % vehicle_file)
-    return len(rotors)
+    """Number of rotors of an airframe (name or file; for the rotor_fault index check)."""
+    try:
+        return airframe.rotor_count(vehicle_file)
+    except (ValueError, OSError, yaml.YAMLError) as e:
+        raise ScenarioError(str(e))
 
 
 class SetpointState(object):
