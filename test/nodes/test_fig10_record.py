@@ -18,7 +18,7 @@ at the attitude stage and 4.2 s more (scenario duration 6 s), closes the recorde
    dynamic_reconfigure value in force of the Attitude and Rate stages), and the ROS plant must
    have started in the library's initial condition (hover trim at rest at the start altitude,
    checked on the recorded states before the first step). The
-   same metric code (analyze.step_metrics, = hexa_control::computeStepMetrics) is applied to both
+   same metric code (hexa_bringup.metrics: hexa_control::computeStepMetrics) is applied to both
    with each step at its onset (ROS: the step where the attitude stage first used the command,
    from attitude_status) and the window end at scenario time 6 s. Asserted equal within: rise
    time 2 ms, overshoot 0.5 percentage points, steady-state error 0.01 deg (attitude) / 2 mm
@@ -26,10 +26,10 @@ at the attitude stage and 4.2 s more (scenario duration 6 s), closes the recorde
 3. replay (hexa_bringup/scripts/replay): fresh Rate, Allocation and MotorController nodelets in
    /replay fed the recorded state + rate_setpoint reproduce torque_thrust, rotor_speed_cmd,
    motor_cmd and allocation_status bit for bit (exit 0).
+4. One metric implementation: analyze's whole table of the recorded bag computed with the C++
+   metrics equals the former Python definitions (hexa_bringup.metrics_reference) to 1e-12.
 """
 import csv
-import importlib.machinery
-import importlib.util
 import math
 import os
 import shutil
@@ -41,6 +41,8 @@ import unittest
 import numpy as np
 import rospy
 import rostest
+from hexa_bringup import airframe, analyze
+from hexa_bringup import metrics_reference
 from hexa_msgs.msg import AttitudeSetpoint
 
 import systest_common as sc
@@ -48,15 +50,6 @@ import systest_common as sc
 DEG = sc.DEG
 PER_STEP = ["state", "rate_setpoint", "torque_thrust", "rotor_speed_cmd", "motor_cmd",
             "allocation_status", "rate_status", "attitude_status"]
-
-
-def load_analyze():
-    path = sc.bringup_script("analyze")
-    loader = importlib.machinery.SourceFileLoader("hexa_analyze", path)
-    spec = importlib.util.spec_from_loader("hexa_analyze", loader)
-    mod = importlib.util.module_from_spec(spec)
-    loader.exec_module(mod)
-    return mod
 
 
 def fig10_metrics(analyze, t, roll, pitch, yaw, z, cmd_idx, t_end, z_init):
@@ -174,7 +167,15 @@ class Fig10RecordAnalyze(unittest.TestCase):
         self.check_replay(self.bag)
 
     def test_4_same_metrics_as_library(self):
-        self.compare_with_library(load_analyze(), self.bag)
+        self.compare_with_library(analyze, self.bag)
+
+    def test_5_cpp_metrics_equal_former_python(self):
+        worst, count, mismatched = metrics_reference.compare_step_tables(analyze.load_run(self.bag))
+        rospy.loginfo("analyze table, C++ metrics vs former Python: %d values, max |diff| %.3g", count, worst)
+        print("analyze table, C++ metrics vs former Python: %d values, max |diff| %.3g" % (count, worst))
+        self.assertFalse(mismatched)
+        self.assertGreater(count, 50)
+        self.assertLessEqual(worst, 1e-12)
 
     def check_analyze(self, bag):
         out = tempfile.mkdtemp(prefix="hexa_test_fig10_")
@@ -308,13 +309,10 @@ class Fig10RecordAnalyze(unittest.TestCase):
         sqrt(m g / (n c_T)), at the launch's start altitude. The recorded ROS states before the
         first step must be exactly that (a plant starting with stopped rotors sags ~56 mm and
         recovers for seconds: the altitude metrics then differ although the loops are the same)."""
-        import yaml
         s = sc.read_states(bag)
         pre = s.t < t_first_step
         self.assertGreater(pre.sum(), 100, "too few recorded states before the first step")
-        with open(rospy.get_param("/hexa/plant/vehicle_file")) as f:
-            v = yaml.safe_load(f)
-        hover = math.sqrt(v["mass"] * v["gravity"] / (len(v["rotors"]) * v["thrust_coefficient"]))
+        hover = airframe.hover_speed(rospy.get_param("/hexa/plant/vehicle_file"))
         z0 = float(rospy.get_param("/hexa/plant/initial_position")[2])
         dev = {"|z - z0| [m]": np.max(np.abs(s.pos[pre, 2] - z0)),
                "|v| [m/s]": np.max(np.abs(s.vel[pre])),
