@@ -137,6 +137,53 @@ class CircleIsTheFormula(unittest.TestCase):
             self.check(text, time, [float(v) for v in center], radius, period, turns, rate)
 
 
+class SteppedClock(object):
+    """Sim time in 1 ms plant steps, advanced only when the player waits (like a lockstep plant)."""
+
+    def __init__(self, start):
+        self.start, self.k = start, 0
+
+    def now(self):
+        return self.start + self.k * 1e-3
+
+    def sleep_until(self, t):
+        while self.now() < t:
+            self.k += 1
+
+
+class StreamedCircleIsTheFormula(unittest.TestCase):
+    def test_points_and_stamps_streamed_by_play(self):
+        # What the player publishes for circle.yaml (fields and sim time of every message) equals
+        # the same schedule with every circle point from the pre-binding formula.
+        import copy
+        import yaml
+        path = os.path.join(HERE, "..", "scenarios", "circle.yaml")
+        with open(path) as f:
+            text = f.read()
+        index, raw = [(i, e) for i, e in enumerate(yaml.safe_load(text)["events"]) if "circle" in e][0]
+        c = raw["circle"]
+        played = scenario.parse(text, path)
+        formula = copy.deepcopy(played)
+        circle = [e for e in formula.events if e.index == index]
+        for i, e in enumerate(circle):
+            angle = 2.0 * math.pi * (i / float(c["rate"])) / float(c["period"])
+            e.values.update(x=float(c["center"][0]) + float(c["radius"]) * math.cos(angle),
+                            y=float(c["center"][1]) + float(c["radius"]) * math.sin(angle),
+                            z=float(c["center"][2]))
+
+        def stream(sc):
+            out = []
+            scenario.play(sc, scenario.SetpointState(0.0, 0.0, 1.0, 0.0), SteppedClock(12.345),
+                          lambda e, values, now: out.append((e.topic, sorted(values.items()), now)))
+            return out
+
+        got, want = stream(played), stream(formula)
+        self.assertGreater(len(circle), 100)
+        self.assertEqual(len(got), len(want))
+        for k, (a, b) in enumerate(zip(got, want)):
+            self.assertEqual(a, b, "message %d" % k)
+
+
 def suite():
     return unittest.defaultTestLoader.loadTestsFromModule(sys.modules[__name__])
 
@@ -145,4 +192,4 @@ if __name__ == "__main__":
     if "--text" in sys.argv:
         sys.exit(not unittest.TextTestRunner(verbosity=2).run(suite()).wasSuccessful())
     import rosunit
-    rosunit.unitrun("hexa_bringup", "test_metrics", suite())
+    rosunit.unitrun("hexa_bringup", "test_metrics", "__main__.suite")
