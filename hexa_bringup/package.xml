@@ -12,6 +12,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <!-- hexa_bringup._native (src/python/native.cpp) exposes hexa_control's C++ to the tools. -->
   <build_depend>pybind11-dev</build_depend>
+  <build_depend>python3-dev</build_depend>
   <buildtool_depend>python3-setuptools</buildtool_depend>
 
   <depend>roscpp</depend>

@@ -19,7 +19,7 @@ import unittest
 
 import rospy
 import rostest
-import yaml
+from hexa_bringup import airframe
 from hexa_msgs.msg import PlantState, TorqueThrust
 from nodelet.srv import NodeletLoad, NodeletUnload
 
@@ -72,8 +72,7 @@ class ReplayAllocation(unittest.TestCase):
 
     def test_record_then_replay(self):
         steps = int(rospy.get_param("~steps", 1500))
-        with open(rospy.get_param("~vehicle_file")) as f:
-            vehicle = yaml.safe_load(f)
+        vehicle = airframe.load(rospy.get_param("~vehicle_file"))
         rospy.wait_for_service("/hexa/manager/load_nodelet", timeout=60)
         self.load = rospy.ServiceProxy("/hexa/manager/load_nodelet", NodeletLoad)
         unload = rospy.ServiceProxy("/hexa/manager/unload_nodelet", NodeletUnload)
