@@ -19,7 +19,8 @@ import sys
 import numpy as np
 
 from hexa_bringup import bags
-from hexa_bringup.metrics import coupling, rms_error, step_metrics  # noqa: F401 (tests use them)
+# Module-level names, so that metrics_reference.compare_step_tables can swap in the reference.
+from hexa_bringup.metrics import coupling, rms_error, step_metrics
 
 RATE_AXES = ["P", "Q", "R"]
 ATT_AXES = ["roll", "pitch", "yaw"]

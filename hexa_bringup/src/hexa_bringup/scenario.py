@@ -15,7 +15,7 @@ import os
 
 import yaml
 
-from hexa_bringup import airframe, trajectory
+from hexa_bringup import airframe
 
 MODES = ("rate", "attitude", "position")
 
@@ -218,6 +218,8 @@ def _expand_circle(origin, where, index, time, raw, circle):
               % (count, MAX_CIRCLE_EVENTS))
     # The points are hexa_control::CircleTrajectory's (the position controller's circle), at
     # phase 2 pi t / period: x = cx + r cos, y = cy + r sin, z = cz (trajectory.circle_positions).
+    # Imported here: a player without a circle loads neither numpy nor the C++ module.
+    from hexa_bringup import trajectory
     times = [i / rate for i in range(count + 1)]
     points = trajectory.circle_positions((cx, cy, cz), radius, period, times)
     events = []
