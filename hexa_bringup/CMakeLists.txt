@@ -46,17 +46,20 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 # --- hexa_bringup._native: the C++ step metrics and circle for the Python tools (pybind11) -------
 # Built next to the generated devel-space package so that `import hexa_bringup._native` works
 # from devel and install alike.
-# catkin has found Python3 (Interpreter only); pybind11 then builds with FindPython's
-# python3_add_library, which needs the Development component.
+# pybind11 follows catkin's FindPython (Python3, Interpreter only); its pybind11::module target
+# needs the Development component too.
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
 find_package(pybind11 CONFIG REQUIRED)
-# NO_EXTRAS: no LTO (its lto-wrapper warns on every link).
-pybind11_add_module(hexa_bringup_native MODULE NO_EXTRAS src/python/native.cpp)
-set_target_properties(hexa_bringup_native PROPERTIES OUTPUT_NAME _native
+# A plain MODULE library (catkin_lint understands it, unlike pybind11_add_module) with pybind11's
+# usage requirements and the Python extension's file name; no LTO (its lto-wrapper warns).
+add_library(${PROJECT_NAME}_native MODULE src/python/native.cpp)
+pybind11_extension(${PROJECT_NAME}_native)
+set_target_properties(${PROJECT_NAME}_native PROPERTIES OUTPUT_NAME _native
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
-target_include_directories(hexa_bringup_native PRIVATE ${hexa_control_INCLUDE_DIRS})
-target_link_libraries(hexa_bringup_native PRIVATE ${hexa_control_LIBRARIES})
-install(TARGETS hexa_bringup_native LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+target_include_directories(${PROJECT_NAME}_native PRIVATE ${hexa_control_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_native PRIVATE pybind11::module ${hexa_control_LIBRARIES})
+install(TARGETS ${PROJECT_NAME}_native LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
 
 # --- Python tools (run with /usr/bin/python3; their code is in the hexa_bringup package) --------
 catkin_install_python(PROGRAMS
