@@ -41,7 +41,7 @@ import unittest
 import numpy as np
 import rospy
 import rostest
-from hexa_bringup import airframe, analyze
+from hexa_bringup import airframe, analyze, bags
 from hexa_bringup import metrics_reference
 from hexa_msgs.msg import AttitudeSetpoint
 
@@ -230,8 +230,7 @@ class Fig10RecordAnalyze(unittest.TestCase):
         self.assertEqual(sorted(steps), sorted(PER_STEP), "per-step topics recorded")
         state = sorted(set(steps["state"]))
         self.assertEqual(state, list(range(state[0], state[-1] + 1)), "state steps not contiguous")
-        lo = max(min(s) for s in steps.values())
-        hi = min(max(s) for s in steps.values())
+        lo, hi = bags.common_window(steps)
         n = hi - lo + 1
         per_step = {t: collections.Counter(k for k in s if lo <= k <= hi) for t, s in steps.items()}
         republished = {k for k, c in per_step["state"].items() if c > 1}
