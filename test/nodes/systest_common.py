@@ -129,26 +129,17 @@ def read_states(bag_path, ns="/hexa"):
     """state of `ns` from a bag: arrays t, step, pos (N,3), vel, euler (N,3), omega (N,3),
     rotor_speeds (N,n); republished states (same step) appear once."""
     import rosbag
-    rows = {}
+    from hexa_bringup import bags
     with rosbag.Bag(bag_path) as bag:
-        for _, m, _ in bag.read_messages(topics=[ns + "/state"]):
-            if m.step in rows:
-                continue
-            rows[m.step] = (m.header.stamp.to_sec(),
-                            (m.position.x, m.position.y, m.position.z),
-                            (m.velocity.x, m.velocity.y, m.velocity.z),
-                            (m.euler.x, m.euler.y, m.euler.z),
-                            (m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z),
-                            tuple(m.rotor_speeds))
+        rows = bags.first_per_step(m for _, m, _ in bag.read_messages(topics=[ns + "/state"]))
     s = Series()
-    steps = sorted(rows)
-    s.step = np.array(steps, dtype=np.int64)
-    s.t = np.array([rows[k][0] for k in steps])
-    s.pos = np.array([rows[k][1] for k in steps])
-    s.vel = np.array([rows[k][2] for k in steps])
-    s.euler = np.array([rows[k][3] for k in steps])
-    s.omega = np.array([rows[k][4] for k in steps])
-    s.rotor_speeds = np.array([rows[k][5] for k in steps])
+    s.step = np.array([m.step for m in rows], dtype=np.int64)
+    s.t = np.array([m.header.stamp.to_sec() for m in rows])
+    s.pos = np.array([(m.position.x, m.position.y, m.position.z) for m in rows])
+    s.vel = np.array([(m.velocity.x, m.velocity.y, m.velocity.z) for m in rows])
+    s.euler = np.array([(m.euler.x, m.euler.y, m.euler.z) for m in rows])
+    s.omega = np.array([(m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z) for m in rows])
+    s.rotor_speeds = np.array([tuple(m.rotor_speeds) for m in rows])
     return s
 
 
