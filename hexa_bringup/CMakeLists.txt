@@ -12,6 +12,9 @@ endif()
 find_package(catkin REQUIRED COMPONENTS geometry_msgs hexa_msgs nav_msgs nodelet pluginlib rosbag
   rosbag_storage roscpp rosgraph_msgs topic_tools)
 
+# The tools' shared Python code: the hexa_bringup package in src/hexa_bringup (setup.py).
+catkin_python_setup()
+
 catkin_package(
   CATKIN_DEPENDS geometry_msgs hexa_msgs nav_msgs nodelet roscpp rosgraph_msgs topic_tools
 )
@@ -44,17 +47,31 @@ target_link_libraries(benchmark_library_loop ${hexa_control_LIBRARIES} ${hexa_al
 install(TARGETS benchmark_library_loop RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
-# --- Python tools (run with /usr/bin/python3; helper modules sit next to the scripts) -------------
+# --- hexa_bringup._native: the C++ step metrics and circle for the Python tools (pybind11) -------
+# Built next to the generated devel-space package so that `import hexa_bringup._native` works
+# from devel and install alike.
+# pybind11 follows catkin's FindPython (Python3, Interpreter only); its pybind11::module target
+# needs the Development component too.
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
+find_package(pybind11 CONFIG REQUIRED)
+# A plain MODULE library (catkin_lint understands it, unlike pybind11_add_module) with pybind11's
+# usage requirements and the Python extension's file name; no LTO (its lto-wrapper warns).
+add_library(${PROJECT_NAME}_native MODULE src/python/native.cpp)
+pybind11_extension(${PROJECT_NAME}_native)
+set_target_properties(${PROJECT_NAME}_native PROPERTIES OUTPUT_NAME _native
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+target_include_directories(${PROJECT_NAME}_native PRIVATE ${hexa_control_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_native PRIVATE pybind11::module ${hexa_control_LIBRARIES})
+install(TARGETS ${PROJECT_NAME}_native LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+
+# --- Python tools (run with /usr/bin/python3; their code is in the hexa_bringup package) --------
 catkin_install_python(PROGRAMS
   scripts/analyze
   scripts/benchmark_graph
   scripts/replay
   scripts/scenario_player
   scripts/status
-  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(FILES
-  scripts/scenario_player_core.py
-  scripts/status_core.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # The airframe files are hexa_description's (launch files find them by package).
@@ -89,6 +106,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sim_hover_processes.test)
   # Recording, analysis, replay (helper "record").
   hexa_add_pyunit(test/test_analyze.py)
+  # The C++ metrics and circle through the binding = the former Python definitions.
+  hexa_add_pyunit(test/test_metrics.py)
   add_rostest(test/test_record_bench.test)
   add_rostest(test/test_replay_allocation.test)
   add_rostest(test/test_record_sim.test)

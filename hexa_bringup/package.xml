@@ -10,6 +10,10 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <!-- hexa_bringup._native (src/python/native.cpp) exposes hexa_control's C++ to the tools. -->
+  <build_depend>pybind11-dev</build_depend>
+  <build_depend>python3-dev</build_depend>
+  <buildtool_depend>python3-setuptools</buildtool_depend>
 
   <depend>roscpp</depend>
   <depend>nodelet</depend>
@@ -33,6 +37,7 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
 
   <test_depend>hexa_description</test_depend>
   <test_depend>rostest</test_depend>
