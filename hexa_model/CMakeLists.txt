@@ -26,9 +26,9 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 # Pure library: standard library + Eigen (+ yaml-cpp for the airframe file reader). No ROS.
 add_library(${PROJECT_NAME}
+  src/lib/lockstep_scheduler.cpp
   src/lib/motor_model.cpp
   src/lib/multirotor_plant.cpp
-  src/lib/lockstep_scheduler.cpp
   src/lib/plant_inputs.cpp
   src/lib/rotation.cpp
   src/lib/timed_input_queue.cpp

@@ -28,7 +28,7 @@ class BumplessFade {
       offset_.setZero();
       return offset_;
     }
-    const Vector now = offset_;
+    Vector now = offset_;
     if (std::isfinite(dt) && dt > 0.0) {
       offset_ *= std::exp(-dt / tau);
       if (offset_.cwiseAbs().maxCoeff() < 1e-12) offset_.setZero();

@@ -52,8 +52,8 @@ class ControllerSet {
     restart_ = other.restart_;
     return *this;
   }
-  ControllerSet(ControllerSet&&) = default;
-  ControllerSet& operator=(ControllerSet&&) = default;
+  ControllerSet(ControllerSet&&) noexcept = default;
+  ControllerSet& operator=(ControllerSet&&) noexcept = default;
 
   // Makes `name` the active controller; when it changes, the next takeRestart() is true.
   // Throws std::invalid_argument for a name not in the set.

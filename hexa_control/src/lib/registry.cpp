@@ -77,6 +77,7 @@ const Entry& entry(const std::vector<Entry>& entries, const std::string& name, c
 template <class Entry>
 std::vector<std::string> names(const std::vector<Entry>& entries) {
   std::vector<std::string> out;
+  out.reserve(entries.size());
   for (const Entry& e : entries) out.push_back(e.name);
   return out;
 }
@@ -117,6 +118,7 @@ void resetRateAdaptation(RateController& c) {
 
 ControllerSet<AttitudeController> makeAttitudeControllerSet(const AttitudeSettings& s) {
   std::vector<std::unique_ptr<AttitudeController>> all;
+  all.reserve(attitudeEntries().size());
   for (const AttitudeEntry& e : attitudeEntries()) all.push_back(e.make(s));
   ControllerSet<AttitudeController> set(std::move(all));
   set.select(s.controller);
@@ -126,6 +128,7 @@ ControllerSet<AttitudeController> makeAttitudeControllerSet(const AttitudeSettin
 
 ControllerSet<RateController> makeRateControllerSet(const RateModel& model, const RateSettings& s) {
   std::vector<std::unique_ptr<RateController>> all;
+  all.reserve(rateEntries().size());
   for (const RateEntry& e : rateEntries()) all.push_back(e.make(model, s));
   ControllerSet<RateController> set(std::move(all));
   set.select(s.controller);

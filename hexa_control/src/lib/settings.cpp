@@ -41,10 +41,11 @@ SettingField<S> flag(const char* name, Ref ref) {
 // A field with its own reader and writer (one cfg field feeding two gains, an enum, a limit
 // whose "none" is 0 in the cfg).
 template <class S, class Get, class Set>
-SettingField<S> custom(const char* name, Get get, Set set, std::vector<std::string> choices = {}) {
+SettingField<S> custom(const char* name, Get get, Set set,
+                       const std::vector<std::string>& choices = {}) {
   SettingField<S> f;
   f.name = name;
-  f.choices = std::move(choices);
+  f.choices = choices;
   f.get = [get](const S& s) -> SettingValue { return get(s); };
   f.set = std::move(set);
   f.default_value = f.get(S{});
