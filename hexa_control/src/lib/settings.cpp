@@ -16,26 +16,26 @@ const char* kindName(std::size_t index) {
   return index < 3 ? kNames[index] : "?";
 }
 
-// A double field read and written through one member reference.
-template <class S, class Ref>
-SettingField<S> number(const char* name, Ref ref) {
+// A field of type T (double or bool) read and written through one member reference.
+template <class T, class S, class Ref>
+SettingField<S> member(const char* name, Ref ref) {
   SettingField<S> f;
   f.name = name;
   // Reading through the non-const reference only; nothing is written.
   f.get = [ref](const S& s) -> SettingValue { return ref(const_cast<S&>(s)); };
-  f.set = [ref](S& s, const SettingValue& v) { ref(s) = std::get<double>(v); };
+  f.set = [ref](S& s, const SettingValue& v) { ref(s) = std::get<T>(v); };
   f.default_value = f.get(S{});
   return f;
 }
 
 template <class S, class Ref>
+SettingField<S> number(const char* name, Ref ref) {
+  return member<double, S>(name, ref);
+}
+
+template <class S, class Ref>
 SettingField<S> flag(const char* name, Ref ref) {
-  SettingField<S> f;
-  f.name = name;
-  f.get = [ref](const S& s) -> SettingValue { return ref(const_cast<S&>(s)); };
-  f.set = [ref](S& s, const SettingValue& v) { ref(s) = std::get<bool>(v); };
-  f.default_value = f.get(S{});
-  return f;
+  return member<bool, S>(name, ref);
 }
 
 // A field with its own reader and writer (one cfg field feeding two gains, an enum, a limit
