@@ -9,15 +9,16 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS geometry_msgs hexa_msgs nav_msgs nodelet pluginlib roscpp
-  rosgraph_msgs std_msgs tf2_ros)
+find_package(catkin REQUIRED COMPONENTS dynamic_reconfigure geometry_msgs hexa_msgs nav_msgs nodelet
+  pluginlib roscpp rosgraph_msgs std_msgs tf2_ros)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}
-  CATKIN_DEPENDS geometry_msgs hexa_msgs nav_msgs nodelet roscpp rosgraph_msgs std_msgs tf2_ros
+  CATKIN_DEPENDS dynamic_reconfigure geometry_msgs hexa_msgs nav_msgs nodelet roscpp rosgraph_msgs
+    std_msgs tf2_ros
   DEPENDS EIGEN3
 )
 

@@ -12,6 +12,7 @@
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>roscpp</depend>
+  <depend>dynamic_reconfigure</depend>  <!-- include/hexa_model/ros/reconfigure_server.h -->
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>hexa_msgs</depend>

@@ -59,6 +59,14 @@ class Harness {
 
   static ros::Time stampOf(std::uint64_t step) { return ros::Time(100.0 + step * kDt); }
 
+  // The first state of a test that does not follow the previous test's last step: the lockstep
+  // stages refuse a state that jumps ahead until the plant republishes it (its lockstep timeout),
+  // as a plant restarted at another step would; here the republish is sent at once.
+  void restartAt(std::uint64_t step) {
+    publishState(step);
+    publishState(step);
+  }
+
   void publishState(std::uint64_t step) {
     auto s = boost::make_shared<hexa_msgs::PlantState>();
     s->header.stamp = stampOf(step);
@@ -209,7 +217,7 @@ TEST_F(AllocationNodelets, BadDemandsNeverReachTheMotors) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   std::uint64_t k = 300;
-  h.publishState(k);
+  h.restartAt(k);
   h.publishDemand(k, kHover, 0.2, 0.0, 0.0);  // last valid demand
   ASSERT_TRUE(h.waitForStep(k, true));
   std::vector<double> valid;
@@ -256,7 +264,11 @@ TEST_F(AllocationNodelets, BadSpeedCommandsAreReplacedNotForwarded) {
   std::uint64_t k = 400;
   for (const auto& speeds : bad) {
     ++k;
-    h.publishState(k);
+    if (k == 401) {
+      h.restartAt(k);
+    } else {
+      h.publishState(k);
+    }
     auto m = speeds;
     h.publishSpeeds(k, m);
     ASSERT_TRUE(h.waitForStep(k, false)) << "no motor_cmd for step " << k;
@@ -288,7 +300,7 @@ TEST_F(AllocationNodelets, RotorFaultFromTopic) {
   h.publishFault(9, 0.5);  // refused: no rotor 9
   ros::WallDuration(0.5).sleep();
   const std::uint64_t k = 500;
-  h.publishState(k);
+  h.restartAt(k);
   // Zero roll torque: rotor 2 (opposite the failed one) would have to stop for zero yaw.
   h.publishDemand(k, kHover, 0.0, -0.2, 0.0);
   ASSERT_TRUE(h.waitForStep(k, true));
@@ -329,7 +341,7 @@ TEST_F(AllocationNodelets, ReconfigureShowsWhatIsInForce) {
 
   Harness& h = *harness_;
   const std::uint64_t k = 600;
-  h.publishState(k);
+  h.restartAt(k);
   h.publishDemand(k, kHover, 0.0, 0.0, 0.0);
   ASSERT_TRUE(h.waitForStep(k, true));
   std::lock_guard<std::mutex> lock(h.mutex_);
@@ -351,7 +363,11 @@ TEST_F(AllocationNodelets, ReconfigureShowsWhatIsInForce) {
 TEST_F(AllocationNodelets, OpenLoopModeStillAnswersEveryStep) {
   Harness& h = *harness_;
   for (std::uint64_t k = 700; k < 750; ++k) {
-    h.publishState(k);
+    if (k == 700) {
+      h.restartAt(k);
+    } else {
+      h.publishState(k);
+    }
     h.publishDemand(k, kHover, 0.0, 0.0, 0.0);
     ASSERT_TRUE(h.waitForStep(k, true));
   }

@@ -110,6 +110,7 @@
       <remap if="$(arg one_manager)" from="/clock" to="clock_not_used"/>
       <param name="vehicle_file" value="$(arg vehicle_file)"/>
       <param name="mode" value="$(arg motor_control)"/>
+      <param name="lockstep" value="$(arg lockstep)"/>
     </node>
 
     <node if="$(arg markers)" pkg="nodelet" type="nodelet" name="markers" output="screen"

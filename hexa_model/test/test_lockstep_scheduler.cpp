@@ -444,24 +444,27 @@ TEST(LockstepScheduler, FreeRunningDeadlineIsMetOnlyByTheAnswerToTheStateBefore)
 TEST(LockstepScheduler, FreeRunningDropsOlderCommandsAndTakesRepeats) {
   Loop loop(freeRunning(200.0));
   loop.freeTick(kT0);
-  EXPECT_EQ(loop.command(10, kT0), Match::kUse);
-  EXPECT_EQ(loop.command(9, kT0), Match::kStaleOutOfOrder);
-  EXPECT_EQ(loop.command(10, kT0), Match::kUse);
-  EXPECT_EQ(loop.command(11, kT0), Match::kUse);
+  loop.freeTick(kT0 + 60 * kMs);  // 12 steps of 5 ms
+  ASSERT_GE(loop.plant_step, 11u);
+  EXPECT_EQ(loop.command(10, kT0 + 60 * kMs), Match::kUse);
+  EXPECT_EQ(loop.command(9, kT0 + 60 * kMs), Match::kStaleOutOfOrder);
+  EXPECT_EQ(loop.command(10, kT0 + 60 * kMs), Match::kUse);
+  EXPECT_EQ(loop.command(11, kT0 + 60 * kMs), Match::kUse);
   EXPECT_EQ(loop.scheduler.staleCommands(), 1u);
   EXPECT_EQ(loop.scheduler.lastCommandStep(), 11u);
 }
 
-TEST(LockstepScheduler, FreeRunningAbsurdStepLocksOutLaterCommands) {
-  // As the nodelet always behaved: a command stamped 2^64 - 1 is newer than any other, so every
-  // later one is "out of order" and every step misses its deadline. Pinned here so that a change
-  // is a decision, not an accident.
+TEST(LockstepScheduler, FreeRunningRefusesACommandForAStateNotPublishedYet) {
+  // A command for a later step than the plant has put out cannot be an answer (forged, e.g.
+  // step 2^64 - 1). Used, it would lock every later real command out as "out of order".
   Loop loop(freeRunning(200.0));
   loop.freeTick(kT0);
-  EXPECT_EQ(loop.command(kMaxStep, kT0), Match::kUse);
-  EXPECT_EQ(loop.command(0, kT0), Match::kStaleOutOfOrder);
-  loop.freeTick(kT0 + 10 * kMs);
-  EXPECT_EQ(loop.scheduler.deadlinesMissed(), 2u);
+  EXPECT_EQ(loop.command(kMaxStep, kT0), Match::kStaleAhead);
+  EXPECT_EQ(loop.command(loop.plant_step + 1, kT0), Match::kStaleAhead);
+  EXPECT_EQ(loop.command(loop.plant_step, kT0), Match::kUse);
+  loop.freeTick(kT0 + 5 * kMs);
+  EXPECT_EQ(loop.scheduler.deadlinesMissed(), 0u);
+  EXPECT_EQ(loop.scheduler.staleCommands(), 2u);
 }
 
 TEST(LockstepScheduler, FreeRunningClockGoingBackTakesNoStep) {

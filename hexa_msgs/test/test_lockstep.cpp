@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <random>
 #include <string>
 
 #include "hexa_msgs/lockstep.h"
@@ -69,9 +71,156 @@ TEST(StateGuard, DropsOutOfOrderDuplicateAndBackwardStates) {
   EXPECT_NE(warning.find("stamp goes backwards"), std::string::npos) << warning;
   EXPECT_EQ(g.notUsed(), 3u);
   EXPECT_EQ(g.lastStep(), 10u);
+  EXPECT_EQ(g.resyncs(), 0u);
+  EXPECT_EQ(g.triage(11, at(11), "", true, warning), Use::kCompute);
+}
+
+TEST(StateGuard, LockstepRefusesAJumpAheadAndAForgedHugeStep) {
+  StateGuard g(StateGuard::Mode::kLockstep);
+  std::string warning;
+  g.accept(10, at(10));
+  EXPECT_EQ(g.triage(12, at(12), "", true, warning), Use::kDrop);
+  EXPECT_NE(warning.find("jumps ahead"), std::string::npos) << warning;
+  const std::uint64_t huge = std::numeric_limits<std::uint64_t>::max();
+  EXPECT_EQ(g.triage(huge, at(huge / 2000), "", true, warning), Use::kDrop);
+  EXPECT_EQ(g.lastStep(), 10u);  // neither advanced the stage
+  EXPECT_EQ(g.triage(11, at(11), "", true, warning), Use::kCompute);
+  EXPECT_EQ(g.accept(11, at(11)), secondsBetween(at(11), at(10)));
+  EXPECT_EQ(g.notUsed(), 2u);
+}
+
+TEST(StateGuard, FreeRunningComputesAcrossLostStates) {
+  StateGuard g(StateGuard::Mode::kFreeRunning);
+  std::string warning;
+  g.accept(10, at(10));
   // A lost state (step 11 never came): 12 is computed, dt spans both steps.
   EXPECT_EQ(g.triage(12, at(12), "", true, warning), Use::kCompute);
   EXPECT_EQ(g.accept(12, at(12)), secondsBetween(at(12), at(10)));
+  EXPECT_EQ(g.triage(12 + StateGuard::kFreeRunningMaxStepJump + 1, at(5000), "", true, warning),
+            Use::kDrop);
+}
+
+TEST(StateGuard, TheSameStateTwiceResynchronisesAfterAWedge) {
+  StateGuard g(StateGuard::Mode::kLockstep);
+  std::string warning;
+  const std::uint64_t huge = std::numeric_limits<std::uint64_t>::max();
+  // The worst case: the very first state is forged with step 2^64-1 and computed.
+  ASSERT_EQ(g.triage(huge, at(7), "", false, warning), Use::kCompute);
+  g.accept(huge, at(7));
+  // The plant's real state 3 is dropped once (it is "older")...
+  EXPECT_EQ(g.triage(3, at(3), "", true, warning), Use::kDrop);
+  // ...and its republish (the identical state) resynchronises: computed as a first state.
+  EXPECT_EQ(g.triage(3, at(3), "", true, warning), Use::kResync);
+  EXPECT_NE(warning.find("resynchronised"), std::string::npos) << warning;
+  EXPECT_TRUE(std::isnan(g.accept(3, at(3))));
+  EXPECT_EQ(g.lastStep(), 3u);
+  EXPECT_EQ(g.triage(4, at(4), "", true, warning), Use::kCompute);
+  EXPECT_EQ(g.resyncs(), 1u);
+}
+
+TEST(StateGuard, RestartedPlantIsFollowedAtItsFirstRepublish) {
+  StateGuard g(StateGuard::Mode::kLockstep);
+  std::string warning;
+  g.accept(500, at(500));
+  EXPECT_EQ(g.triage(0, at(0), "", true, warning), Use::kDrop);
+  EXPECT_EQ(g.triage(0, at(0), "", true, warning), Use::kResync);
+}
+
+TEST(StateGuard, LockstepNeedsTheIdenticalStateAStreamDoesNotConfirm) {
+  StateGuard g(StateGuard::Mode::kLockstep);
+  std::string warning;
+  g.accept(10, at(10));
+  // Two forged consecutive far-ahead states: no resync in lockstep.
+  EXPECT_EQ(g.triage(100, at(100), "", true, warning), Use::kDrop);
+  EXPECT_EQ(g.triage(101, at(101), "", true, warning), Use::kDrop);
+  // The same step with another stamp does not confirm either.
+  EXPECT_EQ(g.triage(101, at(102), "", true, warning), Use::kDrop);
+  EXPECT_EQ(g.lastStep(), 10u);
+  // A free-running stage follows a confirmed stream.
+  StateGuard f(StateGuard::Mode::kFreeRunning);
+  f.accept(5000, at(5000));
+  EXPECT_EQ(f.triage(20, at(20), "", true, warning), Use::kDrop);
+  EXPECT_EQ(f.triage(21, at(21), "", true, warning), Use::kResync);
+}
+
+TEST(StateGuard, ANonFiniteStateNeitherConfirmsNorBecomesTheCandidate) {
+  StateGuard g(StateGuard::Mode::kLockstep);
+  std::string warning;
+  g.accept(10, at(10));
+  EXPECT_EQ(g.triage(3, at(3), "", true, warning), Use::kDrop);
+  EXPECT_EQ(g.triage(3, at(3), "position not finite", true, warning), Use::kDrop);
+  EXPECT_EQ(g.triage(3, at(3), "", true, warning), Use::kResync);  // the candidate survived
+}
+
+// The property the lockstep relies on, over seeded random sequences: a plant at step k publishes
+// k (and republishes it after each timeout until answered); forgers interleave states with any
+// step (2^64-1, old, near, far ahead), stamps and duplicates. Once the forgers stop, the stage
+// computes the plant's step at the latest at the plant's first republish, and a forged state is
+// only ever computed when it was sent twice in a row or was the stage's very first state.
+TEST(StateGuard, RandomForgedSequencesNeverStallTheLockstep) {
+  std::mt19937_64 rng(20261217);
+  const std::uint64_t huge = std::numeric_limits<std::uint64_t>::max();
+  int worst_publishes_to_recover = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    StateGuard g(StateGuard::Mode::kLockstep);
+    std::string warning;
+    std::uint64_t plant = 100 + rng() % 1000;  // the plant's published step
+    // An answer carries the step it was computed for: the plant takes any answer of its step.
+    std::uint64_t last_step = huge;  // the last state delivered, from either source
+    Stamp last_stamp;
+    auto deliver = [&](std::uint64_t step, const Stamp& stamp) {
+      last_step = step;
+      last_stamp = stamp;
+      const Use use = g.triage(step, stamp, "", g.hasComputed(), warning);
+      if (use == Use::kCompute || use == Use::kResync) {
+        g.accept(step, stamp);
+        if (step == plant) ++plant;  // answered: the plant publishes the next
+        return true;
+      }
+      return false;
+    };
+    std::uint64_t last_forged = huge;
+    const int forged = 1 + static_cast<int>(rng() % 40);
+    for (int i = 0; i < forged; ++i) {
+      if (rng() % 3 == 0) {  // the plant publishes in between
+        deliver(plant, at(plant));
+        continue;
+      }
+      std::uint64_t step = 0;
+      switch (rng() % 6) {
+        case 0: step = huge; break;
+        case 1: step = huge - rng() % 5; break;
+        case 2: step = plant + 1 + rng() % 3; break;
+        case 3: step = plant > 50 ? plant - rng() % 50 : 0; break;
+        case 4: step = rng(); break;
+        default: step = last_forged; break;  // a duplicate
+      }
+      const Stamp stamp =
+          rng() % 2 ? at(step % 100000000) : Stamp{static_cast<std::int64_t>(rng() % 1000), 0};
+      const bool twice = step == last_step && stamp == last_stamp;
+      const std::uint64_t before = g.lastStep();
+      const bool had = g.hasComputed();
+      if (deliver(step, stamp)) {
+        // A forged state is computed only as the second of two identical states, as the first
+        // state, or one step after the last computed one (then it answers the plant's step).
+        EXPECT_TRUE(twice || !had || step == before + 1)
+            << "trial " << trial << ": forged step " << step << " computed after " << before;
+      }
+      last_forged = step;
+    }
+    // Forgers stop. The plant publishes its step, then republishes it after each timeout.
+    const std::uint64_t stuck_at = plant;
+    int publishes = 0;
+    while (plant == stuck_at && publishes < 10) {
+      deliver(plant, at(plant));
+      ++publishes;
+    }
+    ASSERT_GT(plant, stuck_at) << "trial " << trial << ": stalled at step " << stuck_at;
+    worst_publishes_to_recover = std::max(worst_publishes_to_recover, publishes);
+    for (int i = 0; i < 5; ++i) EXPECT_TRUE(deliver(plant, at(plant)));  // and steps on
+  }
+  // The first publish, or its one republish: one lockstep timeout plus one step at most.
+  EXPECT_LE(worst_publishes_to_recover, 2);
 }
 
 TEST(StateGuard, NonFiniteStateIsDroppedWithItsReason) {

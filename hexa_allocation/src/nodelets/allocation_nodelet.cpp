@@ -6,7 +6,6 @@
 #include <sstream>
 #include <string>
 
-#include <dynamic_reconfigure/server.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <boost/make_shared.hpp>
@@ -15,6 +14,7 @@
 
 #include "hexa_allocation/AllocationConfig.h"
 #include "hexa_allocation/control_allocator.h"
+#include "hexa_model/ros/reconfigure_server.h"
 #include "hexa_model/ros/vehicle_param.h"
 #include "hexa_msgs/AllocationStatus.h"
 #include "hexa_msgs/RotorFault.h"
@@ -67,7 +67,12 @@ class AllocationNodelet : public nodelet::Nodelet {
                               this, hints);
 
     // The server reads ~strategy / ~yaw_margin itself; the callback validates and applies.
-    reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh);
+    try {  // a non-finite start-up parameter is refused here
+      reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh, "hexa_allocation/Allocation");
+    } catch (const std::exception& e) {
+      NODELET_FATAL("%s", e.what());
+      throw;
+    }
     reconfigure_->setCallback(boost::bind(&AllocationNodelet::onReconfigure, this,
                                           boost::placeholders::_1, boost::placeholders::_2));
     NODELET_INFO("hexa_allocation/Allocation: %s, %d rotors, strategy %s, yaw_margin %.2f",
@@ -195,7 +200,7 @@ class AllocationNodelet : public nodelet::Nodelet {
         lost.empty() ? "" : "; no longer controllable:", lost.c_str());
   }
 
-  using ReconfigureServer = dynamic_reconfigure::Server<AllocationConfig>;
+  using ReconfigureServer = hexa_model::ReconfigureServer<AllocationConfig>;
 
   hexa_model::VehicleParams params_;
   Eigen::Vector4d authority_ = Eigen::Vector4d::Ones();

@@ -7,7 +7,6 @@
 
 #include <diagnostic_msgs/DiagnosticStatus.h>
 #include <diagnostic_msgs/KeyValue.h>
-#include <dynamic_reconfigure/server.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <boost/make_shared.hpp>
@@ -16,11 +15,13 @@
 
 #include "hexa_allocation/MotorControllerConfig.h"
 #include "hexa_allocation/motor_controller.h"
+#include "hexa_model/ros/reconfigure_server.h"
 #include "hexa_model/ros/vehicle_param.h"
 #include "hexa_msgs/MotorCommand.h"
 #include "hexa_msgs/PlantState.h"
 #include "hexa_msgs/RotorSpeeds.h"
 #include "hexa_msgs/conversions.h"
+#include "hexa_msgs/lockstep.h"
 #include "hexa_msgs/step_pairing.h"
 #include "hexa_msgs/topics.h"
 
@@ -49,6 +50,11 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     pnh.param("kd", g.kd, g.kd);
     pnh.param("derivative_filter", g.derivative_filter, g.derivative_filter);
     pnh.param("feedforward", g.feedforward, g.feedforward);
+    bool lockstep = true;
+    pnh.param("lockstep", lockstep, true);
+    guard_ = hexa_msgs::StateGuard(lockstep ? hexa_msgs::StateGuard::Mode::kLockstep
+                                            : hexa_msgs::StateGuard::Mode::kFreeRunning);
+    pairing_ = Pairing(kPairingCapacity, guard_.maxStepJump());
     try {
       params_ = hexa_model::loadVehicleParam(pnh);
       controller_ = std::make_unique<MotorSpeedController>(params_.motor, params_.numRotors(),
@@ -71,7 +77,12 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     status_timer_ =
         nh.createWallTimer(ros::WallDuration(1.0), &MotorControllerNodelet::publishStatus, this);
 
-    reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh);
+    try {  // a non-finite start-up parameter is refused here
+      reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh, "hexa_allocation/MotorController");
+    } catch (const std::exception& e) {
+      NODELET_FATAL("%s", e.what());
+      throw;
+    }
     reconfigure_->setCallback(boost::bind(&MotorControllerNodelet::onReconfigure, this,
                                           boost::placeholders::_1, boost::placeholders::_2));
     NODELET_INFO("hexa_allocation/MotorController: %s, %d motors, mode %s", params_.name.c_str(),
@@ -106,12 +117,21 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     // The plant republishes state k when no answer arrived in time (start-up, a lost message):
     // re-send the answer already computed for k (identical, nothing recomputed) instead of
-    // dropping the repeat and stalling the lockstep.
-    if (last_output_ && pairing_.hasPaired() && msg->step == pairing_.lastPairedStep()) {
+    // dropping the repeat and stalling the lockstep. Stale, jumping or forged states are dropped
+    // and counted; a confirmed one resynchronises (hexa_msgs::StateGuard). The stage reads only
+    // the rotor speeds, and falls back to open loop when they are unusable, so no field is bad.
+    std::string warning;
+    const auto use = guard_.triage(msg->step, hexa_msgs::Stamp{msg->header.stamp.sec,
+                                                               msg->header.stamp.nsec},
+                                   "", last_output_ != nullptr, warning);
+    if (use == hexa_msgs::StateGuard::Use::kResendAnswer) {
       ++resent_answers_;
       motor_pub_.publish(last_output_);
       return;
     }
+    if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
+    if (use == hexa_msgs::StateGuard::Use::kDrop) return;
+    if (use == hexa_msgs::StateGuard::Use::kResync) pairing_.restartAt(msg->step);  // commands of void steps
     if (auto pair = pairing_.addA(msg)) compute(*pair->first, *pair->second);
   }
 
@@ -156,12 +176,13 @@ class MotorControllerNodelet : public nodelet::Nodelet {
   void compute(const hexa_msgs::PlantState& state, const hexa_msgs::RotorSpeeds& cmd) {
     const int n = params_.numRotors();
     const Eigen::VectorXd speed_cmd = hexa_msgs::toEigen(cmd.speeds);
-    // dt = time the previous throttle was applied (sim time between paired states).
-    double dt = 0.0;
-    if (has_last_stamp_) dt = (state.header.stamp - last_stamp_).toSec();
+    if (guard_.check(state.step, {state.header.stamp.sec, state.header.stamp.nsec}) !=
+        hexa_msgs::StateGuard::Verdict::kFresh)
+      return;  // computed meanwhile
+    // dt = time the previous throttle was applied (sim time between computed states); 0 for the
+    // first one and after a resync.
+    double dt = guard_.accept(state.step, {state.header.stamp.sec, state.header.stamp.nsec});
     if (!std::isfinite(dt) || dt < 0.0) dt = 0.0;
-    last_stamp_ = state.header.stamp;
-    has_last_stamp_ = true;
 
     Eigen::VectorXd throttle;
     const bool measured_ok = static_cast<int>(state.rotor_speeds.size()) == n &&
@@ -214,23 +235,24 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     kv("rejected_commands", std::to_string(rejected_commands_));
     kv("clamped_commands", std::to_string(clamped_commands_));
     kv("open_loop_fallbacks", std::to_string(open_loop_fallbacks_));
-    kv("dropped_states", std::to_string(pairing_.droppedA()));
+    kv("dropped_states", std::to_string(guard_.notUsed() - resent_answers_ + pairing_.droppedA()));
+    kv("resyncs", std::to_string(guard_.resyncs()));
     kv("dropped_commands", std::to_string(pairing_.droppedB()));
     kv("resent_answers", std::to_string(resent_answers_));
     status_pub_.publish(s);
   }
 
-  using ReconfigureServer = dynamic_reconfigure::Server<MotorControllerConfig>;
+  using ReconfigureServer = hexa_model::ReconfigureServer<MotorControllerConfig>;
 
   hexa_model::VehicleParams params_;
   std::mutex mutex_;  // guards everything below
   std::unique_ptr<MotorSpeedController> controller_;
+  static constexpr std::size_t kPairingCapacity = 16;
+  hexa_msgs::StateGuard guard_;
   Pairing pairing_;
   hexa_msgs::MotorCommand::ConstPtr last_output_;  // answer of the last computed step
   std::uint64_t resent_answers_ = 0;               // republished states answered again
   Eigen::VectorXd last_valid_speeds_;
-  ros::Time last_stamp_;
-  bool has_last_stamp_ = false;
   std::uint64_t steps_ = 0, rejected_commands_ = 0, clamped_commands_ = 0, open_loop_fallbacks_ = 0;
 
   ros::Publisher motor_pub_, status_pub_;

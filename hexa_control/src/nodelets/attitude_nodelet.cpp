@@ -54,6 +54,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
       limits_ = nc::readSetpointLimits(pnh, max_total_thrust_);
       pnh.param("setpoint_stream", setpoint_stream_, false);
       pnh.param("lockstep", lockstep_, true);
+      guard_ = nc::makeStateGuard(lockstep_);
       max_dt_ = nc::readMaxDt(pnh);
       initial_altitude_ = nc::readInitialAltitude(pnh, limits_);
       body_frame_ = nc::readBodyFrame(pnh);
@@ -118,8 +119,9 @@ class AttitudeNodelet : public nodelet::Nodelet {
                                                     last_output_ != nullptr, warning);
     if (use == nc::StateGuard::Use::kResendAnswer)
       rate_pub_.publish(last_output_);  // not recomputed
-    if (use == nc::StateGuard::Use::kDrop) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
-    if (use != nc::StateGuard::Use::kCompute) return;
+    if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
+    if (use == nc::StateGuard::Use::kResync) pairing_.restartAt(msg->step);  // setpoints of void steps
+    if (!nc::computes(use)) return;
     if (setpoint_stream_ && lockstep_) {
       if (auto pair = pairing_.addA(msg)) compute(pair->first, pair->second);
       return;
@@ -197,8 +199,8 @@ class AttitudeNodelet : public nodelet::Nodelet {
         hexa_msgs::toVector3Msg(y.head<3>() - hexa_msgs::toEigen(x.angular_velocity));
     status->altitude_error = out.altitude ? out.altitude->error : 0.0;
     status->thrust = y(3);
-    status->rejected_setpoints = rejected_setpoints_;
-    status->stale_states = guard_.notUsed();
+    status->rejected_setpoints = rejected_setpoints_ + pairing_.droppedB();
+    status->stale_states = guard_.notUsed() + pairing_.droppedA();
     status->late_setpoints = timing_.late();
     status_pub_.publish(status);
   }

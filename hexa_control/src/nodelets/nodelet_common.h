@@ -175,6 +175,16 @@ inline StateGuard::Use triageState(StateGuard& guard, const hexa_msgs::PlantStat
   return guard.triage(s.step, stampOf(s.header.stamp), bad, have_answer, warning);
 }
 
+// A state the stage computes (fresh, or resynchronising after a wedge: see StateGuard).
+inline bool computes(StateGuard::Use use) {
+  return use == StateGuard::Use::kCompute || use == StateGuard::Use::kResync;
+}
+
+// The guard for the stage's ~lockstep.
+inline StateGuard makeStateGuard(bool lockstep) {
+  return StateGuard(lockstep ? StateGuard::Mode::kLockstep : StateGuard::Mode::kFreeRunning);
+}
+
 inline bool isFresh(const StateGuard& guard, const hexa_msgs::PlantState& s) {
   return guard.check(s.step, stampOf(s.header.stamp)) == StateGuard::Verdict::kFresh;
 }

@@ -93,6 +93,7 @@ class PositionNodelet : public nodelet::Nodelet {
       if (!(std::isfinite(max_horizontal_) && max_horizontal_ > 0.0))
         throw std::invalid_argument("~max_horizontal_setpoint must be finite and > 0 m");
       pnh.param("lockstep", lockstep_, true);
+      guard_ = nc::makeStateGuard(lockstep_);
       world_frame_ = hexa_msgs::topics::kWorldFrame;
       body_frame_ = nc::readBodyFrame(pnh);
       const PositionSettings defaults = withDerived(PositionSettings());
@@ -222,8 +223,8 @@ class PositionNodelet : public nodelet::Nodelet {
         nc::triageState(guard_, *msg, /*reads_orientation=*/true, last_output_ != nullptr, warning);
     if (use == nc::StateGuard::Use::kResendAnswer)
       attitude_pub_.publish(last_output_);  // not recomputed
-    if (use == nc::StateGuard::Use::kDrop) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
-    if (use != nc::StateGuard::Use::kCompute) return;
+    if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
+    if (!nc::computes(use)) return;
     compute(*msg);
   }
 

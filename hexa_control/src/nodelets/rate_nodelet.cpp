@@ -59,6 +59,7 @@ class RateNodelet : public nodelet::Nodelet {
       limits_ = nc::readSetpointLimits(pnh, max_total_thrust_);
       pnh.param("setpoint_stream", setpoint_stream_, false);
       pnh.param("lockstep", lockstep_, true);
+      guard_ = nc::makeStateGuard(lockstep_);
       pnh.param("use_allocation_feedback", use_allocation_feedback_, true);
       max_dt_ = nc::readMaxDt(pnh);
       initial_altitude_ = nc::readInitialAltitude(pnh, limits_);
@@ -160,8 +161,12 @@ class RateNodelet : public nodelet::Nodelet {
                                                     last_output_ != nullptr, warning);
     if (use == nc::StateGuard::Use::kResendAnswer)
       torque_pub_.publish(last_output_);  // not recomputed
-    if (use == nc::StateGuard::Use::kDrop) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
-    if (use != nc::StateGuard::Use::kCompute) return;
+    if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
+    if (use == nc::StateGuard::Use::kResync) {  // setpoints and a waiting step are void
+      pairing_.restartAt(msg->step);
+      pending_step_.reset();
+    }
+    if (!nc::computes(use)) return;
     if (setpoint_stream_ && lockstep_) {
       if (auto pair = pairing_.addA(msg)) candidate(pair->first, pair->second);
       return;
@@ -267,8 +272,8 @@ class RateNodelet : public nodelet::Nodelet {
     for (int i = 0; i < 3; ++i) status->adaptation_frozen[i] = out.law.adaptation_frozen[i];
     status->altitude_error = out.altitude ? out.altitude->error : 0.0;
     status->thrust = y(3);
-    status->rejected_setpoints = rejected_setpoints_;
-    status->stale_states = guard_.notUsed();
+    status->rejected_setpoints = rejected_setpoints_ + pairing_.droppedB();
+    status->stale_states = guard_.notUsed() + pairing_.droppedA();
     status->late_setpoints = timing_.late();
     status_pub_.publish(status);
   }

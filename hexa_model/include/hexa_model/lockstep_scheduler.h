@@ -79,6 +79,7 @@ class LockstepScheduler {
                            // answered, or held)
     kStaleOtherStep,       // lockstep: answers another state than the awaited one
     kStaleOutOfOrder,      // free-running: older than the last command used
+    kStaleAhead,           // free-running: answers a state not published yet (forged)
   };
 
   explicit LockstepScheduler(const LockstepConfig& config);

@@ -95,6 +95,10 @@ LockstepScheduler::CommandMatch LockstepScheduler::admitCommand(std::uint64_t st
     }
   } else if (have_command_ && step < last_command_step_) {
     match = CommandMatch::kStaleOutOfOrder;
+  } else if (step > step_) {
+    // Used, it would make every later real command look out of order: the plant would hold
+    // this one for good.
+    match = CommandMatch::kStaleAhead;
   }
   if (match != CommandMatch::kUse) ++stale_commands_;
   return match;

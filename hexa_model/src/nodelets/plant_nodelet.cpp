@@ -79,6 +79,11 @@ class PlantNodelet : public nodelet::Nodelet {
                             ul(step), ul(scheduler_->lastCommandStep()));
       return;
     }
+    if (match == Match::kStaleAhead) {
+      NODELET_WARN_THROTTLE(1.0, "%s for step %lu dropped: the plant is at step %lu", topic,
+                            ul(step), ul(scheduler_->step()));
+      return;
+    }
     if (match != Match::kUse) {
       NODELET_WARN_THROTTLE(1.0,
                             "%s for step %lu dropped: waiting for step %lu%s (%lu dropped so far)",

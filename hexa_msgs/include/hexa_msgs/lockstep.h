@@ -1,8 +1,8 @@
 // Lockstep rules a stage applies to the states and setpoints it receives (docs/ARCHITECTURE.md,
 // "Lockstep protocol"), ROS-free so that they are unit-tested (test/test_lockstep.cpp):
 //   - StateGuard: a state is computed once; a republish of the last computed state is answered
-//     with the cached answer; anything older, repeated or going back in time is dropped and
-//     counted;
+//     with the cached answer; anything older, repeated, going back in time or jumping ahead is
+//     dropped and counted, and a confirmed stream resynchronises the stage;
 //   - SetpointTiming: a setpoint first used at a later step than its stamp is counted as late.
 // Stamps are the (sec, nsec) pairs of the message headers, and differences are converted to
 // seconds exactly as ros::Duration::toSec() does, so results are the same bits as with ros::Time.
@@ -42,19 +42,45 @@ inline double secondsBetween(const Stamp& a, const Stamp& b) {
 }
 
 // Decides whether a state may be computed with, and gives its dt. A state is STALE when its step
-// was already computed (step <= last computed step) or its stamp goes backwards; a stale state,
-// like one with a non-finite field the stage reads, is not used (no output, nothing integrates)
-// and is counted (notUsed(), the status' stale_states).
+// was already computed (step <= last computed step) or its stamp goes backwards, and it JUMPS
+// AHEAD when its step is more than `max_step_jump` past the last computed one (in lockstep the
+// plant never publishes step k+2 before every stage answered k+1, so the lockstep stages use 1).
+// A stale or jumping state, like one with a non-finite field the stage reads, is not used (no
+// output, nothing integrates) and is counted (notUsed(), the status' stale_states).
+//
+// Recovery (RESYNC): a single message can neither advance nor wedge the stage. A state that is
+// finite but not computable becomes the candidate; when the next such state confirms it, the
+// stage forgets its history and computes the confirming state as a first state (dt NaN). In
+// lockstep only the identical state again confirms: that is how the plant's republish after its
+// lockstep timeout looks. Free-running plants never republish, so there a later step within
+// max_step_jump with a later stamp (a live stream) confirms too. So whatever came before (a
+// forged state with step 2^64-1, a replayed old one, a restarted plant), a lockstep stage follows
+// the plant again at the plant's first republish: within one lockstep timeout plus one step.
+// ROS 1 has no authentication: a forger who sends the same state twice moves the stage too, for
+// as long as it takes the plant's next republish to bring it back.
 class StateGuard {
  public:
-  enum class Verdict { kFresh, kRepeatedStep, kStampBackwards };
-  // What an arriving state is used for.
-  enum class Use { kCompute, kResendAnswer, kDrop };
+  enum class Mode {
+    kLockstep,     // the plant answers every state before the next; republishes on a timeout
+    kFreeRunning,  // the plant steps on its own clock; a stage may miss states
+  };
+  // Free-running stages may miss states when their queue overflows; 1000 steps (1 s at the
+  // plant's 1 kHz) is far beyond that, and far below a forged 2^64-1.
+  static constexpr std::uint64_t kFreeRunningMaxStepJump = 1000;
+
+  enum class Verdict { kFresh, kRepeatedStep, kStampBackwards, kJumpAhead };
+  // What an arriving state is used for. kResync: compute it after forgetting every earlier step
+  // (the caller also drops what it paired or held for those steps).
+  enum class Use { kCompute, kResync, kResendAnswer, kDrop };
+
+  explicit StateGuard(Mode mode = Mode::kLockstep)
+      : mode_(mode), max_step_jump_(mode == Mode::kLockstep ? 1 : kFreeRunningMaxStepJump) {}
 
   // Sorts an arriving state. `bad`: empty when every field the stage reads is finite, else why
-  // not. kCompute: fresh and finite. kResendAnswer: a republish of the last computed state while
-  // `have_answer` (see isRepeatOfLast). kDrop: not finite or stale, and `warning` says why (the
-  // caller logs it, throttled). Counts every state that is not kCompute.
+  // not. kCompute: fresh and finite. kResync: confirms the candidate (see the class comment).
+  // kResendAnswer: a republish of the last computed state while `have_answer` (see
+  // isRepeatOfLast). kDrop: not finite, stale or jumping ahead, and `warning` says why (the
+  // caller logs it, throttled). Counts every state that is neither kCompute nor kResync.
   Use triage(std::uint64_t step, const Stamp& stamp, const std::string& bad, bool have_answer,
              std::string& warning) {
     if (!bad.empty()) {
@@ -64,9 +90,28 @@ class StateGuard {
       return Use::kDrop;
     }
     const Verdict verdict = check(step, stamp);
-    if (verdict == Verdict::kFresh) return Use::kCompute;
+    if (verdict == Verdict::kFresh) {
+      has_candidate_ = false;
+      return Use::kCompute;
+    }
+    if (have_answer && isRepeatOfLast(step, stamp)) {
+      ++not_used_;
+      return Use::kResendAnswer;
+    }
+    if (confirmsCandidate(step, stamp)) {
+      warning = "state step " + std::to_string(step) + " resynchronised (last computed step " +
+                std::to_string(last_step_) + ", " + verdictName(verdict) +
+                "): following the plant from here; " + std::to_string(resyncs_ + 1) +
+                " resyncs so far";
+      has_last_ = false;
+      has_candidate_ = false;
+      ++resyncs_;
+      return Use::kResync;
+    }
+    has_candidate_ = true;
+    candidate_step_ = step;
+    candidate_stamp_ = stamp;
     ++not_used_;
-    if (have_answer && isRepeatOfLast(step, stamp)) return Use::kResendAnswer;
     warning = "state step " + std::to_string(step) + " not used: " + verdictName(verdict) +
               " (last computed step " + std::to_string(last_step_) + "); " +
               std::to_string(not_used_) + " stale so far";
@@ -77,11 +122,12 @@ class StateGuard {
     if (!has_last_) return Verdict::kFresh;
     if (step <= last_step_) return Verdict::kRepeatedStep;
     if (stamp < last_stamp_) return Verdict::kStampBackwards;
+    if (step - last_step_ > max_step_jump_) return Verdict::kJumpAhead;
     return Verdict::kFresh;
   }
 
   // Records the state as computed; returns dt = its stamp - the previous computed stamp (s), or
-  // NaN for the first state (the controllers then integrate nothing).
+  // NaN for the first state and after a resync (the controllers then integrate nothing).
   double accept(std::uint64_t step, const Stamp& stamp) {
     const double dt =
         has_last_ ? secondsBetween(stamp, last_stamp_) : std::numeric_limits<double>::quiet_NaN();
@@ -102,23 +148,41 @@ class StateGuard {
   bool hasComputed() const { return has_last_; }
   std::uint64_t lastStep() const { return last_step_; }
   std::uint64_t notUsed() const { return not_used_; }
+  std::uint64_t resyncs() const { return resyncs_; }
+  std::uint64_t maxStepJump() const { return max_step_jump_; }
+  Mode mode() const { return mode_; }
 
  private:
+  bool confirmsCandidate(std::uint64_t step, const Stamp& stamp) const {
+    if (!has_candidate_) return false;
+    if (step == candidate_step_) return stamp == candidate_stamp_;
+    return mode_ == Mode::kFreeRunning && step > candidate_step_ && step - candidate_step_ <= max_step_jump_ &&
+           candidate_stamp_ < stamp;
+  }
+
   static const char* verdictName(Verdict v) {
     switch (v) {
       case Verdict::kRepeatedStep:
         return "its step was already computed";
       case Verdict::kStampBackwards:
         return "its stamp goes backwards";
+      case Verdict::kJumpAhead:
+        return "its step jumps ahead";
       default:
         return "fresh";
     }
   }
 
+  Mode mode_;
+  std::uint64_t max_step_jump_;
   std::uint64_t not_used_ = 0;
+  std::uint64_t resyncs_ = 0;
   bool has_last_ = false;
   std::uint64_t last_step_ = 0;
   Stamp last_stamp_;
+  bool has_candidate_ = false;
+  std::uint64_t candidate_step_ = 0;
+  Stamp candidate_stamp_;
 };
 
 // Counts setpoints first used at a later step than their stamp says. The scenario player (in

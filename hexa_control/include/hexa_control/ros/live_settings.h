@@ -2,9 +2,10 @@
 // set, and its hand-over to the compute path (the pattern of ros_controllers' RealtimeBuffer:
 // realtime_tools is not packaged in Debian 12). Shared by the Attitude, Rate and Position nodelets.
 //
-//   - The server is built on the nodelet's private handle with its own recursive mutex; it reads
-//     every field from the parameter server at start (what launch files set), clamps it to the
-//     .cfg bounds and calls back at once.
+//   - The server (hexa_model::ReconfigureServer: dynamic_reconfigure's protocol, non-finite
+//     numbers refused) is built on the nodelet's private handle with its own recursive mutex; it
+//     reads every field from the parameter server at start (what launch files set), clamps it to
+//     the .cfg bounds and calls back at once.
 //   - The callback decodes the Config through the stage's table (config_codec.h), lets the stage
 //     complete it (`resolve`: airframe-dependent values) and check it (`validate`: throws). A
 //     refused set leaves the previous one in force and `dynparam get` shows that one.
@@ -12,6 +13,7 @@
 //     step applies it, so a step never sees half a set.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -19,11 +21,11 @@
 #include <stdexcept>
 #include <string>
 
-#include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
 #include <boost/thread/recursive_mutex.hpp>
 
 #include "hexa_control/ros/config_codec.h"
+#include "hexa_model/ros/reconfigure_server.h"
 #include "hexa_control/settings.h"
 
 namespace hexa_control {
@@ -50,7 +52,13 @@ class LiveSettings {
     who_ = std::move(who);
     hooks_ = std::move(hooks);
     compute_mutex_ = &compute_mutex;
-    server_ = std::make_shared<dynamic_reconfigure::Server<Config>>(reconfigure_mutex_, pnh);
+    try {  // a non-finite start-up parameter is refused here
+      server_ =
+          std::make_shared<hexa_model::ReconfigureServer<Config>>(reconfigure_mutex_, pnh, who_);
+    } catch (const std::exception& e) {
+      ROS_FATAL("%s", e.what());
+      throw;
+    }
     server_->setCallback([this](Config& c, uint32_t) { onReconfigure(c); });
     if (!in_force_) {
       ROS_FATAL("%s: the initial parameters were refused (see the error above)", who_.c_str());
@@ -61,6 +69,9 @@ class LiveSettings {
     pending_.reset();
     return initial;
   }
+
+  // Requests refused for a non-finite number (the codec's refusals are logged, not counted).
+  std::uint64_t refusedNonFinite() const { return server_ ? server_->refused() : 0; }
 
   // The set accepted since the last step, if any. Only under the compute mutex.
   std::optional<Settings>& pending() { return pending_; }
@@ -93,7 +104,7 @@ class LiveSettings {
   std::optional<Settings> pending_;   // guarded by *compute_mutex_
   std::optional<Settings> in_force_;  // what the server reports (reconfigure thread only)
   boost::recursive_mutex reconfigure_mutex_;
-  std::shared_ptr<dynamic_reconfigure::Server<Config>> server_;
+  std::shared_ptr<hexa_model::ReconfigureServer<Config>> server_;
 };
 
 }  // namespace hexa_control
