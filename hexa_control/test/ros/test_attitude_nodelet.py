@@ -158,7 +158,7 @@ class AttitudeNodeletTest(unittest.TestCase):
         self.assertEqual(answers[0], answers[1])
         self.assertEqual(loop.status.count(s.step), 1)
         self.assertEqual(loop.out.count(loop.step + 1), 0)
-        loop.step += 1
+        # The plant's state of that step, with its own stamp, is then computed as usual.
         _, out, status = loop.cycle()
         self.assertIsNotNone(out)
         self.assertEqual(status.stale_states, stale + 2)

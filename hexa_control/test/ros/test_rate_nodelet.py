@@ -191,7 +191,8 @@ class RateNodeletTest(unittest.TestCase):
         loop.state_pub.publish(back)
         time.sleep(0.3)
         self.assertEqual(loop.out.count(loop.step + 1), 0, "a state with a backwards stamp was used")
-        loop.step += 1  # that step number is burnt; the next fresh state has a higher one
+        # The plant's state of that step, with its own stamp, is then computed as usual (a later
+        # step would be a jump ahead, refused in lockstep).
         _, _, c = loop.cycle()
         self.assertEqual(c.stale_states, stale + 2)
         # c's dt is from b (the last computed state): one step of adaptation, not more
