@@ -39,6 +39,7 @@ install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 find_package(hexa_model REQUIRED)
 find_package(hexa_control REQUIRED)
 find_package(hexa_allocation REQUIRED)
+find_package(hexa_sim REQUIRED)
 add_executable(benchmark_library_loop src/bench/benchmark_library_loop.cpp)
 target_include_directories(benchmark_library_loop SYSTEM PRIVATE ${hexa_control_INCLUDE_DIRS}
   ${hexa_allocation_INCLUDE_DIRS} ${hexa_model_INCLUDE_DIRS})
@@ -47,7 +48,7 @@ target_link_libraries(benchmark_library_loop ${hexa_control_LIBRARIES} ${hexa_al
 install(TARGETS benchmark_library_loop RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
-# --- hexa_bringup._native: the C++ step metrics and circle for the Python tools (pybind11) -------
+# --- hexa_bringup._native: step metrics, circle and vehicle loop for the Python tools (pybind11) -
 # Built next to the generated devel-space package so that `import hexa_bringup._native` works
 # from devel and install alike.
 # pybind11 follows catkin's FindPython (Python3, Interpreter only); its pybind11::module target
@@ -56,13 +57,13 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
 find_package(pybind11 CONFIG REQUIRED)
 # A plain MODULE library (catkin_lint understands it, unlike pybind11_add_module) with pybind11's
 # usage requirements and the Python extension's file name; no LTO (its lto-wrapper warns).
-add_library(${PROJECT_NAME}_native MODULE src/python/native.cpp)
+add_library(${PROJECT_NAME}_native MODULE src/python/native.cpp src/python/vehicle_loop_py.cpp)
 pybind11_extension(${PROJECT_NAME}_native)
 set_target_properties(${PROJECT_NAME}_native PROPERTIES OUTPUT_NAME _native
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
-target_include_directories(${PROJECT_NAME}_native PRIVATE ${hexa_control_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_native PRIVATE pybind11::module ${hexa_control_LIBRARIES})
+target_include_directories(${PROJECT_NAME}_native SYSTEM PRIVATE ${hexa_sim_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_native PRIVATE pybind11::module ${hexa_sim_LIBRARIES})
 install(TARGETS ${PROJECT_NAME}_native LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
 
 # --- Python tools (run with /usr/bin/python3; their code is in the hexa_bringup package) --------

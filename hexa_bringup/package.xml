@@ -30,6 +30,8 @@
   <depend>hexa_model</depend>
   <depend>hexa_allocation</depend>
   <depend>hexa_control</depend>
+  <!-- The in-process vehicle loop (benchmark, hexa_bringup._native.VehicleLoop). -->
+  <depend>hexa_sim</depend>
   <!-- The airframe files (launch/vehicle.launch, tests, benchmark_graph). -->
   <exec_depend>hexa_description</exec_depend>
   <exec_depend>hexa_rviz</exec_depend>

@@ -64,16 +64,6 @@ if(CATKIN_ENABLE_TESTING)
       gtest_main)
     target_compile_definitions(${test_name} PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
   endforeach()
-  # Comparison tool (not a test): DI / DI without adaptation / PID on every library scenario,
-  # one table (scripts/compare_controllers.sh). Needs hexa_allocation, hence testing only.
-  add_executable(compare_controllers test/lib/compare_controllers.cpp)
-  target_include_directories(compare_controllers PRIVATE test/lib)
-  target_include_directories(compare_controllers SYSTEM PRIVATE ${hexa_allocation_INCLUDE_DIRS})
-  target_link_libraries(compare_controllers ${PROJECT_NAME} ${catkin_LIBRARIES} ${hexa_allocation_LIBRARIES})
-  target_compile_definitions(compare_controllers PRIVATE HEXA_CONFIG_DIR="${HEXA_CONFIG_DIR}")
-  install(TARGETS compare_controllers RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-  install(PROGRAMS scripts/compare_controllers.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-
   # Nodelet tests (test/ros): each *.test loads nodelets into a manager; python test nodes feed
   # synthetic states (or the real plant and allocation for the closed-loop smoke test).
   find_package(rostest REQUIRED)

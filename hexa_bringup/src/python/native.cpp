@@ -64,8 +64,13 @@ py::array_t<double> circlePositions(const std::vector<double>& center, double ra
 
 }  // namespace
 
+// vehicle_loop_py.cpp: hexa_sim::VehicleLoop.
+void bindVehicleLoop(py::module& m);
+
 PYBIND11_MODULE(_native, m) {
-  m.doc() = "C++ definitions shared by the hexa Python tools (step metrics, scenario circle)";
+  m.doc() =
+      "C++ definitions shared by the hexa Python tools (step metrics, scenario circle, vehicle "
+      "loop)";
   m.def("step_metrics", &stepMetrics, py::arg("t"), py::arg("y"), py::arg("t_step"),
         py::arg("t_end"), py::arg("target"), py::arg("settling_band"), py::arg("ss_window"),
         py::arg("initial"), "hexa_control::computeStepMetrics (initial NaN: sample at t_step)");
@@ -75,4 +80,5 @@ PYBIND11_MODULE(_native, m) {
   m.def("circle_positions", &circlePositions, py::arg("center"), py::arg("radius"),
         py::arg("period"), py::arg("phase0"), py::arg("times"),
         "hexa_control::CircleTrajectory::withPeriod(...).sample(t).position for each t");
+  bindVehicleLoop(m);
 }

@@ -31,6 +31,7 @@
 #include "hexa_control/PositionConfig.h"
 #include "hexa_control/attitude_di.h"
 #include "hexa_control/position_control.h"
+#include "hexa_control/position_stage.h"
 #include "hexa_control/ros/live_settings.h"
 #include "hexa_control/settings.h"
 #include "hexa_control/trajectory.h"
@@ -40,41 +41,6 @@
 namespace hexa_control {
 
 namespace nc = nodelet_common;
-
-struct PositionStage {
-  CascadePositionController cascade;
-  TraditionalPositionPid traditional;
-  RotationMatrixPositionController rotation;
-};
-
-struct PositionStepOutput {
-  Eigen::Vector3d y = Eigen::Vector3d::Zero();  // roll (rad), pitch (rad), thrust (N)
-  double yaw = 0.0;
-  bool valid = true;
-  bool tilt_saturated = false;
-};
-
-static PositionStepOutput runStage(PositionStage& st, const PositionSettings& s,
-                                   const PositionReference& ref, const PositionMeasurement& meas,
-                                   const Eigen::Matrix3d& attitude, double dt) {
-  PositionStepOutput out;
-  if (s.controller == "rotation_matrix") {
-    const RotationCommand c = st.rotation.update(ref, meas, dt, attitude);
-    out.y << c.roll, c.pitch, c.thrust;
-    out.yaw = c.yaw;
-    out.valid = c.valid;
-    out.tilt_saturated = c.tilt_saturated;
-  } else {
-    const EulerAttitudeCommand c = s.controller == "traditional"
-                                       ? st.traditional.update(ref, meas, dt)
-                                       : st.cascade.update(ref, meas, dt);
-    out.y << c.roll, c.pitch, c.thrust;
-    out.yaw = c.yaw;
-    out.valid = c.valid;
-    out.tilt_saturated = c.tilt_saturated;
-  }
-  return out;
-}
 
 class PositionNodelet : public nodelet::Nodelet {
  private:
@@ -95,11 +61,6 @@ class PositionNodelet : public nodelet::Nodelet {
       pnh.param("lockstep", lockstep_, true);
       world_frame_ = hexa_msgs::topics::kWorldFrame;
       body_frame_ = nc::readBodyFrame(pnh);
-      const PositionSettings defaults = withDerived(PositionSettings());
-      stage_ = std::make_unique<PositionStage>(PositionStage{
-          CascadePositionController(plant_, defaults.cascade, defaults.limits),
-          TraditionalPositionPid(plant_, defaults.traditional, defaults.limits),
-          RotationMatrixPositionController(plant_, defaults.cascade, defaults.limits)});
     } catch (const std::exception& e) {
       NODELET_FATAL("hexa_control/Position: %s", e.what());
       throw;
@@ -115,7 +76,7 @@ class PositionNodelet : public nodelet::Nodelet {
                         mutex_);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      applySettings(initial);  // the start-up values: nothing to fade from
+      stage_ = std::make_unique<PositionStage>(plant_, max_total_thrust_, initial);
     }
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     state_sub_ =
@@ -129,9 +90,7 @@ class PositionNodelet : public nodelet::Nodelet {
 
   // Fills the values that depend on the airframe (thrust limits in N).
   PositionSettings withDerived(PositionSettings s) const {
-    s.limits.thrust_min = s.thrust_min_fraction * vehicle_.mass * vehicle_.gravity;
-    s.limits.thrust_max = s.thrust_max_fraction * max_total_thrust_;
-    return s;
+    return withDerivedLimits(std::move(s), plant_, max_total_thrust_);
   }
 
   // Checks a whole new set (the table already refused unknown controller, trajectory and
@@ -144,29 +103,6 @@ class PositionNodelet : public nodelet::Nodelet {
     hexa_control::validate(s.traditional);
     CircleTrajectory(Eigen::Vector3d::Zero(), s.circle_radius, s.circle_speed, 0.0,
                      s.circle_ramp_time, 0.0);
-  }
-
-  // Gains and limits are swapped keeping every integral (setGains keeps the state); a cascade or
-  // rotation-matrix controller that becomes active starts with a cleared integral and derivative
-  // memory (its old state belongs to an old flight phase); the output jump is faded out.
-  void applySettings(const PositionSettings& s) {
-    PositionStage& st = *stage_;
-    st.cascade.setGains(s.cascade);
-    st.cascade.setLimits(s.limits);
-    st.traditional.setGains(s.traditional);
-    st.traditional.setLimits(s.limits);
-    st.rotation.setGains(s.cascade);
-    st.rotation.setLimits(s.limits);
-    if (s.controller != active_.controller) {
-      if (s.controller == "cascade") st.cascade.reset();
-      if (s.controller == "rotation_matrix") st.rotation.reset();
-    }
-    trajectory_change_ =
-        s.trajectory != active_.trajectory ||
-        (s.trajectory == "circle" &&
-         (s.circle_radius != active_.circle_radius || s.circle_speed != active_.circle_speed ||
-          s.circle_ramp_time != active_.circle_ramp_time));
-    active_ = s;
   }
 
   // ---------------------------------------------------------------- inputs
@@ -203,15 +139,13 @@ class PositionNodelet : public nodelet::Nodelet {
           bad.c_str(), static_cast<unsigned long>(rejected_setpoints_));
       return;
     }
-    if (active_.trajectory != "setpoint") {
+    if (!stage_->setTarget(SetpointTrajectory(p, yaw).sample(0.0))) {
       NODELET_WARN_THROTTLE(1.0,
                             "position_setpoint ignored: trajectory '%s' is in force (dynparam set "
                             "trajectory setpoint first)",
-                            active_.trajectory.c_str());
+                            stage_->active().trajectory.c_str());
       return;
     }
-    target_ = SetpointTrajectory(p, yaw).sample(0.0);
-    have_target_ = true;
     timing_.received(nc::stampOf(msg->header.stamp));
   }
 
@@ -232,77 +166,35 @@ class PositionNodelet : public nodelet::Nodelet {
     const double dt = nc::acceptState(guard_, x);
     const std::string late = nc::lateWarning(timing_, "position_setpoint", x);
     if (!late.empty()) NODELET_WARN_THROTTLE(1.0, "%s", late.c_str());
-    const double t = x.header.stamp.toSec();
-    if (!have_target_) {
-      target_ = SetpointTrajectory(hexa_msgs::toEigen(x.position), x.euler.z).sample(0.0);
-      have_target_ = true;
-    }
-    std::string error;
-    auto previous = nc::applyPending(
-        settings_.pending(), *stage_, active_,
-        [this](const PositionSettings& s) { applySettings(s); }, error);
-    if (!error.empty())
-      NODELET_ERROR("hexa_control/Position: settings not applied: %s", error.c_str());
-    if (trajectory_change_) {
-      trajectory_change_ = false;
-      if (active_.trajectory == "circle") {
-        // The circle passes through the current reference point, which is its phase-0 point.
-        const Eigen::Vector3d center =
-            target_.position - Eigen::Vector3d(active_.circle_radius, 0.0, 0.0);
-        circle_ =
-            std::make_unique<CircleTrajectory>(center, active_.circle_radius, active_.circle_speed,
-                                               0.0, active_.circle_ramp_time, target_.yaw);
-        circle_start_ = t;
-      } else {
-        circle_.reset();  // hold where the circle's reference was, at rest
-        target_.velocity.setZero();
-        target_.acceleration.setZero();
-      }
-    }
-    if (circle_) {
-      const TrajectorySample sample = circle_->sample(t - circle_start_);
-      if (sample.valid) target_ = sample;
-    }
-
-    PositionMeasurement meas;
-    meas.position = hexa_msgs::toEigen(x.position);
-    meas.velocity = hexa_msgs::toEigen(x.velocity);
-    meas.yaw = x.euler.z;
-    const Eigen::Matrix3d attitude =
-        hexa_msgs::toEigen(x.orientation).normalized().toRotationMatrix();
-    const PositionReference ref = target_.reference();
-
-    const PositionStepOutput out = runStage(*stage_, active_, ref, meas, attitude, dt);
-    if (previous)
-      fade_.addJump(runStage(previous->stage, previous->settings, ref, meas, attitude, dt).y -
-                    out.y);
-    Eigen::Vector3d y = out.y + fade_.take(dt, active_.bumpless_time);
-    y(0) = std::clamp(y(0), -active_.limits.tilt,
-                      active_.limits.tilt);  // the fade never exceeds the tilt limit
-    y(1) = std::clamp(y(1), -active_.limits.tilt, active_.limits.tilt);
-    y(2) = std::clamp(y(2), active_.limits.thrust_min, active_.limits.thrust_max);
-    double yaw = out.yaw;
-    if (!y.allFinite() || !std::isfinite(yaw)) {
+    PositionStageInput in;
+    in.time = x.header.stamp.toSec();
+    in.position = hexa_msgs::toEigen(x.position);
+    in.velocity = hexa_msgs::toEigen(x.velocity);
+    in.yaw = x.euler.z;
+    in.orientation = hexa_msgs::toEigen(x.orientation);
+    const PositionStageOutput out = stage_->step(in, dt, settings_.pending());
+    if (!out.settings_error.empty())
+      NODELET_ERROR("hexa_control/Position: settings not applied: %s", out.settings_error.c_str());
+    if (out.replaced_nonfinite) {
       NODELET_ERROR_THROTTLE(1.0, "non-finite position command at step %lu replaced by level hover",
                              static_cast<unsigned long>(x.step));
-      y << 0.0, 0.0, vehicle_.mass * vehicle_.gravity;
-      yaw = x.euler.z;
     }
     if (!out.valid) {
       NODELET_WARN_THROTTLE(1.0, "position controller returned its safe command at step %lu",
                             static_cast<unsigned long>(x.step));
     }
+    const double z_ref = out.reference.position.z();
 
     auto cmd = boost::make_shared<hexa_msgs::AttitudeSetpoint>();
     cmd->header.stamp = x.header.stamp;
     cmd->header.frame_id = body_frame_;
     cmd->step = x.step;
-    cmd->roll = y(0);
-    cmd->pitch = y(1);
-    cmd->yaw = hexa_model::wrapAngle(yaw);
+    cmd->roll = out.roll;
+    cmd->pitch = out.pitch;
+    cmd->yaw = out.yaw;
     cmd->thrust_mode = hexa_msgs::AttitudeSetpoint::THRUST_DIRECT;
-    cmd->thrust = y(2);
-    cmd->altitude = ref.position.z();  // informative only (THRUST_DIRECT)
+    cmd->thrust = out.thrust;
+    cmd->altitude = z_ref;  // informative only (THRUST_DIRECT)
     attitude_pub_.publish(cmd);
     last_output_ = cmd;
 
@@ -310,10 +202,10 @@ class PositionNodelet : public nodelet::Nodelet {
     status->header.stamp = x.header.stamp;
     status->header.frame_id = world_frame_;
     status->step = x.step;
-    status->controller = active_.controller;
+    status->controller = stage_->active().controller;
     status->stage = "position";
-    status->altitude_error = ref.position.z() - x.position.z;
-    status->thrust = y(2);
+    status->altitude_error = z_ref - x.position.z;
+    status->thrust = out.thrust;
     status->rejected_setpoints = rejected_setpoints_;
     status->stale_states = guard_.notUsed();
     status->late_setpoints = timing_.late();
@@ -331,17 +223,10 @@ class PositionNodelet : public nodelet::Nodelet {
   std::mutex mutex_;  // guards everything below (settings_: its pending() only)
   LiveSettings<Config, PositionSettings> settings_;
   std::unique_ptr<PositionStage> stage_;
-  PositionSettings active_;
-  bool trajectory_change_ = false;
-  BumplessFade<3> fade_;
   nc::StateGuard guard_;
   hexa_msgs::AttitudeSetpoint::ConstPtr
       last_output_;  // answer of the last computed step (re-sent on a republish)
-  TrajectorySample target_;
-  bool have_target_ = false;
   nc::SetpointTiming timing_;
-  std::unique_ptr<CircleTrajectory> circle_;
-  double circle_start_ = 0.0;
   std::uint64_t rejected_setpoints_ = 0;
 
   ros::Publisher attitude_pub_, status_pub_;

@@ -1,0 +1,97 @@
+// The position stage of the chain as a library object: what hexa_control/Position computes for one
+// state once it is accepted (the nodelet is an adapter around it; hexa_sim's in-process loop
+// chains it without ROS). Pure C++17 + Eigen.
+//
+// step():
+//   1. until the first target: the state's position and yaw (held);
+//   2. applies the settings handed over since the last step: gains and limits are swapped keeping
+//      every integral; a cascade or rotation-matrix controller that becomes active starts cleared;
+//      a change of trajectory starts the circle through the current reference point (phase 0) or
+//      holds where the circle's reference was, at rest;
+//   3. runs the active controller (cascade, traditional or rotation_matrix) and adds the output
+//      jump of a settings change to the bumpless fade;
+//   4. clamps roll/pitch to the tilt limit and the thrust to [thrust_min, thrust_max], and
+//      replaces a non-finite output by level hover at the state's yaw.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "hexa_control/bumpless_fade.h"
+#include "hexa_control/position_control.h"
+#include "hexa_control/settings.h"
+#include "hexa_control/trajectory.h"
+
+namespace hexa_control {
+
+// What the position stage reads of a state.
+struct PositionStageInput {
+  double time = 0.0;                                                // s, the state's stamp
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               // m, world ENU
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();               // m/s, world
+  double yaw = 0.0;                                                 // rad, ZYX
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body -> world
+};
+
+struct PositionStageOutput {
+  double roll = 0.0, pitch = 0.0;  // rad, clamped to the tilt limit
+  double yaw = 0.0;                // rad, wrapped to (-pi, pi]
+  double thrust = 0.0;             // N, within [thrust_min, thrust_max]
+  PositionReference reference;     // the reference flown at this step
+  bool valid = true;               // false: the controller returned its safe command
+  bool tilt_saturated = false;
+  bool replaced_nonfinite = false;  // the output was not finite: level hover instead
+  std::string settings_error;       // the handed-over settings were not applied
+};
+
+class PositionStage {
+ public:
+  // `initial` complete (thrust limits in N: see withDerivedLimits); applied like a change from
+  // the library defaults, as the nodelet starts (nothing to fade from).
+  PositionStage(const PositionPlantConstants& plant, double max_total_thrust,
+                const PositionSettings& initial);
+
+  // A position setpoint (held). Ignored, returning false, while a trajectory other than
+  // "setpoint" is in force.
+  bool setTarget(const TrajectorySample& target);
+  // dt: sim-time step (s; NaN on the first state). `pending`: settings handed over (consumed).
+  PositionStageOutput step(const PositionStageInput& in, double dt,
+                           std::optional<PositionSettings>& pending);
+  const PositionSettings& active() const { return active_; }
+
+ private:
+  struct Laws {
+    CascadePositionController cascade;
+    TraditionalPositionPid traditional;
+    RotationMatrixPositionController rotation;
+  };
+  struct Command {
+    Eigen::Vector3d y = Eigen::Vector3d::Zero();  // roll, pitch, thrust
+    double yaw = 0.0;
+    bool valid = true;
+    bool tilt_saturated = false;
+  };
+  static Command run(Laws& laws, const PositionSettings& s, const PositionReference& ref,
+                     const PositionMeasurement& meas, const Eigen::Matrix3d& attitude, double dt);
+  void apply(const PositionSettings& s);
+
+  PositionPlantConstants plant_;
+  Laws laws_;
+  PositionSettings active_;
+  bool trajectory_change_ = false;
+  BumplessFade<3> fade_;
+  TrajectorySample target_;
+  bool have_target_ = false;
+  std::optional<CircleTrajectory> circle_;
+  double circle_start_ = 0.0;
+};
+
+// The thrust limits in N from the settings' fractions: thrust_min = fraction m g, thrust_max =
+// fraction n c_T w_max^2 (what the Position nodelet's parameters resolve to).
+PositionSettings withDerivedLimits(PositionSettings s, const PositionPlantConstants& plant,
+                                   double max_total_thrust);
+
+}  // namespace hexa_control

@@ -1,0 +1,167 @@
+#include "hexa_control/position_stage.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+
+#include <hexa_model/rotation.h>
+
+namespace hexa_control {
+
+PositionSettings withDerivedLimits(PositionSettings s, const PositionPlantConstants& plant,
+                                   double max_total_thrust) {
+  s.limits.thrust_min = s.thrust_min_fraction * plant.mass * plant.gravity;
+  s.limits.thrust_max = s.thrust_max_fraction * max_total_thrust;
+  return s;
+}
+
+namespace {
+
+PositionSettings derivedDefaults(const PositionPlantConstants& plant, double max_total_thrust) {
+  return withDerivedLimits(PositionSettings(), plant, max_total_thrust);
+}
+
+}  // namespace
+
+PositionStage::PositionStage(const PositionPlantConstants& plant, double max_total_thrust,
+                             const PositionSettings& initial)
+    : plant_(plant),
+      laws_{CascadePositionController(plant, derivedDefaults(plant, max_total_thrust).cascade,
+                                      derivedDefaults(plant, max_total_thrust).limits),
+            TraditionalPositionPid(plant, derivedDefaults(plant, max_total_thrust).traditional,
+                                   derivedDefaults(plant, max_total_thrust).limits),
+            RotationMatrixPositionController(plant,
+                                             derivedDefaults(plant, max_total_thrust).cascade,
+                                             derivedDefaults(plant, max_total_thrust).limits)} {
+  apply(initial);
+}
+
+// Gains and limits are swapped keeping every integral (setGains keeps the state); a cascade or
+// rotation-matrix controller that becomes active starts with a cleared integral and derivative
+// memory (its old state belongs to an old flight phase).
+void PositionStage::apply(const PositionSettings& s) {
+  laws_.cascade.setGains(s.cascade);
+  laws_.cascade.setLimits(s.limits);
+  laws_.traditional.setGains(s.traditional);
+  laws_.traditional.setLimits(s.limits);
+  laws_.rotation.setGains(s.cascade);
+  laws_.rotation.setLimits(s.limits);
+  if (s.controller != active_.controller) {
+    if (s.controller == "cascade") laws_.cascade.reset();
+    if (s.controller == "rotation_matrix") laws_.rotation.reset();
+  }
+  trajectory_change_ =
+      s.trajectory != active_.trajectory ||
+      (s.trajectory == "circle" &&
+       (s.circle_radius != active_.circle_radius || s.circle_speed != active_.circle_speed ||
+        s.circle_ramp_time != active_.circle_ramp_time));
+  active_ = s;
+}
+
+bool PositionStage::setTarget(const TrajectorySample& target) {
+  if (active_.trajectory != "setpoint") return false;
+  target_ = target;
+  have_target_ = true;
+  return true;
+}
+
+PositionStage::Command PositionStage::run(Laws& laws, const PositionSettings& s,
+                                          const PositionReference& ref,
+                                          const PositionMeasurement& meas,
+                                          const Eigen::Matrix3d& attitude, double dt) {
+  Command out;
+  if (s.controller == "rotation_matrix") {
+    const RotationCommand c = laws.rotation.update(ref, meas, dt, attitude);
+    out.y << c.roll, c.pitch, c.thrust;
+    out.yaw = c.yaw;
+    out.valid = c.valid;
+    out.tilt_saturated = c.tilt_saturated;
+  } else {
+    const EulerAttitudeCommand c = s.controller == "traditional"
+                                       ? laws.traditional.update(ref, meas, dt)
+                                       : laws.cascade.update(ref, meas, dt);
+    out.y << c.roll, c.pitch, c.thrust;
+    out.yaw = c.yaw;
+    out.valid = c.valid;
+    out.tilt_saturated = c.tilt_saturated;
+  }
+  return out;
+}
+
+PositionStageOutput PositionStage::step(const PositionStageInput& in, double dt,
+                                        std::optional<PositionSettings>& pending) {
+  PositionStageOutput out;
+  if (!have_target_) {
+    target_ = SetpointTrajectory(in.position, in.yaw).sample(0.0);
+    have_target_ = true;
+  }
+  // The laws and settings in force before a change, for the bumpless fade.
+  std::optional<Laws> previous_laws;
+  PositionSettings previous_settings;
+  if (pending) {
+    previous_laws = laws_;
+    previous_settings = active_;
+    const bool change_before = trajectory_change_;
+    try {
+      apply(*pending);
+    } catch (const std::exception& e) {
+      out.settings_error = e.what();
+      laws_ = *previous_laws;
+      active_ = previous_settings;
+      trajectory_change_ = change_before;
+      previous_laws.reset();
+    }
+    pending.reset();
+  }
+  if (trajectory_change_) {
+    trajectory_change_ = false;
+    if (active_.trajectory == "circle") {
+      // The circle passes through the current reference point, which is its phase-0 point.
+      const Eigen::Vector3d center =
+          target_.position - Eigen::Vector3d(active_.circle_radius, 0.0, 0.0);
+      circle_.emplace(center, active_.circle_radius, active_.circle_speed, 0.0,
+                      active_.circle_ramp_time, target_.yaw);
+      circle_start_ = in.time;
+    } else {
+      circle_.reset();  // hold where the circle's reference was, at rest
+      target_.velocity.setZero();
+      target_.acceleration.setZero();
+    }
+  }
+  if (circle_) {
+    const TrajectorySample sample = circle_->sample(in.time - circle_start_);
+    if (sample.valid) target_ = sample;
+  }
+
+  PositionMeasurement meas;
+  meas.position = in.position;
+  meas.velocity = in.velocity;
+  meas.yaw = in.yaw;
+  const Eigen::Matrix3d attitude = in.orientation.normalized().toRotationMatrix();
+  const PositionReference ref = target_.reference();
+
+  const Command c = run(laws_, active_, ref, meas, attitude, dt);
+  if (previous_laws)
+    fade_.addJump(run(*previous_laws, previous_settings, ref, meas, attitude, dt).y - c.y);
+  Eigen::Vector3d y = c.y + fade_.take(dt, active_.bumpless_time);
+  // The fade never exceeds the tilt limit.
+  y(0) = std::clamp(y(0), -active_.limits.tilt, active_.limits.tilt);
+  y(1) = std::clamp(y(1), -active_.limits.tilt, active_.limits.tilt);
+  y(2) = std::clamp(y(2), active_.limits.thrust_min, active_.limits.thrust_max);
+  double yaw = c.yaw;
+  if (!y.allFinite() || !std::isfinite(yaw)) {  // cannot happen with finite inputs
+    out.replaced_nonfinite = true;
+    y << 0.0, 0.0, plant_.mass * plant_.gravity;
+    yaw = in.yaw;
+  }
+  out.roll = y(0);
+  out.pitch = y(1);
+  out.thrust = y(2);
+  out.yaw = hexa_model::wrapAngle(yaw);
+  out.reference = ref;
+  out.valid = c.valid;
+  out.tilt_saturated = c.tilt_saturated;
+  return out;
+}
+
+}  // namespace hexa_control
