@@ -33,6 +33,12 @@ if(CATKIN_ENABLE_TESTING)
   set_target_properties(fig10_library PROPERTIES EXCLUDE_FROM_ALL FALSE)
   install(TARGETS fig10_library RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
+  # The in-process vehicle loop (hexa_sim) against the golden bags, field by field and bit for bit
+  # (nodes/test_golden_loop.py; no ROS master: rosunit writes a JUnit file into test_results).
+  catkin_run_tests_target("pyunit" test_golden_loop "pyunit-test_golden_loop.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/nodes/test_golden_loop.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_golden_loop.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/nodes)
+
   # One rostest per launch/*.test (each starts sim.launch; see README.md).
   file(GLOB HEXA_SYSTEM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/launch/*.test)
   foreach(system_test ${HEXA_SYSTEM_TESTS})

@@ -10,6 +10,9 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rosunit</test_depend>
+  <test_depend>python3-rospkg</test_depend>
+  <test_depend>hexa_sim</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>rosbag</test_depend>
   <test_depend>nodelet</test_depend>
