@@ -34,17 +34,15 @@ install(TARGETS ${PROJECT_NAME}_nodelets
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
-# Library-only loop of the graph benchmark (scripts/benchmark_graph): plant, controller and
-# allocation libraries in one process, no ROS messages.
+# Library-only loop of the graph benchmark (scripts/benchmark_graph): hexa_sim's vehicle loop in
+# one process, no ROS messages.
 find_package(hexa_model REQUIRED)
 find_package(hexa_control REQUIRED)
 find_package(hexa_allocation REQUIRED)
 find_package(hexa_sim REQUIRED)
 add_executable(benchmark_library_loop src/bench/benchmark_library_loop.cpp)
-target_include_directories(benchmark_library_loop SYSTEM PRIVATE ${hexa_control_INCLUDE_DIRS}
-  ${hexa_allocation_INCLUDE_DIRS} ${hexa_model_INCLUDE_DIRS})
-target_link_libraries(benchmark_library_loop ${hexa_control_LIBRARIES} ${hexa_allocation_LIBRARIES}
-  ${hexa_model_LIBRARIES})
+target_include_directories(benchmark_library_loop SYSTEM PRIVATE ${hexa_sim_INCLUDE_DIRS})
+target_link_libraries(benchmark_library_loop ${hexa_sim_LIBRARIES})
 install(TARGETS benchmark_library_loop RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 

@@ -47,12 +47,10 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   # Comparison tool (not a test): DI / DI without adaptation / PID on every library scenario,
   # one table (scripts/compare_controllers.sh).
-  if(FALSE)
   add_executable(compare_controllers src/tools/compare_controllers.cpp)
   target_link_libraries(compare_controllers ${PROJECT_NAME} ${catkin_LIBRARIES})
   target_compile_definitions(compare_controllers
     PRIVATE HEXA_CONFIG_DIR="${hexa_description_CONFIG_DIR}")
   install(TARGETS compare_controllers RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   install(PROGRAMS scripts/compare_controllers.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-  endif()
 endif()

@@ -17,18 +17,13 @@ if(CATKIN_ENABLE_TESTING)
   find_package(hexa_model REQUIRED)
   find_package(Eigen3 REQUIRED)
 
-  # Library-level Fig. 10 loop for the ROS-vs-library comparison: hexa_control's header-only
-  # closed-loop harness (hexa_control/test/lib/closed_loop.h, same repository), flown with the
-  # scenario of hexa_bringup/scenarios/paper_fig10.yaml. The harness is to become a library of
-  # its own (issue 9, item 3); until then this test reaches into hexa_control's test tree.
-  set(HEXA_CONTROL_TEST_LIB ${CMAKE_CURRENT_SOURCE_DIR}/../hexa_control/test/lib)
+  find_package(hexa_sim REQUIRED)
+  # The in-process vehicle loop (hexa_sim) flying the scenario of
+  # hexa_bringup/scenarios/paper_fig10.yaml, for the ROS-vs-library comparison.
   add_executable(fig10_library src/fig10_library.cpp)
-  #catkin_lint: ignore_once external_directory
-  target_include_directories(fig10_library PRIVATE ${HEXA_CONTROL_TEST_LIB})
-  target_include_directories(fig10_library SYSTEM PRIVATE ${hexa_control_INCLUDE_DIRS}
-    ${hexa_model_INCLUDE_DIRS} ${hexa_allocation_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
-  target_link_libraries(fig10_library ${hexa_control_LIBRARIES} ${hexa_model_LIBRARIES}
-    ${hexa_allocation_LIBRARIES})
+  target_include_directories(fig10_library SYSTEM PRIVATE ${hexa_sim_INCLUDE_DIRS}
+    ${EIGEN3_INCLUDE_DIR})
+  target_link_libraries(fig10_library ${hexa_sim_LIBRARIES})
   target_compile_definitions(fig10_library PRIVATE HEXA_CONFIG_DIR="${hexa_description_CONFIG_DIR}")
   set_target_properties(fig10_library PROPERTIES EXCLUDE_FROM_ALL FALSE)
   install(TARGETS fig10_library RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

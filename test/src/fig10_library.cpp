@@ -1,5 +1,5 @@
-// fig10_library: the library-level closed loop of hexa_control (test/lib/closed_loop.h: the real
-// plant, allocation, motor controller and controller libraries in one deterministic loop) flown
+// fig10_library: the in-process vehicle loop (hexa_sim/closed_loop.h on hexa_sim::VehicleLoop: the
+// chain sim.launch builds, in attitude mode, in one deterministic loop) flown
 // with the Fig. 10 scenario AS WRITTEN IN hexa_bringup/scenarios/paper_fig10.yaml, so that the
 // system test can compare it with the same scenario flown through the ROS graph.
 //
@@ -33,10 +33,11 @@
 
 #include <variant>
 
-#include "closed_loop.h"
-#include "hexa_control/settings.h"
+#include <hexa_control/settings.h>
+#include <hexa_control/vehicle_model.h>
+#include <hexa_sim/closed_loop.h>
 
-using namespace hexa_control::closed_loop;
+using namespace hexa_sim::closed_loop;
 
 namespace {
 
@@ -106,7 +107,7 @@ void applyAttitude(const Settings& kv, const hexa_model::VehicleParams& vehicle,
   s.altitude = o.altitude;
   for (const auto& [key, v] : kv) {
     if (key == "max_dt")
-      s.altitude.max_dt = toDouble("attitude " + key, v);
+      o.max_dt = toDouble("attitude " + key, v);  // the loop gives every stage one ~max_dt
     else
       applySetting(hexa_control::attitudeSettingsCodec(), "attitude", s, key, v);
   }
@@ -126,7 +127,7 @@ void applyRate(const Settings& kv, LoopOptions& o, std::string& controller, bool
   s.pid = o.rate_pid;
   for (const auto& [key, v] : kv) {
     if (key == "max_dt") {
-      s.di.max_dt = s.pid.max_dt = toDouble("rate " + key, v);
+      o.max_dt = toDouble("rate " + key, v);
       continue;
     }
     applySetting(hexa_control::rateSettingsCodec(), "rate", s, key, v);

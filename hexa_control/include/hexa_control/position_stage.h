@@ -43,7 +43,8 @@ struct PositionStageOutput {
   PositionReference reference;     // the reference flown at this step
   bool valid = true;               // false: the controller returned its safe command
   bool tilt_saturated = false;
-  bool replaced_nonfinite = false;  // the output was not finite: level hover instead
+  bool acceleration_saturated = false;  // rotation_matrix: the horizontal acceleration limit
+  bool replaced_nonfinite = false;      // the output was not finite: level hover instead
   std::string settings_error;       // the handed-over settings were not applied
 };
 
@@ -73,6 +74,7 @@ class PositionStage {
     double yaw = 0.0;
     bool valid = true;
     bool tilt_saturated = false;
+    bool acceleration_saturated = false;
   };
   static Command run(Laws& laws, const PositionSettings& s, const PositionReference& ref,
                      const PositionMeasurement& meas, const Eigen::Matrix3d& attitude, double dt);

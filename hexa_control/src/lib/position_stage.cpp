@@ -76,6 +76,7 @@ PositionStage::Command PositionStage::run(Laws& laws, const PositionSettings& s,
     out.yaw = c.yaw;
     out.valid = c.valid;
     out.tilt_saturated = c.tilt_saturated;
+    out.acceleration_saturated = c.acceleration_saturated;
   } else {
     const EulerAttitudeCommand c = s.controller == "traditional"
                                        ? laws.traditional.update(ref, meas, dt)
@@ -161,6 +162,7 @@ PositionStageOutput PositionStage::step(const PositionStageInput& in, double dt,
   out.reference = ref;
   out.valid = c.valid;
   out.tilt_saturated = c.tilt_saturated;
+  out.acceleration_saturated = c.acceleration_saturated;
   return out;
 }
 

@@ -34,6 +34,7 @@
 #include <hexa_allocation/control_allocator.h>
 #include <hexa_allocation/motor_controller.h>
 #include <hexa_control/settings.h>
+#include <hexa_control/trajectory.h>
 #include <hexa_model/multirotor_plant.h>
 #include <hexa_model/plant_inputs.h>
 #include <hexa_model/vehicle_params.h>
@@ -162,6 +163,8 @@ struct StateRecord {
 };
 struct AttitudeSetpointRecord {  // position stage -> attitude stage (THRUST_DIRECT)
   double roll = 0.0, pitch = 0.0, yaw = 0.0, thrust = 0.0, altitude = 0.0;
+  // Not in the message: the position controller's saturation flags of this step.
+  bool tilt_saturated = false, acceleration_saturated = false;
 };
 struct RateSetpointRecord {  // attitude stage -> rate stage (THRUST_DIRECT)
   Eigen::Vector3d body_rate = Eigen::Vector3d::Zero();
@@ -179,7 +182,8 @@ struct AllocationRecord {
 };
 struct StepRecord {
   std::uint64_t step = 0;
-  Stamp stamp;  // of state k, carried by every answer
+  double time = 0.0;  // s, the plant's sim time of state k
+  Stamp stamp;        // of state k, carried by every answer
   StateRecord state;
   std::optional<AttitudeSetpointRecord> attitude_setpoint;  // position mode
   std::optional<ControllerStatusRecord> position_status;    // position mode
@@ -223,11 +227,29 @@ class VehicleLoop {
   void send(const PositionSetpointInput& in);
   void send(const DisturbanceInput& in);
   void send(const RotorFaultInput& in);
+  // A whole reference for the position stage (position, velocity, acceleration, yaw), held like a
+  // setpoint: what a trajectory inside the stage gives (library use; no ROS topic carries it).
+  void sendPositionReference(const hexa_control::TrajectorySample& reference);
   // New live settings (dynamic_reconfigure), used from the next step with the bumpless fade.
   // Values that come from the airframe and max_dt are filled in here.
   void reconfigure(const hexa_control::AttitudeSettings& s);
   void reconfigure(const hexa_control::RateSettings& s);
   void reconfigure(const hexa_control::PositionSettings& s);
+
+  // Library extensions, not part of the ROS graph (a loop using them is not the graph's):
+  // - called with state k before the chain computes it, e.g. to hand the position stage a
+  //   reference that depends on state k (sendPositionReference), as a trajectory inside the stage
+  //   would; it must not call runTo();
+  using StateHook = std::function<void(VehicleLoop&, std::uint64_t step, double time,
+                                       const StateRecord& state)>;
+  void beforeStep(StateHook hook) { before_step_ = std::move(hook); }
+  // - position mode: an inner loop in place of the attitude and rate stages (e.g. the SO(3) Lee
+  //   law), from the position stage's attitude setpoint to torque x, y, z (N m) and thrust (N);
+  //   dt as the stages get it (NaN at the first step).
+  using InnerLoop = std::function<Eigen::Vector4d(const StateRecord& state,
+                                                  const AttitudeSetpointRecord& setpoint,
+                                                  double dt)>;
+  void setInnerLoop(InnerLoop inner) { inner_loop_ = std::move(inner); }
 
   // Called with every computed step (e.g. to record or to trace); may be empty.
   void onStep(std::function<void(const StepRecord&)> callback) { on_step_ = std::move(callback); }
@@ -247,6 +269,8 @@ class VehicleLoop {
   bool computed_ = false;
   StepRecord last_;
   std::function<void(const StepRecord&)> on_step_;
+  StateHook before_step_;
+  InnerLoop inner_loop_;
 };
 
 // ---------------------------------------------------------------------------------- scenarios

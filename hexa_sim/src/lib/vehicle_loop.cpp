@@ -478,6 +478,12 @@ void VehicleLoop::send(const PositionSetpointInput& in) {
   c.position_timing.received(in.stamp);
 }
 
+void VehicleLoop::sendPositionReference(const hexa_control::TrajectorySample& reference) {
+  Chain& c = *chain_;
+  if (!c.position) throw std::invalid_argument("only mode position has a position stage");
+  if (!c.position->setTarget(reference)) ++c.refused.position_setpoints;
+}
+
 void VehicleLoop::send(const DisturbanceInput& in) {
   Chain& c = *chain_;
   const hm::ExternalWrenchInput wrench{in.force, in.torque};
@@ -533,9 +539,11 @@ void VehicleLoop::reconfigure(const hexa_control::PositionSettings& settings) {
 void VehicleLoop::computeStep() {
   Chain& c = *chain_;
   const Chain::State& x = c.state;
+  if (before_step_) before_step_(*this, x.step, c.plant->state().time, x.fields);
   const StateRecord& xs = x.fields;
   StepRecord r;
   r.step = x.step;
+  r.time = c.plant->state().time;
   r.stamp = x.stamp;
   r.state = xs;
 
@@ -551,8 +559,10 @@ void VehicleLoop::computeStep() {
     in.yaw = xs.euler.z();
     in.orientation = xs.orientation;
     const hc::PositionStageOutput out = c.position->step(in, dt, c.position_pending);
-    AttitudeSetpointRecord sp{out.roll, out.pitch, out.yaw, out.thrust,
-                              out.reference.position.z()};
+    AttitudeSetpointRecord sp{out.roll,   out.pitch,
+                              out.yaw,    out.thrust,
+                              out.reference.position.z(), out.tilt_saturated,
+                              out.acceleration_saturated};
     r.attitude_setpoint = sp;
     ControllerStatusRecord st;
     st.controller = c.position->active().controller;
@@ -575,7 +585,10 @@ void VehicleLoop::computeStep() {
 
   // Attitude stage (attitude_nodelet.cpp compute): rate_setpoint k.
   std::optional<RateSetpointInput> streamed_rate;
-  if (c.attitude) {
+  const bool inner = inner_loop_ && r.attitude_setpoint;
+  if (inner) {
+    r.torque_thrust = inner_loop_(xs, *r.attitude_setpoint, c.rate_guard.accept(x.step, x.stamp));
+  } else if (c.attitude) {
     if (streamed_attitude) {  // paired with state k (setpoint_stream)
       if (attitudeSetpointOk(*streamed_attitude, c.limits)) {
         c.attitude_held = *streamed_attitude;
@@ -630,7 +643,7 @@ void VehicleLoop::computeStep() {
   }
 
   // Rate stage (rate_nodelet.cpp compute): torque_thrust k, with allocation_status k-1.
-  {
+  if (!inner) {
     const bool use_feedback = config_.use_allocation_feedback && c.have_feedback &&
                               c.feedback_step + 1 == x.step;
     if (streamed_rate) {

@@ -1,6 +1,6 @@
 // compare_controllers: flies every library-level scenario (Figs. 8, 9, 10, robustness) with the
 // DI controller, DI without adaptation and the Euler PID baseline in the same deterministic loop
-// (closed_loop.h) and prints one table of metrics side by side, with the bounds.
+// (hexa_sim/closed_loop.h: the vehicle loop) and prints one table of metrics side by side, with the bounds.
 // Not a test: it never fails on a missed bound, it reports it ("FAIL" in the table).
 //
 // Usage: compare_controllers [--motor bypass|pid|ideal] [--allocator NAME] [--csv]
@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "closed_loop.h"
+#include "hexa_sim/closed_loop.h"
 
 using namespace hexa_control;
-using namespace hexa_control::closed_loop;
+using namespace hexa_sim::closed_loop;
 
 namespace {
 

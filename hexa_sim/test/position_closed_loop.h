@@ -1,14 +1,10 @@
-// Closed-loop harness of the position tests: the real plant (hexa_model::MultirotorPlant, RK4,
-// motor lag, drag), the real allocation (hexa_allocation) and the controllers of this package in
-// one deterministic loop at a fixed step (1 kHz). Header-only, for test_position_closed_loop.cpp.
-//
-// One step k (the nodelet chain's order):
-//   state k -> position controller -> (Euler angles | R_d) + thrust
-//     DI attitude loop:  Euler angles -> AttitudeDi -> rate command -> RateDi -> torque
-//     SO(3) loop:        R_d -> So3AttitudeController (Lee torque law) -> torque
-//   -> allocation (thrust, torque) -> rotor speed command -> plant step k -> k+1.
-// The rate stage gets the allocation saturation flags of step k-1; dt comes from the state
-// stamps, never from a clock.
+// Closed-loop harness of the position tests, on the in-process vehicle loop (hexa_sim
+// vehicle_loop.h) in position mode: the real plant (RK4, motor lag, drag; motor_input
+// rotor_speed), the Position stage, the allocation and, as the inner loop, either the Attitude and
+// Rate stages (DI) or the SO(3) Lee torque law (not in the ROS graph: the loop's inner-loop
+// extension). The reference of each step comes from ref(t, p) of state k (the loop's beforeStep
+// extension), i.e. as a trajectory inside the position stage. Header-only, for
+// test_position_closed_loop.cpp.
 #pragma once
 
 #include <algorithm>
@@ -22,17 +18,16 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include <hexa_allocation/control_allocator.h>
-#include <hexa_model/multirotor_plant.h>
+#include <hexa_control/attitude_di.h>
+#include <hexa_control/position_control.h>
+#include <hexa_control/rate_di.h>
+#include <hexa_control/rotation_matrix.h>
+#include <hexa_control/so3_attitude.h>
+#include <hexa_control/trajectory.h>
+#include <hexa_control/vehicle_model.h>
 #include <hexa_model/vehicle_params_io.h>
 
-#include "hexa_control/attitude_di.h"
-#include "hexa_control/position_control.h"
-#include "hexa_control/rate_di.h"
-#include "hexa_control/rotation_matrix.h"
-#include "hexa_control/so3_attitude.h"
-#include "hexa_control/trajectory.h"
-#include "hexa_control/vehicle_model.h"
+#include "hexa_sim/vehicle_loop.h"
 
 namespace hexa_control {
 namespace position_loop {
@@ -92,85 +87,52 @@ inline PositionLimits defaultLimits(const hexa_model::VehicleParams& v) {
   return l;
 }
 
-// Flies the vehicle from a hover at `start` for `duration` s, the reference given by `ref(t)`.
+// Flies the vehicle from a hover at `start` for `duration` s, the reference given by `ref(t, p)`.
 inline Trace fly(const hexa_model::VehicleParams& vehicle, const Options& o,
                  const Eigen::Vector3d& start,
                  const std::function<PositionReference(double, const Eigen::Vector3d&)>& ref,
                  double duration) {
-  hexa_model::PlantOptions po;
-  po.dt = o.dt;
-  po.drag = o.plant_drag;
-  hexa_model::MultirotorPlant plant(vehicle, po);
-  hexa_model::PlantState init;
-  init.position = start;
-  init.rotor_speeds =
-      Eigen::VectorXd::Constant(vehicle.numRotors(), hexa_model::hoverRotorSpeed(vehicle));
-  plant.reset(init);
-  plant.setRotorSpeedCommand(init.rotor_speeds);
-
-  const PositionPlantConstants constants{vehicle.mass, vehicle.gravity};
-  PositionLimits limits = o.limits;
-  if (limits.thrust_max <= 0.0) limits = defaultLimits(vehicle);
-  CascadePositionController euler_ctrl(constants, o.gains, limits);
-  RotationMatrixPositionController rm_ctrl(constants, o.gains, limits, o.construction);
-  AttitudeDi attitude(o.attitude_di);
-  RateDi rate(rateModelFromVehicle(vehicle), o.rate_di);
-  So3AttitudeController so3(
-      vehicle.inertia, So3Gains::fromBandwidth(vehicle.inertia, o.so3_bandwidth, o.so3_damping));
-  auto allocator = hexa_allocation::makeAllocator(o.allocator, vehicle);
+  hexa_sim::LoopConfig c;
+  c.vehicle = c.plant_vehicle = vehicle;
+  c.mode = hexa_sim::ControlMode::kPosition;
+  c.controller = "di";
+  c.strategy = o.allocator;
+  c.rate = 1.0 / o.dt;
+  c.initial_position = start;
+  c.motor_input = hexa_model::MotorInput::kRotorSpeed;
+  c.drag = o.plant_drag;
+  c.position.controller = o.position == PositionKind::kEulerCascade ? "cascade" : "rotation_matrix";
+  c.position.cascade = o.gains;
+  if (o.limits.thrust_max > 0.0) {
+    c.position.limits = o.limits;  // the thrust limits: the stage's fractions (defaultLimits)
+    c.position.thrust_min_fraction = o.limits.thrust_min / (vehicle.mass * vehicle.gravity);
+    c.position.thrust_max_fraction = o.limits.thrust_max / maxTotalThrust(vehicle);
+  }
+  c.attitude.di = o.attitude_di;
+  c.rate_stage.di = o.rate_di;
+  hexa_sim::VehicleLoop loop(c);
 
   Trace tr;
-  const size_t n = static_cast<size_t>(std::llround(duration / o.dt)) + 1;
-  std::array<bool, 3> saturated{{false, false, false}};
-  double previous_time = plant.state().time;
-  Eigen::Matrix3d previous_rd = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d omega_d = Eigen::Vector3d::Zero(), omega_d_dot = Eigen::Vector3d::Zero();
-  bool have_rd = false;
-  for (size_t k = 0; k < n; ++k) {
-    const hexa_model::PlantState& s = plant.state();
-    const double t = s.time;
-    const double dt = t - previous_time;  // 0 at the first step
-    previous_time = t;
-    const Eigen::Vector3d euler = s.eulerZYX();
-    const Eigen::Matrix3d r = s.orientation.toRotationMatrix();
-
-    PositionMeasurement meas;
-    meas.position = s.position;
-    meas.velocity = s.velocity;
-    meas.yaw = euler.z();
-    const PositionReference pr = ref(t, s.position);
-
-    double thrust = 0.0;
-    Eigen::Vector3d torque = Eigen::Vector3d::Zero();
-    Eigen::Vector3d euler_cmd;
-    Eigen::Matrix3d r_d;
-    bool tilt_saturated = false;
-    if (o.position == PositionKind::kEulerCascade) {
-      const EulerAttitudeCommand c = euler_ctrl.update(pr, meas, dt);
-      euler_cmd = Eigen::Vector3d(c.roll, c.pitch, c.yaw);
-      r_d = rotationFromEulerZYX(euler_cmd);
-      thrust = c.thrust;
-      tilt_saturated = c.tilt_saturated;
-    } else {
-      const RotationCommand c = rm_ctrl.update(pr, meas, dt, r);
-      euler_cmd = Eigen::Vector3d(c.roll, c.pitch, c.yaw);
-      r_d = c.rotation;
-      thrust = c.thrust;
-      tilt_saturated = c.tilt_saturated || c.acceleration_saturated;
-    }
-
-    if (o.attitude == AttitudeKind::kDi) {
-      AttitudeInput ai;
-      ai.euler_cmd = euler_cmd;
-      ai.euler = euler;
-      const Eigen::Vector3d rate_cmd = attitude.update(ai, dt).rate_cmd;
-      RateInput ri;
-      ri.rate_cmd = rate_cmd;
-      ri.rate = s.angular_velocity;
-      ri.rotor_speeds = s.rotor_speeds;
-      ri.axis_saturated = saturated;
-      torque = rate.update(ri, dt).torque;
-    } else {
+  PositionReference pr;
+  loop.beforeStep([&](hexa_sim::VehicleLoop& l, std::uint64_t, double t,
+                      const hexa_sim::StateRecord& s) {
+    pr = ref(t, s.position);
+    TrajectorySample sample;
+    sample.position = pr.position;
+    sample.velocity = pr.velocity;
+    sample.acceleration = pr.acceleration;
+    sample.yaw = pr.yaw;
+    l.sendPositionReference(sample);
+  });
+  if (o.attitude == AttitudeKind::kSo3Torque) {
+    So3AttitudeController so3(
+        vehicle.inertia, So3Gains::fromBandwidth(vehicle.inertia, o.so3_bandwidth, o.so3_damping));
+    Eigen::Matrix3d previous_rd = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d omega_d = Eigen::Vector3d::Zero(), omega_d_dot = Eigen::Vector3d::Zero();
+    bool have_rd = false;
+    loop.setInnerLoop([=](const hexa_sim::StateRecord& s,
+                          const hexa_sim::AttitudeSetpointRecord& sp, double dt) mutable {
+      const Eigen::Matrix3d r_d = rotationFromEulerZYX(Eigen::Vector3d(sp.roll, sp.pitch, sp.yaw));
       // omega_d, omega_d' of R_d by finite differences through a first-order low-pass.
       if (o.so3_rate_feedforward && have_rd && dt > 0.0) {
         const Eigen::AngleAxisd step(previous_rd.transpose() * r_d);
@@ -187,26 +149,23 @@ inline Trace fly(const hexa_model::VehicleParams& vehicle, const Options& o,
       sr.angular_velocity = omega_d;
       sr.angular_acceleration =
           o.so3_acceleration_feedforward ? omega_d_dot : Eigen::Vector3d::Zero();
-      torque = so3.torque(r, s.angular_velocity, sr).torque;
-    }
-
-    const hexa_allocation::AllocationResult ar =
-        allocator->allocate(Eigen::Vector4d(thrust, torque(0), torque(1), torque(2)));
-    saturated = {{ar.axis_saturated[hexa_allocation::kRoll],
-                  ar.axis_saturated[hexa_allocation::kPitch],
-                  ar.axis_saturated[hexa_allocation::kYaw]}};
-
-    tr.t.push_back(t);
-    tr.position.push_back(s.position);
-    tr.velocity.push_back(s.velocity);
-    tr.reference.push_back(pr.position);
-    tr.euler.push_back(euler);
-    tr.thrust.push_back(thrust);
-    tr.tilt_saturated.push_back(tilt_saturated);
-    if (k + 1 == n) break;
-    plant.setRotorSpeedCommand(ar.rotor_speeds);
-    plant.step();
+      const Eigen::Vector3d torque =
+          so3.torque(s.orientation.toRotationMatrix(), s.angular_velocity, sr).torque;
+      return Eigen::Vector4d(torque(0), torque(1), torque(2), sp.thrust);
+    });
   }
+  loop.onStep([&](const hexa_sim::StepRecord& r) {
+    tr.t.push_back(r.time);
+    tr.position.push_back(r.state.position);
+    tr.velocity.push_back(r.state.velocity);
+    tr.reference.push_back(pr.position);
+    tr.euler.push_back(r.state.euler);
+    tr.thrust.push_back(r.attitude_setpoint->thrust);
+    const bool rotation = o.position == PositionKind::kRotationMatrix;
+    tr.tilt_saturated.push_back(r.attitude_setpoint->tilt_saturated ||
+                                (rotation && r.attitude_setpoint->acceleration_saturated));
+  });
+  loop.runTo(static_cast<std::uint64_t>(std::llround(duration / o.dt)));
   return tr;
 }
 

@@ -1,4 +1,4 @@
-// Closed loop at library level (closed_loop.h): MultirotorPlant (Table 1, hexa_x_paper.yaml) +
+// Closed loop at library level (hexa_sim/closed_loop.h on the vehicle loop): MultirotorPlant (Table 1, hexa_x_paper.yaml) +
 // sequential-desaturation allocation + rotor-speed bypass with the documented motor time
 // constant T_m = 0.02 s + the DI controllers, 1 kHz. Asserts the bounds for DI with
 // adaptation; DI without adaptation and the PID baseline are printed (and sanity-checked).
@@ -6,10 +6,10 @@
 
 #include <gtest/gtest.h>
 
-#include "closed_loop.h"
+#include "hexa_sim/closed_loop.h"
 
 using namespace hexa_control;
-using namespace hexa_control::closed_loop;
+using namespace hexa_sim::closed_loop;
 
 namespace {
 

@@ -1,15 +1,11 @@
-// Closed-loop harness shared by the library-level closed-loop tests and the comparison tool
-// (compare_controllers): the real plant (hexa_model::MultirotorPlant, RK4), the real allocation
-// (hexa_allocation) and the controllers of this package in ONE deterministic loop at a fixed
-// step, plus the paper's scenarios (Figs. 8-10, robustness) and their metrics. Header-only so
-// that each test and the tool compile it directly.
+// The paper's library-level scenarios (Figs. 8-10, robustness) and their metrics, flown by the
+// in-process vehicle loop (vehicle_loop.h): the chain sim.launch builds, in rate mode (Figs. 8, 9)
+// or attitude mode (Fig. 10, disturbances), from hover trim. Used by hexa_sim's closed-loop tests,
+// the comparison tool (compare_controllers) and hexa_test's fig10_library. Header-only.
 //
-// One step k (the order of the nodelet chain, ARCHITECTURE.md):
-//   state k -> [attitude stage] -> rate command -> [rate stage] + [altitude PID] -> torque,
-//   thrust -> allocation -> rotor speeds -> motors (bypass: speed command with lag T_m, or the
-//   closed-loop MotorSpeedController) -> plant step k -> k+1.
-// The rate stage gets the allocation saturation flags of step k-1 (as the nodelet does).
-// Controllers get dt from the state stamps (state k time - state k-1 time), never wall time.
+// A scenario's command steps become whole setpoints (every axis's command in force at that time)
+// and its torque steps disturbances, played as the scenario player plays a file (play(): each
+// takes effect at the first step at or after its time); the trace holds one row per step.
 #pragma once
 
 #include <algorithm>
@@ -23,21 +19,20 @@
 
 #include <Eigen/Core>
 
-#include <hexa_allocation/control_allocator.h>
-#include <hexa_allocation/motor_controller.h>
-#include <hexa_model/multirotor_plant.h>
+#include <hexa_allocation/effectiveness.h>
+#include <hexa_control/altitude_pid.h>
+#include <hexa_control/attitude_di.h>
+#include <hexa_control/euler_pid.h>
+#include <hexa_control/rate_di.h>
+#include <hexa_control/step_metrics.h>
 #include <hexa_model/vehicle_params_io.h>
 
-#include "hexa_control/altitude_pid.h"
-#include "hexa_control/attitude_di.h"
-#include "hexa_control/euler_pid.h"
-#include "hexa_control/rate_di.h"
-#include "hexa_control/registry.h"
-#include "hexa_control/step_metrics.h"
-#include "hexa_control/vehicle_model.h"
+#include "hexa_sim/vehicle_loop.h"
 
-namespace hexa_control {
+namespace hexa_sim {
 namespace closed_loop {
+
+using namespace hexa_control;  // the gain structs and metric functions of the scenarios
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -56,9 +51,9 @@ inline std::string label(ControllerKind c) {
 }
 
 enum class MotorMode {
-  kBypass,    // rotor speed command -> plant speed target, first-order lag T_m (vehicle file)
-  kSpeedPid,  // hexa_allocation::MotorSpeedController closed-loop PID -> throttle
-  kIdeal,     // plant with ideal motors (no lag) and the bypass
+  kBypass,    // motor_input rotor_speed: the plant's speed target, first-order lag T_m
+  kSpeedPid,  // motor_control pid: hexa_allocation::MotorSpeedController PID -> throttle
+  kIdeal,     // ideal_motors (no lag) and the bypass
 };
 
 struct LoopOptions {
@@ -70,7 +65,8 @@ struct LoopOptions {
   RateDiGains rate_di;
   EulerPidAttitudeGains attitude_pid;
   RatePidGains rate_pid;
-  AltitudeGains altitude;  // thrust_max is set from the airframe unless smaller
+  AltitudeGains altitude;  // thrust_max and max_dt are set by the stages (airframe, max_dt)
+  double max_dt = kDefaultMaxDt;  // s, the stages' ~max_dt
   bool plant_drag = true;
   bool rotor_acceleration_torque = true;
 };
@@ -130,124 +126,114 @@ struct Trace {
   }
 };
 
+#ifdef HEXA_CONFIG_DIR
 inline hexa_model::VehicleParams paperVehicle() {
   return hexa_model::loadVehicleParams(std::string(HEXA_CONFIG_DIR) + "/hexa_x_paper.yaml");
 }
+#endif
 
-// The controllers of the registry (hexa_control/registry.h), as the nodelets make them.
-inline std::unique_ptr<AttitudeController> makeAttitudeController(const LoopOptions& o) {
-  AttitudeSettings s;
-  s.di = o.attitude_di;
-  s.pid = o.attitude_pid;
-  return hexa_control::makeAttitudeController(o.controller == ControllerKind::kPid ? "pid" : "di",
-                                              s);
+// The loop's configuration for `o` and `sc`: the controllers use `vehicle` (the model), the
+// plant `vehicle` with the scenario's inertia scale (model mismatch).
+inline LoopConfig loopConfig(const hexa_model::VehicleParams& vehicle, const Scenario& sc,
+                             const LoopOptions& o) {
+  LoopConfig c;
+  c.vehicle = vehicle;
+  c.plant_vehicle = vehicle;
+  c.plant_vehicle.inertia = vehicle.inertia * sc.plant_inertia_scale.asDiagonal();
+  c.mode = sc.attitude_mode ? ControlMode::kAttitude : ControlMode::kRate;
+  c.controller = o.controller == ControllerKind::kPid ? "pid" : "di";
+  c.strategy = o.allocator;
+  c.rate = 1.0 / o.dt;
+  c.initial_position = Eigen::Vector3d(0.0, 0.0, sc.initial_altitude);
+  c.motor_input = o.motor == MotorMode::kSpeedPid ? hexa_model::MotorInput::kThrottle
+                                                  : hexa_model::MotorInput::kRotorSpeed;
+  c.motor_control = "pid";
+  c.ideal_motors = o.motor == MotorMode::kIdeal;
+  c.drag = o.plant_drag;
+  c.rotor_acceleration_torque = o.rotor_acceleration_torque;
+  c.max_dt = o.max_dt;
+  c.attitude.di = o.attitude_di;
+  c.attitude.pid = o.attitude_pid;
+  c.attitude.altitude = o.altitude;
+  c.rate_stage.di = o.rate_di;
+  if (o.controller == ControllerKind::kDiNoAdaptation) c.rate_stage.di.adaptive_enabled = false;
+  c.rate_stage.pid = o.rate_pid;
+  c.rate_stage.altitude = o.altitude;
+  return c;
 }
 
-inline std::unique_ptr<RateController> makeRateController(const LoopOptions& o,
-                                                          const RateModel& model) {
-  RateSettings s;
-  s.di = o.rate_di;
-  s.pid = o.rate_pid;
-  if (o.controller == ControllerKind::kDiNoAdaptation) s.di.adaptive_enabled = false;
-  return hexa_control::makeRateController(o.controller == ControllerKind::kPid ? "pid" : "di",
-                                          model, s);
+// The scenario's steps and disturbances as the loop's timed inputs.
+inline std::vector<TimedInput> timedInputs(const Scenario& sc) {
+  std::vector<TimedInput> inputs;
+  // Assigned, not brace-initialised: GCC 12 sees the variant's other members as uninitialised.
+  auto add = [&inputs](double time, auto input) {
+    TimedInput e;
+    e.time = time;
+    e.input = std::move(input);
+    inputs.push_back(std::move(e));
+  };
+  std::vector<double> times;
+  for (const auto& s : sc.steps) times.push_back(s.time);
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  for (double t : times) {
+    const Eigen::Vector3d cmd(sc.command(0, t), sc.command(1, t), sc.command(2, t));
+    if (sc.attitude_mode) {
+      AttitudeSetpointInput a;
+      a.roll = cmd(0);
+      a.pitch = cmd(1);
+      a.yaw = cmd(2);
+      a.altitude = sc.command(3, t);
+      add(t, a);
+    } else {
+      RateSetpointInput r;
+      r.body_rate = cmd;
+      r.altitude = sc.command(3, t);
+      add(t, r);
+    }
+  }
+  for (const auto& d : sc.disturbances) {
+    DisturbanceInput in;
+    in.torque = sc.disturbance(d.time);
+    add(d.time, in);
+  }
+  std::stable_sort(inputs.begin(), inputs.end(),
+                   [](const TimedInput& a, const TimedInput& b) { return a.time < b.time; });
+  return inputs;
 }
 
-// Flies `scenario`; the controllers use `vehicle` (the model), the plant uses `vehicle` with
-// the scenario's inertia scale (model mismatch).
+// Flies `scenario` through the vehicle loop, one trace row per step over `duration`.
 inline Trace runScenario(const hexa_model::VehicleParams& vehicle, const Scenario& sc,
                          const LoopOptions& o) {
-  hexa_model::VehicleParams plant_params = vehicle;
-  plant_params.inertia = vehicle.inertia * sc.plant_inertia_scale.asDiagonal();
-  hexa_model::PlantOptions po;
-  po.dt = o.dt;
-  po.ideal_motors = o.motor == MotorMode::kIdeal;
-  po.drag = o.plant_drag;
-  po.rotor_acceleration_torque = o.rotor_acceleration_torque;
-  hexa_model::MultirotorPlant plant(plant_params, po);
-
-  hexa_model::PlantState init;
-  init.position = Eigen::Vector3d(0.0, 0.0, sc.initial_altitude);
-  init.rotor_speeds =
-      Eigen::VectorXd::Constant(vehicle.numRotors(), hexa_model::hoverRotorSpeed(vehicle));
-  plant.reset(init);
-  plant.setRotorSpeedCommand(init.rotor_speeds);
-
-  auto allocator = hexa_allocation::makeAllocator(o.allocator, vehicle);
-  // The scenarios start in flight: the speed PID gets the open-loop map as feed-forward so that
-  // its first throttle already holds the hover speed (a pure PID would start from throttle 0).
-  hexa_allocation::MotorPidGains motor_gains;
-  motor_gains.feedforward = true;
-  hexa_allocation::MotorSpeedController motor_ctrl(
-      vehicle.motor, vehicle.numRotors(), hexa_allocation::MotorControlMode::kClosedLoopPid,
-      motor_gains);
-  auto attitude = makeAttitudeController(o);
-  auto rate = makeRateController(o, rateModelFromVehicle(vehicle));
-  AltitudeGains ag = o.altitude;
-  ag.thrust_max = std::min(ag.thrust_max, maxTotalThrust(vehicle));
-  AltitudePid altitude(altitudeModelFromVehicle(vehicle), ag);
-  altitude.initializeFromThrust(vehicle.mass * vehicle.gravity, 0.0, 0.0);
-
+  VehicleLoop loop(loopConfig(vehicle, sc, o));
   Trace tr;
-  const size_t n = static_cast<size_t>(std::llround(sc.duration / o.dt)) + 1;
-  std::array<bool, 3> saturated{{false, false, false}};
-  double previous_time = plant.state().time;
-  for (size_t k = 0; k < n; ++k) {
-    const hexa_model::PlantState& s = plant.state();
-    const double t = s.time;
-    const double dt = t - previous_time;  // 0 at the first step: nothing integrates
-    previous_time = t;
-    const Eigen::Vector3d euler = s.eulerZYX();
-
-    Eigen::Vector3d cmd(sc.command(0, t), sc.command(1, t), sc.command(2, t));
-    Eigen::Vector3d rate_cmd = cmd;
-    if (sc.attitude_mode) {
-      AttitudeInput ai;
-      ai.euler_cmd = cmd;
-      ai.euler = euler;
-      rate_cmd = attitude->update(ai, dt).rate_cmd;
-    }
-    AltitudeInput alt_in;
-    alt_in.altitude_cmd = sc.command(3, t);
-    alt_in.altitude = s.position.z();
-    alt_in.vertical_velocity = s.velocity.z();
-    alt_in.roll = euler(0);
-    alt_in.pitch = euler(1);
-    const AltitudeOutput alt = altitude.update(alt_in, dt);
-
-    RateInput ri;
-    ri.rate_cmd = rate_cmd;
-    ri.rate = s.angular_velocity;
-    ri.rotor_speeds = s.rotor_speeds;
-    ri.axis_saturated = saturated;
-    const RateOutput ro = rate->update(ri, dt);
-
-    const hexa_allocation::AllocationResult ar =
-        allocator->allocate(Eigen::Vector4d(alt.thrust, ro.torque(0), ro.torque(1), ro.torque(2)));
-    saturated = {{ar.axis_saturated[hexa_allocation::kRoll],
-                  ar.axis_saturated[hexa_allocation::kPitch],
-                  ar.axis_saturated[hexa_allocation::kYaw]}};
-
+  loop.onStep([&](const StepRecord& r) {
+    const double t = r.time;
     tr.t.push_back(t);
-    tr.rate.push_back(s.angular_velocity);
-    tr.rate_cmd.push_back(rate_cmd);
-    tr.euler.push_back(euler);
-    tr.euler_cmd.push_back(sc.attitude_mode ? cmd : Eigen::Vector3d::Zero());
-    tr.torque.push_back(ro.torque);
-    tr.v_ad.push_back(ro.v_ad);
-    tr.z.push_back(s.position.z());
-    tr.z_cmd.push_back(alt_in.altitude_cmd);
-    tr.thrust.push_back(alt.thrust);
-    tr.saturated.push_back(saturated);
-    if (k + 1 == n) break;
-
-    if (o.motor == MotorMode::kSpeedPid) {
-      plant.setThrottle(motor_ctrl.throttle(ar.rotor_speeds, s.rotor_speeds, o.dt));
-    } else {
-      plant.setRotorSpeedCommand(ar.rotor_speeds);
-    }
-    plant.setExternalWrench(Eigen::Vector3d::Zero(), sc.disturbance(t));
-    plant.step();
+    tr.rate.push_back(r.state.angular_velocity);
+    tr.rate_cmd.push_back(r.rate_status.rate_command);
+    tr.euler.push_back(r.state.euler);
+    tr.euler_cmd.push_back(sc.attitude_mode
+                               ? Eigen::Vector3d(sc.command(0, t), sc.command(1, t),
+                                                 sc.command(2, t))
+                               : Eigen::Vector3d::Zero());
+    tr.torque.push_back(r.torque_thrust.head<3>());
+    tr.v_ad.push_back(r.rate_status.v_ad);
+    tr.z.push_back(r.state.position.z());
+    tr.z_cmd.push_back(sc.command(3, t));
+    tr.thrust.push_back(r.torque_thrust(3));
+    const auto& sat = r.allocation.axis_saturated;
+    tr.saturated.push_back({{sat[hexa_allocation::kRoll], sat[hexa_allocation::kPitch],
+                             sat[hexa_allocation::kYaw]}});
+  });
+  play(loop, timedInputs(sc), 0.0);
+  loop.runTo(static_cast<std::uint64_t>(std::llround(sc.duration / o.dt)));
+  const std::size_t n = static_cast<std::size_t>(std::llround(sc.duration / o.dt)) + 1;
+  if (tr.t.size() > n) {  // the last input may come after the duration
+    for (auto* v : {&tr.t, &tr.z, &tr.z_cmd, &tr.thrust}) v->resize(n);
+    for (auto* v : {&tr.rate, &tr.rate_cmd, &tr.euler, &tr.euler_cmd, &tr.torque, &tr.v_ad})
+      v->resize(n);
+    tr.saturated.resize(n);
   }
   return tr;
 }
@@ -439,4 +425,4 @@ inline const Metric& find(const std::vector<Metric>& m, const std::string& name)
 }
 
 }  // namespace closed_loop
-}  // namespace hexa_control
+}  // namespace hexa_sim
