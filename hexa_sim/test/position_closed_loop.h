@@ -114,16 +114,16 @@ inline Trace fly(const hexa_model::VehicleParams& vehicle, const Options& o,
 
   Trace tr;
   PositionReference pr;
-  loop.beforeStep([&](hexa_sim::VehicleLoop& l, std::uint64_t, double t,
-                      const hexa_sim::StateRecord& s) {
-    pr = ref(t, s.position);
-    TrajectorySample sample;
-    sample.position = pr.position;
-    sample.velocity = pr.velocity;
-    sample.acceleration = pr.acceleration;
-    sample.yaw = pr.yaw;
-    l.sendPositionReference(sample);
-  });
+  loop.beforeStep(
+      [&](hexa_sim::VehicleLoop& l, std::uint64_t, double t, const hexa_sim::StateRecord& s) {
+        pr = ref(t, s.position);
+        TrajectorySample sample;
+        sample.position = pr.position;
+        sample.velocity = pr.velocity;
+        sample.acceleration = pr.acceleration;
+        sample.yaw = pr.yaw;
+        l.sendPositionReference(sample);
+      });
   if (o.attitude == AttitudeKind::kSo3Torque) {
     So3AttitudeController so3(
         vehicle.inertia, So3Gains::fromBandwidth(vehicle.inertia, o.so3_bandwidth, o.so3_damping));

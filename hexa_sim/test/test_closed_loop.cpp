@@ -1,7 +1,8 @@
-// Closed loop at library level (hexa_sim/closed_loop.h on the vehicle loop): MultirotorPlant (Table 1, hexa_x_paper.yaml) +
-// sequential-desaturation allocation + rotor-speed bypass with the documented motor time
-// constant T_m = 0.02 s + the DI controllers, 1 kHz. Asserts the bounds for DI with
-// adaptation; DI without adaptation and the PID baseline are printed (and sanity-checked).
+// Closed loop at library level (hexa_sim/closed_loop.h on the vehicle loop): MultirotorPlant (Table
+// 1, hexa_x_paper.yaml) + sequential-desaturation allocation + rotor-speed bypass with the
+// documented motor time constant T_m = 0.02 s + the DI controllers, 1 kHz. Asserts the issue's
+// bounds for DI with adaptation; DI without adaptation and the PID baseline are printed (and
+// sanity-checked).
 #include <cstdio>
 
 #include <gtest/gtest.h>

@@ -1,6 +1,8 @@
-// Library-only lockstep loop for scripts/benchmark_graph: the chain of the nodelet graph (plant
-// RK4 -> attitude stage -> rate stage -> allocation -> closed-loop motor PID -> plant), hovering in
-// attitude mode, as hexa_sim::VehicleLoop runs it: one thread, no ROS messages at all.
+// Library-only lockstep loop for scripts/benchmark_graph: the chain of the nodelet graph with
+// sim.launch's defaults (plant RK4 -> attitude stage -> rate stage -> sequential-desaturation
+// allocation -> open-loop motor controller -> plant), hovering in attitude mode, as
+// hexa_sim::VehicleLoop runs it: one thread, no ROS messages at all. (With motor_control pid the
+// DI yaw loop limit-cycles and the vehicle sinks, hexa_bringup/README.md.)
 //
 //   benchmark_library_loop <vehicle_file> [steps] [warmup]
 // prints one JSON line: steps/s of the whole loop and the time from "state k available" to
@@ -21,9 +23,7 @@ int main(int argc, char** argv) {
   }
   const long steps = argc > 2 ? std::atol(argv[2]) : 20000;
   const long warmup = argc > 3 ? std::atol(argv[3]) : 2000;
-  hexa_sim::LoopConfig config = hexa_sim::makeConfig(argv[1]);
-  config.strategy = "pseudo_inverse";
-  config.motor_control = "pid";
+  const hexa_sim::LoopConfig config = hexa_sim::makeConfig(argv[1]);
   hexa_sim::VehicleLoop loop(config);
 
   using Clock = std::chrono::steady_clock;

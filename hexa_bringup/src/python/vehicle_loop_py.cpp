@@ -45,7 +45,8 @@ py::dict status(const hexa_sim::ControllerStatusRecord& s, std::uint64_t step, c
   put(d, "rate_error", s.rate_error);
   put(d, "v_pd", s.v_pd);
   put(d, "v_ad", s.v_ad);
-  d["adaptation_frozen"] = std::vector<bool>(s.adaptation_frozen.begin(), s.adaptation_frozen.end());
+  d["adaptation_frozen"] =
+      std::vector<bool>(s.adaptation_frozen.begin(), s.adaptation_frozen.end());
   d["altitude_error"] = s.altitude_error;
   d["thrust"] = s.thrust;
   d["rejected_setpoints"] = s.rejected_setpoints;
@@ -203,8 +204,9 @@ void bindVehicleLoop(py::module& m) {
            py::arg("parameters"), py::arg("config_dir"),
            "parameters: (name, text value) pairs, sim.launch's argument names "
            "(hexa_sim::setParameter); airframes are names in config_dir or absolute paths")
-      .def("run_to", [](PyLoop& l, std::uint64_t step) { l.loop().runTo(step); },
-           py::arg("step"), "compute and integrate until state `step` is answered; hold there")
+      .def(
+          "run_to", [](PyLoop& l, std::uint64_t step) { l.loop().runTo(step); }, py::arg("step"),
+          "compute and integrate until state `step` is answered; hold there")
       .def_property_readonly("step", [](PyLoop& l) { return l.loop().step(); })
       .def_property_readonly("computed", [](PyLoop& l) { return l.loop().computed(); })
       .def_property_readonly("rate", [](PyLoop& l) { return l.loop().config().rate; })
@@ -213,11 +215,14 @@ void bindVehicleLoop(py::module& m) {
                                const Stamp s = l.loop().stamp();
                                return py::make_tuple(s.sec, s.nsec);
                              })
-      .def_property_readonly("first_state", [](PyLoop& l) {
-        // Position and yaw of the state held at (the scenario's held values start from it).
-        const hexa_sim::StateRecord& x = l.loop().last().state;
-        return py::make_tuple(x.position.x(), x.position.y(), x.position.z(), x.euler.z());
-      })
+      .def_property_readonly("first_state",
+                             [](PyLoop& l) {
+                               // Position and yaw of the state held at (the scenario's held values
+                               // start from it).
+                               const hexa_sim::StateRecord& x = l.loop().last().state;
+                               return py::make_tuple(x.position.x(), x.position.y(), x.position.z(),
+                                                     x.euler.z());
+                             })
       .def("record", &PyLoop::record, py::arg("on") = true,
            "keep every computed step from now on (take_records returns them)")
       .def("take_records", &PyLoop::takeRecords,
@@ -289,6 +294,6 @@ void bindVehicleLoop(py::module& m) {
             l.loop().send(in);
           },
           py::arg("rotor"), py::arg("efficiency"), py::arg("secs"), py::arg("nsecs"));
-  m.def("due_step", &hexa_sim::dueStep, py::arg("start_step"), py::arg("start_time"),
-        py::arg("t"), py::arg("rate"), "hexa_sim::dueStep (= scenario.due_step)");
+  m.def("due_step", &hexa_sim::dueStep, py::arg("start_step"), py::arg("start_time"), py::arg("t"),
+        py::arg("rate"), "hexa_sim::dueStep (= scenario.due_step)");
 }

@@ -45,7 +45,7 @@ struct PositionStageOutput {
   bool tilt_saturated = false;
   bool acceleration_saturated = false;  // rotation_matrix: the horizontal acceleration limit
   bool replaced_nonfinite = false;      // the output was not finite: level hover instead
-  std::string settings_error;       // the handed-over settings were not applied
+  std::string settings_error;           // the handed-over settings were not applied
 };
 
 class PositionStage {

@@ -26,13 +26,13 @@ PositionSettings derivedDefaults(const PositionPlantConstants& plant, double max
 PositionStage::PositionStage(const PositionPlantConstants& plant, double max_total_thrust,
                              const PositionSettings& initial)
     : plant_(plant),
-      laws_{CascadePositionController(plant, derivedDefaults(plant, max_total_thrust).cascade,
-                                      derivedDefaults(plant, max_total_thrust).limits),
-            TraditionalPositionPid(plant, derivedDefaults(plant, max_total_thrust).traditional,
-                                   derivedDefaults(plant, max_total_thrust).limits),
-            RotationMatrixPositionController(plant,
-                                             derivedDefaults(plant, max_total_thrust).cascade,
-                                             derivedDefaults(plant, max_total_thrust).limits)} {
+      laws_{
+          CascadePositionController(plant, derivedDefaults(plant, max_total_thrust).cascade,
+                                    derivedDefaults(plant, max_total_thrust).limits),
+          TraditionalPositionPid(plant, derivedDefaults(plant, max_total_thrust).traditional,
+                                 derivedDefaults(plant, max_total_thrust).limits),
+          RotationMatrixPositionController(plant, derivedDefaults(plant, max_total_thrust).cascade,
+                                           derivedDefaults(plant, max_total_thrust).limits)} {
   apply(initial);
 }
 

@@ -65,7 +65,7 @@ struct LoopOptions {
   RateDiGains rate_di;
   EulerPidAttitudeGains attitude_pid;
   RatePidGains rate_pid;
-  AltitudeGains altitude;  // thrust_max and max_dt are set by the stages (airframe, max_dt)
+  AltitudeGains altitude;         // thrust_max and max_dt are set by the stages (airframe, max_dt)
   double max_dt = kDefaultMaxDt;  // s, the stages' ~max_dt
   bool plant_drag = true;
   bool rotor_acceleration_torque = true;
@@ -213,18 +213,17 @@ inline Trace runScenario(const hexa_model::VehicleParams& vehicle, const Scenari
     tr.rate.push_back(r.state.angular_velocity);
     tr.rate_cmd.push_back(r.rate_status.rate_command);
     tr.euler.push_back(r.state.euler);
-    tr.euler_cmd.push_back(sc.attitude_mode
-                               ? Eigen::Vector3d(sc.command(0, t), sc.command(1, t),
-                                                 sc.command(2, t))
-                               : Eigen::Vector3d::Zero());
+    tr.euler_cmd.push_back(
+        sc.attitude_mode ? Eigen::Vector3d(sc.command(0, t), sc.command(1, t), sc.command(2, t))
+                         : Eigen::Vector3d::Zero());
     tr.torque.push_back(r.torque_thrust.head<3>());
     tr.v_ad.push_back(r.rate_status.v_ad);
     tr.z.push_back(r.state.position.z());
     tr.z_cmd.push_back(sc.command(3, t));
     tr.thrust.push_back(r.torque_thrust(3));
     const auto& sat = r.allocation.axis_saturated;
-    tr.saturated.push_back({{sat[hexa_allocation::kRoll], sat[hexa_allocation::kPitch],
-                             sat[hexa_allocation::kYaw]}});
+    tr.saturated.push_back(
+        {{sat[hexa_allocation::kRoll], sat[hexa_allocation::kPitch], sat[hexa_allocation::kYaw]}});
   });
   play(loop, timedInputs(sc), 0.0);
   loop.runTo(static_cast<std::uint64_t>(std::llround(sc.duration / o.dt)));

@@ -64,16 +64,16 @@ struct LoopConfig {
   std::optional<double> altitude;  // m, the entry stage's ~initial_altitude (attitude/rate mode)
   bool use_allocation_feedback = true;
   std::string strategy = "sequential_desaturation";  // allocation
-  double yaw_margin = 0.0;                            // allocation
+  double yaw_margin = 0.0;                           // allocation
   hexa_model::MotorInput motor_input = hexa_model::MotorInput::kThrottle;
   std::string motor_control = "open_loop";  // motor controller mode (open_loop / pid)
   hexa_allocation::MotorPidGains motor_gains;
   bool ideal_motors = false;
   bool rotor_acceleration_torque = true;
   bool apply_rotor_faults = true;
-  bool drag = true;            // plant ~drag
-  bool ground_contact = true;  // plant ~ground_contact
-  double rate = 1000.0;        // Hz, plant step rate
+  bool drag = true;                                 // plant ~drag
+  bool ground_contact = true;                       // plant ~ground_contact
+  double rate = 1000.0;                             // Hz, plant step rate
   Eigen::Vector3d initial_position{0.0, 0.0, 1.0};  // x, y, z (m)
   double initial_yaw = 0.0;                         // rad, yaw
   std::string tf_prefix;
@@ -125,8 +125,8 @@ struct PositionSetpointInput {  // geometry_msgs/PoseStamped in `world`
   // The pose the scenario player sends for (p, yaw): orientation (0, 0, sin(yaw/2), cos(yaw/2)).
   static PositionSetpointInput fromYaw(const Eigen::Vector3d& p, double yaw, Stamp stamp = {});
 };
-struct DisturbanceInput {                           // geometry_msgs/WrenchStamped, body frame
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();  // N
+struct DisturbanceInput {                            // geometry_msgs/WrenchStamped, body frame
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();   // N
   Eigen::Vector3d torque = Eigen::Vector3d::Zero();  // N m
   std::string frame_id = "base_link";
   Stamp stamp;
@@ -240,15 +240,14 @@ class VehicleLoop {
   // - called with state k before the chain computes it, e.g. to hand the position stage a
   //   reference that depends on state k (sendPositionReference), as a trajectory inside the stage
   //   would; it must not call runTo();
-  using StateHook = std::function<void(VehicleLoop&, std::uint64_t step, double time,
-                                       const StateRecord& state)>;
+  using StateHook =
+      std::function<void(VehicleLoop&, std::uint64_t step, double time, const StateRecord& state)>;
   void beforeStep(StateHook hook) { before_step_ = std::move(hook); }
   // - position mode: an inner loop in place of the attitude and rate stages (e.g. the SO(3) Lee
   //   law), from the position stage's attitude setpoint to torque x, y, z (N m) and thrust (N);
   //   dt as the stages get it (NaN at the first step).
-  using InnerLoop = std::function<Eigen::Vector4d(const StateRecord& state,
-                                                  const AttitudeSetpointRecord& setpoint,
-                                                  double dt)>;
+  using InnerLoop = std::function<Eigen::Vector4d(
+      const StateRecord& state, const AttitudeSetpointRecord& setpoint, double dt)>;
   void setInnerLoop(InnerLoop inner) { inner_loop_ = std::move(inner); }
 
   // Called with every computed step (e.g. to record or to trace); may be empty.

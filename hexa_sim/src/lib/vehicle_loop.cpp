@@ -530,9 +530,8 @@ void VehicleLoop::reconfigure(const hexa_control::RateSettings& settings) {
 void VehicleLoop::reconfigure(const hexa_control::PositionSettings& settings) {
   Chain& c = *chain_;
   if (!c.position) throw std::invalid_argument("only mode position has a position stage");
-  c.position_pending =
-      hc::withDerivedLimits(settings, {config_.vehicle.mass, config_.vehicle.gravity},
-                            c.max_total_thrust);
+  c.position_pending = hc::withDerivedLimits(
+      settings, {config_.vehicle.mass, config_.vehicle.gravity}, c.max_total_thrust);
 }
 
 // ---------------------------------------------------------------------------------- one step
@@ -559,9 +558,12 @@ void VehicleLoop::computeStep() {
     in.yaw = xs.euler.z();
     in.orientation = xs.orientation;
     const hc::PositionStageOutput out = c.position->step(in, dt, c.position_pending);
-    AttitudeSetpointRecord sp{out.roll,   out.pitch,
-                              out.yaw,    out.thrust,
-                              out.reference.position.z(), out.tilt_saturated,
+    AttitudeSetpointRecord sp{out.roll,
+                              out.pitch,
+                              out.yaw,
+                              out.thrust,
+                              out.reference.position.z(),
+                              out.tilt_saturated,
                               out.acceleration_saturated};
     r.attitude_setpoint = sp;
     ControllerStatusRecord st;
@@ -644,8 +646,8 @@ void VehicleLoop::computeStep() {
 
   // Rate stage (rate_nodelet.cpp compute): torque_thrust k, with allocation_status k-1.
   if (!inner) {
-    const bool use_feedback = config_.use_allocation_feedback && c.have_feedback &&
-                              c.feedback_step + 1 == x.step;
+    const bool use_feedback =
+        config_.use_allocation_feedback && c.have_feedback && c.feedback_step + 1 == x.step;
     if (streamed_rate) {
       if (rateSetpointOk(*streamed_rate, c.limits)) {
         c.rate_held = *streamed_rate;
@@ -711,8 +713,8 @@ void VehicleLoop::computeStep() {
     r.rotor_speed_cmd = ar.rotor_speeds;
     c.have_feedback = true;
     c.feedback_step = x.step;
-    c.feedback_saturated = {{ar.axis_saturated[ha::kRoll], ar.axis_saturated[ha::kPitch],
-                             ar.axis_saturated[ha::kYaw]}};
+    c.feedback_saturated = {
+        {ar.axis_saturated[ha::kRoll], ar.axis_saturated[ha::kPitch], ar.axis_saturated[ha::kYaw]}};
   }
 
   // Motor controller (motor_controller_nodelet.cpp): motor_cmd k from rotor_speed_cmd k + state k.

@@ -1,7 +1,8 @@
 // compare_controllers: flies every library-level scenario (Figs. 8, 9, 10, robustness) with the
 // DI controller, DI without adaptation and the Euler PID baseline in the same deterministic loop
-// (hexa_sim/closed_loop.h: the vehicle loop) and prints one table of metrics side by side, with the bounds.
-// Not a test: it never fails on a missed bound, it reports it ("FAIL" in the table).
+// (hexa_sim/closed_loop.h: the vehicle loop) and prints one table of metrics side by side, with the
+// issue's bounds. Not a test: it never fails on a missed bound, it reports it ("FAIL" in the
+// table).
 //
 // Usage: compare_controllers [--motor bypass|pid|ideal] [--allocator NAME] [--csv]
 //                            [--only SCENARIO] [--set KEY=VALUE ...]
