@@ -176,6 +176,16 @@ class GoldenLoop(unittest.TestCase):
     def test_rate(self):
         self.check("rate")
 
+    def test_due_step_of_the_player_and_the_cpp_play_agree(self):
+        # scenario.due_step (Python player) = hexa_sim::dueStep (C++ play()), on and between
+        # grid points and at other rates.
+        from hexa_bringup import _native
+        for rate in (1000.0, 400.0, 250.0):
+            for i in range(3000):
+                t = i * 0.000337 - scenario.TIME_EPSILON
+                self.assertEqual(scenario.due_step(0, 0.0, t, rate),
+                                 _native.due_step(0, 0.0, t, rate), (t, rate))
+
 
 if __name__ == "__main__":
     import rosunit
