@@ -18,6 +18,8 @@
   <test_depend>nodelet</test_depend>
   <test_depend>dynamic_reconfigure</test_depend>
   <test_depend>geometry_msgs</test_depend>
+  <test_depend>diagnostic_msgs</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
   <test_depend>hexa_msgs</test_depend>
   <test_depend>hexa_model</test_depend>
   <test_depend>hexa_allocation</test_depend>

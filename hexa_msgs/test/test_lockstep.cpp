@@ -219,7 +219,8 @@ TEST(StateGuard, RandomForgedSequencesNeverStallTheLockstep) {
     worst_publishes_to_recover = std::max(worst_publishes_to_recover, publishes);
     for (int i = 0; i < 5; ++i) EXPECT_TRUE(deliver(plant, at(plant)));  // and steps on
   }
-  // The first publish, or its one republish: one lockstep timeout plus one step at most.
+  // Two deliveries: the plant's publish and the first copy of its republish, or the two copies of
+  // its republish (hexa_model sends them back to back): one lockstep timeout plus one step.
   EXPECT_LE(worst_publishes_to_recover, 2);
 }
 

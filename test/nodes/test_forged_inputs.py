@@ -10,7 +10,7 @@ sim.launch at real_time_factor 0. While the vehicle hovers, the test sends:
    exact duplicates (sent twice, as a plant republish looks), replays of real states, NaN fields,
    bursts. Values are otherwise copies of the real messages, so nothing flies away.
 Then it stops and measures, by wall clock, how long the plant takes to publish a new step. Bound:
-the plant's lockstep_timeout (0.5 s) plus a stated 0.5 s margin for message latency on a loaded
+the plant's lockstep_timeout (0.5 s) plus a stated 0.3 s margin for message latency on a loaded
 2-core machine (the measured value is logged). After that, 1 s of sim time must pass with every
 motor_cmd finite and within [0, 1], the vehicle still near its hover (the counters of forged
 messages are checked to have moved: the plant's stale commands, each stage's stale states).
@@ -31,7 +31,7 @@ from hexa_msgs.msg import (AttitudeSetpoint, ControllerStatus, MotorCommand, Pla
 
 HUGE = 2 ** 64 - 1
 LOCKSTEP_TIMEOUT = 0.5  # s, the plant's default (hexa_model/README.md)
-MARGIN = 0.5  # s, message latency on a loaded machine
+MARGIN = 0.3  # s, message latency on a loaded machine (measured stalls: 0.38-0.47 s)
 
 
 class Latest:

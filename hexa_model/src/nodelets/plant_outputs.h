@@ -105,8 +105,14 @@ class PlantPublisher {
   }
   // The last state again, same step and stamp (the lockstep stages drop it if they have
   // answered it already); false when none is out yet.
+  // Twice, back to back: a stage that forged input has wedged (hexa_msgs::StateGuard) follows the
+  // plant again when it sees the same state twice in a row, so it recovers at this republish
+  // (one lockstep timeout) even if forged messages came between the earlier copies. A stage that
+  // is fine answers the second copy from its cache; the plant drops that duplicate answer as
+  // stale (counted).
   bool republish() {
     if (!last_state_) return false;
+    state_pub_.publish(last_state_);
     state_pub_.publish(last_state_);
     return true;
   }
