@@ -37,6 +37,8 @@
   <exec_depend>hexa_rviz</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>rospy</exec_depend>
+  <exec_depend>rosgraph</exec_depend>  <!-- network.py: the loopback check -->
+  <exec_depend>rosnode</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

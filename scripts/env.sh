@@ -18,3 +18,11 @@ hexa_source_ws() {
   source "${HEXA_WS}/devel/setup.bash"
   set -u
 }
+
+# ROS 1 has no authentication: anyone who reaches the master can publish, call services and
+# kill nodes. The master, and every node's XML-RPC and TCPROS server, bind to all interfaces
+# unless ROS_IP or ROS_HOSTNAME names a loopback address, so hexa keeps everything on loopback
+# unless the user chose a network address himself (README "Network").
+if [ -z "${ROS_IP:-}" ] && [ -z "${ROS_HOSTNAME:-}" ]; then
+  export ROS_IP=127.0.0.1
+fi

@@ -6,6 +6,11 @@
        roslaunch hexa_bringup sim.launch mode:=rate scenario:=paper_fig8 shutdown_after:=true
        roslaunch hexa_bringup sim.launch controller:=pid plant_airframe:=my_heavier_copy rviz:=true -->
 <launch>
+  <!-- Loopback unless the user set ROS_IP or ROS_HOSTNAME: every node's servers bind to
+       127.0.0.1 (ROS 1 has no authentication; README "Network"). The master is started before
+       this file is read: roslaunch without ROS_IP binds it to all interfaces, and the status
+       line warns about it. -->
+  <env name="ROS_IP" value="$(optenv ROS_IP 127.0.0.1)"/>
   <!-- vehicle -->
   <arg name="ns" default="hexa"/>
   <arg name="airframe" default="hexa_x_paper"/>
