@@ -109,7 +109,9 @@ TEST(StepPairing, RandomForgedMessagesNeverBlockARealStep) {
                                    : r % 4 == 2 ? (k > 20 ? k - rng() % 20 : 0) : rng();
         auto pair = p.addB(msg(step, -1));
         // Only a real state can complete a pair: a pair from a forged B has the state's step.
-        if (pair) EXPECT_EQ(pair->first->step, pair->second->step);
+        if (pair) {
+          EXPECT_EQ(pair->first->step, pair->second->step);
+        }
       }
       std::optional<hexa_msgs::StepPairing<Ptr, Ptr>::Pair> pair;
       if (rng() % 2) {

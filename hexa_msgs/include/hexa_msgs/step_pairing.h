@@ -121,12 +121,13 @@ class StepPairing {
     }
   }
 
-  // When full, the message farthest ahead goes first if it leads too far, else the oldest.
+  // When full, the message farthest ahead goes first if it leads too far or no state came yet
+  // (a real answer then belongs to the first step, forged ones lie ahead), else the oldest.
   template <class Ptr>
   void store(std::map<std::uint64_t, Ptr>& m, const Ptr& msg, std::uint64_t& dropped) {
     m[msg->step] = msg;  // a duplicate unpaired step replaces the earlier message
     while (m.size() > capacity_) {
-      if (leadsTooFar(m.rbegin()->first)) {
+      if (!has_a_ || leadsTooFar(m.rbegin()->first)) {
         m.erase(std::prev(m.end()));
       } else {
         m.erase(m.begin());
