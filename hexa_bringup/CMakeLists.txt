@@ -10,13 +10,13 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS geometry_msgs hexa_msgs nav_msgs nodelet pluginlib rosbag
-  rosbag_storage roscpp rosgraph_msgs topic_tools)
+  rosbag_storage roscpp rosgraph_msgs std_msgs topic_tools)
 
 # The tools' shared Python code: the hexa_bringup package in src/hexa_bringup (setup.py).
 catkin_python_setup()
 
 catkin_package(
-  CATKIN_DEPENDS geometry_msgs hexa_msgs nav_msgs nodelet roscpp rosgraph_msgs topic_tools
+  CATKIN_DEPENDS geometry_msgs hexa_msgs nav_msgs nodelet roscpp rosgraph_msgs std_msgs topic_tools
 )
 
 include_directories(include)

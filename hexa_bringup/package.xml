@@ -25,6 +25,7 @@
   <depend>topic_tools</depend>
   <depend>nav_msgs</depend>
   <depend>rosgraph_msgs</depend>
+  <depend>std_msgs</depend>
 
   <!-- The stages sim.launch loads. -->
   <depend>hexa_model</depend>

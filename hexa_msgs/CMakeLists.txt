@@ -12,6 +12,7 @@ find_package(Eigen3 REQUIRED)
 add_message_files(FILES
   AllocationStatus.msg
   AttitudeSetpoint.msg
+  InputApplied.msg
   ControllerStatus.msg
   MotorCommand.msg
   PlantState.msg

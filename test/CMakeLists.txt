@@ -39,4 +39,20 @@ if(CATKIN_ENABLE_TESTING)
   foreach(system_test ${HEXA_SYSTEM_TESTS})
     add_rostest(${system_test} DEPENDENCIES fig10_library)
   endforeach()
+
+  # Record -> replay of each scenario kind (launch_args/replay_scenario.test): the paper's Fig. 10,
+  # attitude steps with a push and a rotor fault, rate steps on another airframe, position mode
+  # with a streamed circle on the quad, a user's own messages during the run, and a run whose
+  # plant republished states (lockstep timeouts).
+  set(HEXA_REPLAY_CASES
+    "scenario:=paper_fig10 mode:=attitude"
+    "test_scenario:=pace mode:=attitude"
+    "test_scenario:=golden_rate mode:=rate airframe:=hexa_plus_lecture"
+    "test_scenario:=golden_position mode:=position airframe:=quad_x controller:=pid"
+    "test_scenario:=user_input mode:=attitude user_input:=true"
+    "scenario:=paper_fig8 mode:=rate lockstep_timeout:=0.0002")
+  foreach(replay_case ${HEXA_REPLAY_CASES})
+    separate_arguments(replay_args UNIX_COMMAND "${replay_case}")
+    add_rostest(launch_args/replay_scenario.test ARGS ${replay_args})
+  endforeach()
 endif()

@@ -46,6 +46,8 @@
   <arg name="bag" default="$(optenv PWD /tmp)/$(arg ns).bag"/>
   <arg name="scenario" default="hover"/>
   <arg name="shutdown_after" default="false"/>
+  <!-- Lockstep: the plant stops at the scenario's last step (default with shutdown_after). -->
+  <arg name="hold_at_end" default="$(arg shutdown_after)"/>
   <arg name="status" default="true"/>
   <arg name="status_period" default="2.0"/>
 
@@ -83,6 +85,7 @@
     <arg name="bag" value="$(arg bag)"/>
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="shutdown_after" value="$(arg shutdown_after)"/>
+    <arg name="hold_at_end" value="$(arg hold_at_end)"/>
     <arg name="status" value="$(arg status)"/>
     <arg name="status_period" value="$(arg status_period)"/>
   </include>

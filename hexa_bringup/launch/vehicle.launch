@@ -40,8 +40,13 @@
   <arg name="bag" default="$(optenv PWD /tmp)/$(arg ns).bag"/>
   <arg name="scenario" default="hover"/>
   <arg name="shutdown_after" default="false"/>
+  <arg name="hold_at_end" default="$(arg shutdown_after)"/>
   <arg name="status" default="true"/>
   <arg name="status_period" default="2.0"/>
+  <!-- plant:=false player:=false record:=false status:=false: the stages alone, configured as
+       with everything (what replay.launch feeds a recorded run into). -->
+  <arg name="plant" default="true"/>
+  <arg name="player" default="true"/>
 
   <!-- Refuse misspelt choices here, before anything starts (the message names the argument). -->
   <arg name="_mode" value="$(eval mode if mode in ('rate', 'attitude', 'position') else arg('mode must be rate, attitude or position, not ' + str(mode)))"/>
@@ -128,7 +133,7 @@
 
     <!-- The plant comes last: its first state should find the chain subscribed (a stage that
          computed a step whose output nobody received yet would otherwise wait for a republish). -->
-    <node pkg="nodelet" type="nodelet" name="plant" output="screen" required="true"
+    <node if="$(arg plant)" pkg="nodelet" type="nodelet" name="plant" output="screen" required="true"
           args="$(arg _cmd) hexa_model/Plant $(arg _manager)">
       <remap if="$(arg one_manager)" from="/clock" to="clock_not_used"/>
       <param name="vehicle_file" value="$(arg plant_vehicle_file)"/>
@@ -149,15 +154,25 @@
     </node>
 
     <!-- required only when it is meant to end the launch (scenario over). -->
-    <node pkg="hexa_bringup" type="scenario_player" name="scenario_player" output="screen"
+    <node if="$(arg player)" pkg="hexa_bringup" type="scenario_player" name="scenario_player" output="screen"
           required="$(arg shutdown_after)">
       <param name="scenario" value="$(arg scenario)"/>
       <param name="mode" value="$(arg _mode)"/>
       <param name="vehicle_file" value="$(arg vehicle_file)"/>
       <param name="tf_prefix" value="$(arg tf_prefix)"/>
       <param name="shutdown_after" value="$(arg shutdown_after)"/>
+      <param name="hold_at_end" value="$(arg hold_at_end)"/>
       <param name="lockstep" value="$(arg lockstep)"/>
       <param name="rate" value="$(arg rate)"/>
+      <!-- Written into the recording (scenario_info): how to fly this run again. -->
+      <rosparam param="launch_args" subst_value="true">
+        {airframe: "$(arg vehicle_file)", plant_airframe: "$(arg plant_vehicle_file)", mode: "$(arg _mode)",
+         controller: "$(arg _controller)", motor_control: "$(arg motor_control)", strategy: "$(arg strategy)",
+         motor_input: "$(arg _motor_input)", use_allocation_feedback: "$(arg use_allocation_feedback)",
+         ideal_motors: "$(arg ideal_motors)", rotor_acceleration_torque: "$(arg rotor_acceleration_torque)",
+         apply_rotor_faults: "$(arg apply_rotor_faults)", rate: "$(arg rate)", lockstep: "$(arg lockstep)",
+         x: "$(arg x)", y: "$(arg y)", z: "$(arg z)", yaw: "$(arg yaw)", altitude: "$(arg altitude)"}
+      </rosparam>
       <!-- It times events by its vehicle's state stamps: /clock would only cost CPU. -->
       <remap from="/clock" to="clock_not_used"/>
     </node>

@@ -21,6 +21,9 @@ import rosbag
 # Topics without a step field (their stamp says which step they belong to).
 EVENT_TOPICS = ("disturbance", "rotor_fault")
 SKIPPED_TOPICS = ("plant_status",)
+# Recorded since the golden bags were made (not chain traffic: what replay needs to feed inputs
+# at their step, and the scenario's name and window); compared by the replay tests instead.
+NEWER_TOPICS = ("inputs_applied", "scenario_info", "position_setpoint")
 STEP_PERIOD = 1e-3  # s, the plant's 1 kHz
 
 
@@ -50,7 +53,7 @@ def read(bag_path, last_step):
     with rosbag.Bag(bag_path) as bag:
         for topic, msg, _ in bag.read_messages():
             base = _base(topic)
-            if base in SKIPPED_TOPICS:
+            if base in SKIPPED_TOPICS or base in NEWER_TOPICS:
                 continue
             step = _step_of(topic, msg)
             if step > last_step:

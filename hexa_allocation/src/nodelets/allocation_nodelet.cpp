@@ -14,6 +14,7 @@
 
 #include "hexa_allocation/AllocationConfig.h"
 #include "hexa_allocation/control_allocator.h"
+#include "hexa_model/ros/applied_inputs.h"
 #include "hexa_model/ros/reconfigure_server.h"
 #include "hexa_model/ros/vehicle_param.h"
 #include "hexa_msgs/AllocationStatus.h"
@@ -59,6 +60,7 @@ class AllocationNodelet : public nodelet::Nodelet {
     speeds_pub_ = nh.advertise<hexa_msgs::RotorSpeeds>(hexa_msgs::topics::kRotorSpeedCmd, 10);
     status_pub_ =
         nh.advertise<hexa_msgs::AllocationStatus>(hexa_msgs::topics::kAllocationStatus, 10);
+    applied_.advertise(nh, "allocation");
     // No Nagle delay on the lockstep path when the stages are separate processes (TCP).
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     demand_sub_ = nh.subscribe(hexa_msgs::topics::kTorqueThrust, 10,
@@ -135,6 +137,7 @@ class AllocationNodelet : public nodelet::Nodelet {
     }
     last_step_ = msg->step;
     has_step_ = true;
+    applied_.appliedAt(msg->step, msg->header.stamp);  // faults received since the last demand
     const std::string problem = checkDemand(*msg);
     if (problem.empty()) {
       last_valid_demand_ << msg->thrust, msg->torque.x, msg->torque.y, msg->torque.z;
@@ -178,6 +181,7 @@ class AllocationNodelet : public nodelet::Nodelet {
 
   void onRotorFault(const hexa_msgs::RotorFault::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
+    applied_.received(*msg, hexa_msgs::topics::kRotorFault);
     const int n = allocator_->numRotors();
     if (msg->rotor < 1 || msg->rotor > n || !std::isfinite(msg->efficiency) ||
         msg->efficiency < 0.0 || msg->efficiency > 1.0) {
@@ -205,6 +209,7 @@ class AllocationNodelet : public nodelet::Nodelet {
   hexa_model::VehicleParams params_;
   Eigen::Vector4d authority_ = Eigen::Vector4d::Ones();
   std::mutex mutex_;  // guards everything below (callbacks may run on several threads)
+  hexa_model::AppliedInputs applied_;  // rotor faults and the step they took effect at
   std::unique_ptr<ControlAllocator> allocator_;
   // Safe output: zero demand (all healthy rotors at speed_min) until a valid demand arrives.
   Eigen::Vector4d last_valid_demand_ = Eigen::Vector4d::Zero();

@@ -59,6 +59,8 @@ class Run:
         self.saturated = None  # bool per step (any axis or rotor saturated), None if not recorded
         self.v_ad = None       # (N, 3) adaptive vector, None if not recorded
         self.sources = {}      # where each command came from
+        self.scenario = None   # the recording's scenario_info (dict), if it has one
+        self.window = None     # (first, last) step analysed when cut to the scenario's window
 
 
 def _stamp(msg, bag_time):
@@ -86,20 +88,38 @@ def _ffill(a):
     return a
 
 
-def load_run(path, ns=None, label=None):
+def scenario_window(info):
+    """(first step, last step) of the scenario a recording names in its scenario_info, or None:
+    from the player's start to the scenario's end (None when it has no end)."""
+    if not info or not info.get("start"):
+        return None
+    end = info.get("end") or {}
+    return int(info["start"]["step"]), (None if end.get("step") is None else int(end["step"]))
+
+
+def load_run(path, ns=None, label=None, whole_bag=False):
+    """The run recorded in `path`. A recording that names its scenario (scenario_info) is cut to
+    the scenario's window unless whole_bag: the plant may have run on after it (free-running, or
+    a launch without shutdown_after)."""
     import rosbag  # imported here so the metric functions work without ROS
+    import yaml
 
     run = Run(label or os.path.splitext(os.path.basename(path))[0])
     with rosbag.Bag(path) as bag:
         _, topics = bags.topic_map(bag, ns, "analyze")
         want = {topics[b]: b for b in ("state", "rate_status", "attitude_status", "allocation_status",
-                                       "rate_setpoint", "attitude_setpoint") if b in topics}
+                                       "rate_setpoint", "attitude_setpoint", "scenario_info") if b in topics}
         data = {b: [] for b in want.values()}
         for topic, msg, bt in bag.read_messages(topics=list(want)):
             data[want[topic]].append((msg, bt))
+    run.scenario = yaml.safe_load(data["scenario_info"][-1][0].data) if data.get("scenario_info") else None
+    run.window = None if whole_bag else scenario_window(run.scenario)
 
     # State: first message of each step (the plant republishes a state while unanswered).
     rows = bags.first_per_step([msg for msg, _ in data["state"]])
+    if run.window is not None:
+        lo, hi = run.window
+        rows = [m for m in rows if m.step >= lo and (hi is None or m.step <= hi)]
     if len(rows) < 2:
         raise SystemExit("analyze: %s has fewer than 2 states" % path)
     run.t = np.array([m.header.stamp.to_sec() for m in rows])
@@ -423,6 +443,8 @@ def main(argv=None):
     p.add_argument("--ss-window", type=float, default=0.1, help="s, steady-state averaging window (default 0.1)")
     p.add_argument("--min-hold", type=float, default=0.05,
                    help="s, a command change counts as a step only if it holds this long (default 0.05)")
+    p.add_argument("--whole-bag", action="store_true",
+                   help="analyse every recorded step, not only the window of the scenario the bag names")
     p.add_argument("--check-steps", action="store_true",
                    help="only check that every per-step topic has one message per step (exit 1 if not)")
     a = p.parse_args(argv)
@@ -434,11 +456,16 @@ def main(argv=None):
     labels = a.labels or [None] * len(bags)
     if len(labels) != len(bags):
         p.error("--labels needs one label per bag")
-    runs = [load_run(b, a.ns, l) for b, l in zip(bags, labels)]
+    runs = [load_run(b, a.ns, l, a.whole_bag) for b, l in zip(bags, labels)]
     figure, _ = figure_axes(runs[0], a.figure)
     rows = []
     for run in runs:
         rows += step_table(run, figure, a.settling_band, a.ss_window, a.min_hold)[1]
+        if run.scenario:
+            sys.stdout.write("%s: scenario %s (%s mode), %s\n" % (
+                run.label, run.scenario.get("scenario"), run.scenario.get("mode"),
+                "whole bag (--whole-bag)" if run.window is None else "steps %d..%s of the scenario's window" % (
+                    run.window[0], "end of the bag" if run.window[1] is None else run.window[1])))
         sys.stdout.write("%s: %d steps, %.3f s sim, commands from %s\n" % (
             run.label, len(run.t), run.t[-1] - run.t[0],
             ", ".join("%s: %s" % kv for kv in sorted(run.sources.items())) or "nowhere (no command recorded)"))

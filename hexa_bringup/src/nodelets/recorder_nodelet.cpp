@@ -32,6 +32,7 @@
 #include <hexa_msgs/AllocationStatus.h>
 #include <hexa_msgs/AttitudeSetpoint.h>
 #include <hexa_msgs/ControllerStatus.h>
+#include <hexa_msgs/InputApplied.h>
 #include <hexa_msgs/MotorCommand.h>
 #include <hexa_msgs/PlantState.h>
 #include <hexa_msgs/PlantStatus.h>
@@ -45,6 +46,7 @@
 #include <ros/ros.h>
 #include <rosbag/bag.h>
 #include <rosbag/exceptions.h>
+#include <std_msgs/String.h>
 #include <topic_tools/shape_shifter.h>
 #include <pluginlib/class_list_macros.hpp>
 
@@ -80,7 +82,11 @@ const std::vector<std::string> kDefaultTopics = {hexa_msgs::topics::kState,
                                                  hexa_msgs::topics::kAttitudeStatus,
                                                  hexa_msgs::topics::kPlantStatus,
                                                  hexa_msgs::topics::kDisturbance,
-                                                 hexa_msgs::topics::kRotorFault};
+                                                 hexa_msgs::topics::kRotorFault,
+                                                 hexa_msgs::topics::kPositionSetpoint,
+                                                 // what replay needs to feed inputs exactly
+                                                 hexa_msgs::topics::kInputsApplied,
+                                                 hexa_msgs::topics::kScenarioInfo};
 
 std::string baseName(const std::string& topic) {
   const auto slash = topic.find_last_of('/');
@@ -183,6 +189,8 @@ class Recorder : public nodelet::Nodelet {
     if (base == t::kRotorFault) return subscribeAs<hexa_msgs::RotorFault>(i, hints);
     if (base == t::kPositionSetpoint) return subscribeAs<geometry_msgs::PoseStamped>(i, hints);
     if (base == t::kOdom) return subscribeAs<nav_msgs::Odometry>(i, hints);
+    if (base == t::kInputsApplied) return subscribeAs<hexa_msgs::InputApplied>(i, hints);
+    if (base == t::kScenarioInfo) return subscribeAs<std_msgs::String>(i, hints);
     // Any other topic: type taken from the publisher. Intra-process delivery then serialises
     // once (no zero-copy), still lossless.
     subscribeAs<topic_tools::ShapeShifter>(i, hints);

@@ -33,6 +33,7 @@
 #include "hexa_control/settings.h"
 #include "hexa_control/stages.h"
 #include "hexa_control/vehicle_model.h"
+#include "hexa_model/ros/applied_inputs.h"
 #include "nodelet_common.h"
 
 namespace hexa_control {
@@ -65,6 +66,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
 
     rate_pub_ = nh.advertise<hexa_msgs::RateSetpoint>(hexa_msgs::topics::kRateSetpoint, 10);
     status_pub_ = nh.advertise<hexa_msgs::ControllerStatus>(hexa_msgs::topics::kAttitudeStatus, 10);
+    applied_.advertise(nh, "attitude");
 
     const AttitudeSettings initial =
         settings_.start(pnh, attitudeSettingsCodec(), "hexa_control/Attitude",
@@ -109,6 +111,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
       if (auto pair = pairing_.addB(msg)) compute(pair->first, pair->second);
       return;
     }
+    applied_.received(*msg, hexa_msgs::topics::kAttitudeSetpoint);
     acceptSetpoint(*msg);
   }
 
@@ -158,6 +161,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
       have_setpoint_ = true;
     }
     const double dt = nc::acceptState(guard_, x);
+    applied_.appliedAt(x.step, x.header.stamp);
     const std::string late = nc::lateWarning(timing_, "attitude_setpoint", x);
     if (!late.empty()) NODELET_WARN_THROTTLE(1.0, "%s", late.c_str());
 
@@ -217,6 +221,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
   LiveSettings<Config, AttitudeSettings> settings_;
   std::unique_ptr<AttitudeStage> stage_;
   nc::StateGuard guard_;
+  hexa_model::AppliedInputs applied_;  // user setpoints and the step they took effect at
   hexa_msgs::RateSetpoint::ConstPtr
       last_output_;  // answer of the last computed step (re-sent on a republish)
   hexa_msgs::StepPairing<StatePtr, SetpointPtr> pairing_;

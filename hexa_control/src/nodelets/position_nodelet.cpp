@@ -36,6 +36,7 @@
 #include "hexa_control/settings.h"
 #include "hexa_control/trajectory.h"
 #include "hexa_control/vehicle_model.h"
+#include "hexa_model/ros/applied_inputs.h"
 #include "nodelet_common.h"
 
 namespace hexa_control {
@@ -69,6 +70,7 @@ class PositionNodelet : public nodelet::Nodelet {
     attitude_pub_ =
         nh.advertise<hexa_msgs::AttitudeSetpoint>(hexa_msgs::topics::kAttitudeSetpoint, 10);
     status_pub_ = nh.advertise<hexa_msgs::ControllerStatus>("position_status", 10);
+    applied_.advertise(nh, "position");
 
     const PositionSettings initial =
         settings_.start(pnh, positionSettingsCodec(), "hexa_control/Position",
@@ -130,6 +132,7 @@ class PositionNodelet : public nodelet::Nodelet {
 
   void onSetpoint(const geometry_msgs::PoseStamped::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
+    applied_.received(*msg, hexa_msgs::topics::kPositionSetpoint);
     Eigen::Vector3d p;
     double yaw = 0.0;
     const std::string bad = checkSetpoint(*msg, p, yaw);
@@ -165,6 +168,7 @@ class PositionNodelet : public nodelet::Nodelet {
   // ---------------------------------------------------------------- one step (under mutex_)
   void compute(const hexa_msgs::PlantState& x) {
     const double dt = nc::acceptState(guard_, x);
+    applied_.appliedAt(x.step, x.header.stamp);
     const std::string late = nc::lateWarning(timing_, "position_setpoint", x);
     if (!late.empty()) NODELET_WARN_THROTTLE(1.0, "%s", late.c_str());
     PositionStageInput in;
@@ -225,6 +229,7 @@ class PositionNodelet : public nodelet::Nodelet {
   LiveSettings<Config, PositionSettings> settings_;
   std::unique_ptr<PositionStage> stage_;
   nc::StateGuard guard_;
+  hexa_model::AppliedInputs applied_;  // user setpoints and the step they took effect at
   hexa_msgs::AttitudeSetpoint::ConstPtr
       last_output_;  // answer of the last computed step (re-sent on a republish)
   nc::SetpointTiming timing_;

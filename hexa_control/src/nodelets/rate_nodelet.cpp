@@ -38,6 +38,7 @@
 #include "hexa_control/settings.h"
 #include "hexa_control/stages.h"
 #include "hexa_control/vehicle_model.h"
+#include "hexa_model/ros/applied_inputs.h"
 #include "nodelet_common.h"
 
 namespace hexa_control {
@@ -72,6 +73,7 @@ class RateNodelet : public nodelet::Nodelet {
 
     torque_pub_ = nh.advertise<hexa_msgs::TorqueThrust>(hexa_msgs::topics::kTorqueThrust, 10);
     status_pub_ = nh.advertise<hexa_msgs::ControllerStatus>(hexa_msgs::topics::kRateStatus, 10);
+    applied_.advertise(nh, "rate");
 
     const RateSettings initial = settings_.start(
         pnh, rateSettingsCodec(), "hexa_control/Rate",
@@ -132,6 +134,7 @@ class RateNodelet : public nodelet::Nodelet {
       if (auto pair = pairing_.addB(msg)) candidate(pair->first, pair->second);
       return;
     }
+    applied_.received(*msg, hexa_msgs::topics::kRateSetpoint);
     acceptSetpoint(*msg);
   }
 
@@ -231,6 +234,7 @@ class RateNodelet : public nodelet::Nodelet {
       have_setpoint_ = true;
     }
     const double dt = nc::acceptState(guard_, x);
+    applied_.appliedAt(x.step, x.header.stamp);
     const std::string late = nc::lateWarning(timing_, "rate_setpoint", x);
     if (!late.empty()) NODELET_WARN_THROTTLE(1.0, "%s", late.c_str());
 
@@ -293,6 +297,7 @@ class RateNodelet : public nodelet::Nodelet {
   LiveSettings<Config, RateSettings> settings_;
   std::unique_ptr<RateStage> stage_;
   nc::StateGuard guard_;
+  hexa_model::AppliedInputs applied_;  // user setpoints and the step they took effect at
   hexa_msgs::TorqueThrust::ConstPtr
       last_output_;  // answer of the last computed step (re-sent on a republish)
   hexa_msgs::StepPairing<StatePtr, SetpointPtr> pairing_;

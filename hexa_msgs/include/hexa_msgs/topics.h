@@ -19,6 +19,8 @@ constexpr const char* kRotorFault = "rotor_fault";              // hexa_msgs/Rot
 constexpr const char* kAllocationStatus = "allocation_status";  // hexa_msgs/AllocationStatus
 constexpr const char* kAttitudeStatus = "attitude_status";      // hexa_msgs/ControllerStatus
 constexpr const char* kRateStatus = "rate_status";              // hexa_msgs/ControllerStatus
+constexpr const char* kInputsApplied = "inputs_applied";        // hexa_msgs/InputApplied
+constexpr const char* kScenarioInfo = "scenario_info";          // std_msgs/String (YAML), latched
 constexpr const char* kMarkers = "markers";                     // visualization_msgs/MarkerArray
 // Scenario lockstep (plant ~wait_for_clearance): the player allows steps, the plant says where it
 // holds.
