@@ -12,6 +12,9 @@ endif()
 find_package(catkin REQUIRED COMPONENTS diagnostic_msgs dynamic_reconfigure hexa_model hexa_msgs
   nodelet pluginlib roscpp)
 find_package(Eigen3 REQUIRED)
+# coinor Clp: the reference LP of the benchmark and the tests only (never the library/nodelets).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CLP REQUIRED clp)
 
 generate_dynamic_reconfigure_options(cfg/Allocation.cfg cfg/MotorController.cfg)
 
@@ -27,9 +30,12 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 # Pure library: standard library + Eigen (+ hexa_model's VehicleParams). No ROS.
 add_library(${PROJECT_NAME}
+  src/lib/bounded_lp.cpp
+  src/lib/comparison_allocators.cpp
   src/lib/control_allocator.cpp
   src/lib/effectiveness.cpp
   src/lib/motor_controller.cpp
+  src/lib/prioritized_allocator.cpp
   src/lib/small_lp.cpp
 )
 target_link_libraries(${PROJECT_NAME} ${hexa_model_LIBRARIES})
@@ -42,10 +48,11 @@ add_library(${PROJECT_NAME}_nodelets
 target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME} ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
-# Benchmark of the allocation time (prints a table):
+# Benchmark of quality and time against the Clp reference LP (prints a table):
 #   rosrun hexa_allocation bench_allocation $(rospack find hexa_description)/config
 add_executable(bench_allocation src/tools/bench_allocation.cpp)
-target_link_libraries(bench_allocation ${PROJECT_NAME})
+target_include_directories(bench_allocation SYSTEM PRIVATE ${CLP_INCLUDE_DIRS})
+target_link_libraries(bench_allocation ${PROJECT_NAME} ${CLP_LIBRARIES})
 
 install(TARGETS bench_allocation ${PROJECT_NAME} ${PROJECT_NAME}_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -2,12 +2,20 @@
 // speeds (rad/s). Allocation is linear in omega^2 (lecture 11, section 4); speeds are limited to
 // [speed_min, speed_max] of the motor model. Strategies follow PX4's control_allocator:
 //   "pseudo_inverse"          omega^2 = B^+ w, then clipped to the limits (lecture eq. M^+).
+//   "prioritized"             (default) exact priorities over the whole rotor space: roll/pitch
+//                             (largest fraction along the demand), then thrust, then yaw, each
+//                             optimal given the ones before, ties broken by the smallest rotor
+//                             vector; a sequence of small LPs and a null-space QP (see README).
 //   "sequential_desaturation" thrust and roll/pitch kept, yaw given up first, roll/pitch torque
 //                             direction preserved when it has to be reduced (see README).
+//   "wls"                     weighted least squares with bounds by an active set, like
+//                             Paparazzi's wls_alloc (comparison).
+//   "airmode"                 PX4 MC_AIRMODE-like desaturation along thrust (comparison).
 // Pure Eigen; no ROS. Not thread-safe: one allocator per thread (the nodelet locks a mutex).
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,6 +39,9 @@ struct AllocationResult {
       axis_controllable{};            // axis can still be driven both ways around hover
   std::vector<bool> rotor_saturated;  // rotor at speed_min or speed_max (failed rotors: false)
   double condition_number = 0.0;      // of the axis-normalised B restricted to the kept axes
+  // A demand component was NaN or infinite: it was allocated as 0 (the finite components as
+  // given) and ControlAllocator::nonFiniteInputs() counted it.
+  bool input_non_finite = false;
 };
 
 class ControlAllocator {
@@ -39,8 +50,12 @@ class ControlAllocator {
   explicit ControlAllocator(const hexa_model::VehicleParams& params);
   virtual ~ControlAllocator() = default;
 
-  // Never throws for finite input; non-finite input is the caller's job to refuse.
+  // Never throws. Finite output within the rotor limits for every input. A non-finite demand
+  // component is allocated as 0 and flagged (input_non_finite, nonFiniteInputs()); a component
+  // beyond 1000 x the wrench authority is allocated as 1000 x (roll and pitch scaled together,
+  // so their direction is kept): nothing changes for any demand the nodelet accepts.
   AllocationResult allocate(const Eigen::Vector4d& demand) const;
+  std::uint64_t nonFiniteInputs() const { return non_finite_inputs_; }
 
   // rotor_index is 0-based (paper rotor 1 = index 0); efficiency in [0, 1] scales the rotor's
   // column of B (0 = failed: commanded 0 rad/s and excluded). Recomputes the allocation from the
@@ -72,6 +87,8 @@ class ControlAllocator {
   virtual Eigen::VectorXd solve(const Eigen::Vector4d& wn) const = 0;
 
   void recompute();
+  // Counts recompute() calls: strategies cache data derived from m_ and compare this first.
+  std::uint64_t generation() const { return generation_; }
 
   hexa_model::VehicleParams params_;
   EffectivenessMatrix b_nominal_;  // physical units
@@ -89,6 +106,10 @@ class ControlAllocator {
   std::array<bool, kNumAxes> axis_kept_{};          // survived the rank / conditioning guard
   std::array<bool, kNumAxes> axis_controllable_{};  // kept and reachable both ways around hover
   double condition_number_ = 0.0;
+
+ private:
+  std::uint64_t generation_ = 0;
+  mutable std::uint64_t non_finite_inputs_ = 0;
 };
 
 // omega^2 = B^+ w, clipped. Axes that are not controllable are left out of the inverse.
@@ -111,9 +132,54 @@ class SequentialDesaturationAllocator : public ControlAllocator {
   Eigen::VectorXd solve(const Eigen::Vector4d& wn) const override;
 };
 
-// "pseudo_inverse" or "sequential_desaturation"; throws std::invalid_argument otherwise.
+// Exact priorities (see README "prioritized"): a lexicographic LP over the rotor box, then the
+// smallest rotor vector among its optima. Holds per-call workspace: not thread-safe.
+class PrioritizedAllocator : public ControlAllocator {
+ public:
+  explicit PrioritizedAllocator(const hexa_model::VehicleParams& params);
+  ~PrioritizedAllocator() override;
+  std::string strategy() const override { return "prioritized"; }
+
+ protected:
+  Eigen::VectorXd solve(const Eigen::Vector4d& wn) const override;
+
+ private:
+  struct Workspace;
+  std::unique_ptr<Workspace> ws_;
+};
+
+// Paparazzi wls_alloc-like: min ||x - x_min||^2 + gamma ||W_v (M x - w)||^2 over the rotor box by
+// a primal active set; W_v = (thrust 100, roll 1000, pitch 1000, yaw 1), gamma = 1e4.
+class WlsAllocator : public ControlAllocator {
+ public:
+  explicit WlsAllocator(const hexa_model::VehicleParams& params);
+  ~WlsAllocator() override;
+  std::string strategy() const override { return "wls"; }
+
+ protected:
+  Eigen::VectorXd solve(const Eigen::Vector4d& wn) const override;
+
+ private:
+  struct Workspace;
+  std::unique_ptr<Workspace> ws_;
+};
+
+// PX4 MC_AIRMODE = 1 (roll/pitch) like: roll/pitch mixed, thrust shifted up or down to fit them
+// (what still does not fit is clipped); then yaw added and reduced to fit, with thrust lowered
+// (never raised) to make room for it.
+class AirmodeAllocator : public ControlAllocator {
+ public:
+  using ControlAllocator::ControlAllocator;
+  std::string strategy() const override { return "airmode"; }
+
+ protected:
+  Eigen::VectorXd solve(const Eigen::Vector4d& wn) const override;
+};
+
+// The strategy named by allocatorStrategies(); throws std::invalid_argument otherwise.
 std::unique_ptr<ControlAllocator> makeAllocator(const std::string& strategy,
                                                 const hexa_model::VehicleParams& params);
-std::vector<std::string> allocatorStrategies();
+std::vector<std::string> allocatorStrategies();  // the default, "prioritized", first
+constexpr const char* kDefaultStrategy = "prioritized";
 
 }  // namespace hexa_allocation

@@ -8,6 +8,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
+#include "bounded_lp.h"
 #include "small_lp.h"
 
 namespace hexa_allocation {
@@ -26,6 +27,43 @@ constexpr double kTolerance = 1e-12;
 constexpr double kFreeYawBound = 4.0;
 // A demand is "met" when the achieved value is this close (fraction of the axis authority).
 constexpr double kSaturationTolerance = 1e-7;
+// Demands are bounded to this multiple of the axis authority before any strategy sees them
+// (= the nodelet's absurd-demand limit, so nothing changes for a demand it accepts): keeps the
+// normalised problem finite for any finite input (e.g. 1e308 / an authority below 1 is inf).
+constexpr double kDemandLimit = 1000.0;
+
+// d / scale bounded to +-limit, without ever forming an overflowing quotient.
+double boundedRatio(double d, double scale, double limit) {
+  if (std::abs(d) >= limit * scale) return std::copysign(limit, d);
+  return d / scale;
+}
+
+// Normalised demand: each axis divided by its authority, thrust and yaw bounded to kDemandLimit,
+// roll and pitch scaled together so that the larger is at most kDemandLimit (direction kept).
+Eigen::Vector4d normalisedDemand(const Eigen::Vector4d& d, const Eigen::Vector4d& scale) {
+  Eigen::Vector4d wn;
+  wn(kThrust) = boundedRatio(d(kThrust), scale(kThrust), kDemandLimit);
+  wn(kYaw) = boundedRatio(d(kYaw), scale(kYaw), kDemandLimit);
+  const double big = std::max(std::abs(d(kRoll)), std::abs(d(kPitch)));
+  if (big == 0.0) {
+    wn(kRoll) = wn(kPitch) = 0.0;
+    return wn;
+  }
+  // Both scaled by the same power of two to order 1 first (exact), then divided.
+  const int e = std::ilogb(big);
+  const double r = std::ldexp(d(kRoll), -e) / scale(kRoll);
+  const double p = std::ldexp(d(kPitch), -e) / scale(kPitch);
+  const double q = std::max(std::abs(r), std::abs(p));
+  // The normalised size is q 2^e (inf when it overflows: then certainly beyond the limit).
+  if (std::ldexp(q, e) > kDemandLimit) {
+    wn(kRoll) = r * (kDemandLimit / q);
+    wn(kPitch) = p * (kDemandLimit / q);
+  } else {
+    wn(kRoll) = std::ldexp(r, e);
+    wn(kPitch) = std::ldexp(p, e);
+  }
+  return wn;
+}
 
 double conditionOf(const Eigen::MatrixXd& m) {
   if (m.rows() == 0) return 0.0;
@@ -113,6 +151,7 @@ Eigen::MatrixXd ControlAllocator::allocationMatrix() const {
 }
 
 void ControlAllocator::recompute() {
+  ++generation_;
   healthy_.clear();
   for (int i = 0; i < numRotors(); ++i) {
     if (efficiency_(i) > 0.0) healthy_.push_back(i);
@@ -179,28 +218,40 @@ void ControlAllocator::recompute() {
     for (std::size_t r = 0; r < rows.size(); ++r) {
       if (rows[r] == kThrust) e_rhs(static_cast<Eigen::Index>(r)) = t_ref;
     }
-    // x = x0 + N z with E x0 = e_rhs and N a basis of ker E.
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(e, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    const Eigen::Index rank = svd.rank();
-    const Eigen::VectorXd x0 = svd.solve(e_rhs);
-    const Eigen::MatrixXd n_basis = svd.matrixV().rightCols(nh - rank);
-    const Eigen::RowVectorXd objective = m_.row(axis) * n_basis;
-    const double offset = m_.row(axis).dot(x0);
-    Eigen::MatrixXd g(2 * nh, n_basis.cols());
-    g << n_basis, -n_basis;
-    Eigen::VectorXd h(2 * nh);
-    h << x_max_ - x0, x0 - x_min_;
-    const auto zmax = detail::maximiseOverVertices(objective.transpose(), g, h, kTolerance);
-    const auto zmin = detail::maximiseOverVertices(-objective.transpose(), g, h, kTolerance);
-    if (!zmax || !zmin) {
-      // Infeasible (the reference thrust cannot be held with zero torques) or too many rotors
-      // for the enumeration: report controllable only if the problem was merely too big.
-      const bool too_big = detail::binomial(2 * nh, static_cast<int>(n_basis.cols())) > 200000;
-      axis_controllable_[static_cast<std::size_t>(axis)] = too_big;
+    // Exact LP (bounded simplex, bounded_lp.h): the range of the axis over the rotor box with
+    // the held rows fixed. One +-pair column per row: artificials on the held rows (phase 1),
+    // the axis value on the examined row, free slack on the rows neither held nor examined.
+    detail::BoundedLp lp;
+    lp.resize(nh);
+    lp.a.leftCols(nh) = m_;
+    lp.b.setZero();
+    lp.lower.head(nh) = x_min_;
+    lp.upper.head(nh) = x_max_;
+    lp.upper.tail(2 * kNumAxes).setConstant(1e6);
+    Eigen::VectorXd phase1 = Eigen::VectorXd::Zero(lp.columns());
+    for (int a : rows) {
+      if (a == kThrust) lp.b(a) = t_ref;
+      phase1(lp.pairColumn(a, +1)) = phase1(lp.pairColumn(a, -1)) = 1.0;
+    }
+    lp.start(Eigen::Matrix<bool, Eigen::Dynamic, 1>::Constant(nh, false));
+    lp.minimise(phase1, 200);
+    if (phase1.dot(lp.z) > 1e-12) {
+      // The reference thrust cannot be held with zero torques.
+      axis_controllable_[static_cast<std::size_t>(axis)] = false;
       continue;
     }
-    const double hi = offset + objective.dot(*zmax);
-    const double lo = offset + objective.dot(*zmin);
+    for (int a : rows) {
+      lp.fix(lp.pairColumn(a, +1), 0.0);
+      lp.fix(lp.pairColumn(a, -1), 0.0);
+    }
+    // Row: M_a x + v+ - v- = 0, so the axis value is v- - v+.
+    Eigen::VectorXd up = Eigen::VectorXd::Zero(lp.columns());
+    up(lp.pairColumn(axis, +1)) = 1.0;
+    up(lp.pairColumn(axis, -1)) = -1.0;
+    lp.minimise(up, 200);
+    const double hi = m_.row(axis).dot(lp.z.head(nh));
+    lp.minimise(-up, 200);
+    const double lo = m_.row(axis).dot(lp.z.head(nh));
     axis_controllable_[static_cast<std::size_t>(axis)] = hi > 1e-9 && lo < -1e-9;
   }
   // The plain inverse leaves out a yaw axis that cannot be reached (it would only corrupt the
@@ -210,19 +261,30 @@ void ControlAllocator::recompute() {
   p_controllable_ = pseudoInverseOnAxes(m_, inverted);
 }
 
-AllocationResult ControlAllocator::allocate(const Eigen::Vector4d& demand) const {
-  if (!demand.allFinite()) {
-    throw std::invalid_argument("ControlAllocator::allocate: demand is not finite");
-  }
+AllocationResult ControlAllocator::allocate(const Eigen::Vector4d& demand_in) const {
   AllocationResult r;
-  r.demanded = demand;
+  Eigen::Vector4d demand = demand_in;
+  if (!demand.allFinite()) {
+    // Documented safe output: the non-finite components are allocated as 0 (no torque about
+    // that axis, or no thrust demand: idle), the finite ones as given.
+    r.input_non_finite = true;
+    ++non_finite_inputs_;
+    for (int a = 0; a < kNumAxes; ++a) {
+      if (!std::isfinite(demand(a))) demand(a) = 0.0;
+    }
+  }
+  r.demanded = demand_in;
   r.rotor_speeds = Eigen::VectorXd::Zero(numRotors());
   r.rotor_saturated.assign(static_cast<std::size_t>(numRotors()), false);
   r.axis_controllable = axis_controllable_;
   r.condition_number = condition_number_;
   if (!healthy_.empty()) {
-    const Eigen::Vector4d wn = demand.cwiseQuotient(axis_scale_);
-    const Eigen::VectorXd x = solve(wn).cwiseMax(x_min_).cwiseMin(x_max_);
+    const Eigen::Vector4d wn = normalisedDemand(demand, axis_scale_);
+    Eigen::VectorXd x = solve(wn).cwiseMax(x_min_).cwiseMin(x_max_);
+    // Last line of defence: a strategy must never hand a non-finite rotor value on.
+    for (Eigen::Index j = 0; j < x.size(); ++j) {
+      if (!std::isfinite(x(j))) x(j) = x_min_(j);
+    }
     for (std::size_t j = 0; j < healthy_.size(); ++j) {
       const Eigen::Index jj = static_cast<Eigen::Index>(j);
       r.rotor_speeds(healthy_[j]) = params_.motor.speed_max * std::sqrt(x(jj));
@@ -232,8 +294,9 @@ AllocationResult ControlAllocator::allocate(const Eigen::Vector4d& demand) const
   }
   r.achieved = effectiveness() * r.rotor_speeds.cwiseAbs2();
   for (int a = 0; a < kNumAxes; ++a) {
+    // Halved before the difference: no overflow for demands near +-DBL_MAX.
     r.axis_saturated[static_cast<std::size_t>(a)] =
-        std::abs(r.achieved(a) - demand(a)) > kSaturationTolerance * axis_scale_(a);
+        std::abs(0.5 * r.achieved(a) - 0.5 * demand(a)) > 0.5 * kSaturationTolerance * axis_scale_(a);
   }
   return r;
 }
@@ -315,7 +378,7 @@ Eigen::VectorXd SequentialDesaturationAllocator::solve(const Eigen::Vector4d& wn
 }
 
 std::vector<std::string> allocatorStrategies() {
-  return {"pseudo_inverse", "sequential_desaturation"};
+  return {"prioritized", "sequential_desaturation", "pseudo_inverse", "wls", "airmode"};
 }
 
 std::unique_ptr<ControlAllocator> makeAllocator(const std::string& strategy,
@@ -324,8 +387,12 @@ std::unique_ptr<ControlAllocator> makeAllocator(const std::string& strategy,
   if (strategy == "sequential_desaturation") {
     return std::make_unique<SequentialDesaturationAllocator>(params);
   }
-  throw std::invalid_argument("unknown allocation strategy '" + strategy +
-                              "' (pseudo_inverse, sequential_desaturation)");
+  if (strategy == "prioritized") return std::make_unique<PrioritizedAllocator>(params);
+  if (strategy == "wls") return std::make_unique<WlsAllocator>(params);
+  if (strategy == "airmode") return std::make_unique<AirmodeAllocator>(params);
+  std::string names;
+  for (const std::string& s : allocatorStrategies()) names += (names.empty() ? "" : ", ") + s;
+  throw std::invalid_argument("unknown allocation strategy '" + strategy + "' (" + names + ")");
 }
 
 }  // namespace hexa_allocation
