@@ -5,6 +5,7 @@
 // Pure Eigen; no ROS.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include <Eigen/Core>
@@ -40,10 +41,18 @@ class MotorSpeedController {
 
   // speed_cmd, measured: rad/s, size numRotors(); dt: s, the time the previous output was
   // applied (>= 0; 0 on the first call: no integration, no derivative). Returns throttle in
-  // [0, 1]. Measured speeds and dt are ignored in open-loop mode. Throws std::invalid_argument
-  // on wrong sizes or a negative / non-finite dt (the nodelet checks first).
+  // [0, 1], finite, for every input. Measured speeds and dt are ignored in open-loop mode.
+  // Throws std::invalid_argument on wrong sizes only. Invalid values get a documented safe
+  // output, set lastInputInvalid() and count in invalidInputs():
+  //   non-finite speed_cmd(i)        throttle 0 for rotor i (commanded stop), its PID state reset
+  //   non-finite measured(i) (pid)   the open-loop throttle of rotor i, its PID state held
+  //   negative or non-finite dt      treated as 0 (no integration, no derivative update)
+  // Finite but absurd values are bounded internally (speed error and measured speed to 1e6
+  // throttle units, derivative to 1e12 1/s), so the output stays finite.
   Eigen::VectorXd throttle(const Eigen::VectorXd& speed_cmd, const Eigen::VectorXd& measured,
                            double dt);
+  bool lastInputInvalid() const { return last_input_invalid_; }
+  std::uint64_t invalidInputs() const { return invalid_inputs_; }
 
   // Open-loop map for one rotor, clamped to [0, 1].
   double openLoopThrottle(double speed_cmd) const;
@@ -64,6 +73,8 @@ class MotorSpeedController {
   Eigen::VectorXd derivative_;     // filtered d(measured/C_R)/dt, 1/s
   Eigen::VectorXd last_measured_;  // throttle-equivalent measured speed
   bool has_last_ = false;
+  bool last_input_invalid_ = false;
+  std::uint64_t invalid_inputs_ = 0;
 };
 
 }  // namespace hexa_allocation

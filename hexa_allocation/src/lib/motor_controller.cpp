@@ -47,7 +47,9 @@ double MotorSpeedController::openLoopThrottle(double speed_cmd) const {
   // Steady state of the lecture's model: omega = C_R sigma + omega_b.
   const double a = 1.0 / motor_.gain;
   const double b = -motor_.bias / motor_.gain;
-  return std::clamp(a * speed_cmd + b, 0.0, 1.0);
+  const double sigma = a * speed_cmd + b;
+  if (std::isnan(sigma)) return 0.0;  // NaN command (or inf - inf): commanded stop
+  return std::clamp(sigma, 0.0, 1.0);
 }
 
 void MotorSpeedController::setGains(const MotorPidGains& gains) {
@@ -66,35 +68,66 @@ void MotorSpeedController::reset() {
   has_last_ = false;
 }
 
+namespace {
+
+// Internal bounds on finite but absurd values (throttle units, 1/s): far beyond anything that
+// does not saturate the output anyway, small enough that no product overflows.
+constexpr double kErrorBound = 1e6;
+constexpr double kDerivativeBound = 1e12;
+
+double bounded(double v, double bound) { return std::clamp(v, -bound, bound); }
+
+}  // namespace
+
 Eigen::VectorXd MotorSpeedController::throttle(const Eigen::VectorXd& speed_cmd,
                                                const Eigen::VectorXd& measured, double dt) {
   const int n = numRotors();
   if (speed_cmd.size() != n) {
     throw std::invalid_argument("MotorSpeedController: speed_cmd has the wrong size");
   }
+  bool invalid = false;
   Eigen::VectorXd sigma(n);
   if (mode_ == MotorControlMode::kOpenLoop) {
-    for (int i = 0; i < n; ++i) sigma(i) = openLoopThrottle(speed_cmd(i));
+    for (int i = 0; i < n; ++i) {
+      invalid = invalid || !std::isfinite(speed_cmd(i));
+      sigma(i) = std::isfinite(speed_cmd(i)) ? openLoopThrottle(speed_cmd(i)) : 0.0;
+    }
+    last_input_invalid_ = invalid;
+    if (invalid) ++invalid_inputs_;
     return sigma;
   }
   if (measured.size() != n) {
     throw std::invalid_argument("MotorSpeedController: measured has the wrong size");
   }
   if (!(dt >= 0.0) || !std::isfinite(dt)) {
-    throw std::invalid_argument("MotorSpeedController: dt must be >= 0");
+    invalid = true;
+    dt = 0.0;
   }
-  const Eigen::VectorXd y = measured / motor_.gain;  // throttle-equivalent speed
-  if (has_last_ && dt > 0.0) {
-    // Derivative on the measurement (no kick on command steps), low-passed with time constant
-    // derivative_filter (backward Euler: d += dt / (T_f + dt) * (raw - d)).
-    const double alpha = dt / (gains_.derivative_filter + dt);
-    derivative_ += alpha * ((y - last_measured_) / dt - derivative_);
-  }
-  last_measured_ = y;
-  has_last_ = true;
-
+  const bool step = has_last_ && dt > 0.0;
+  // Derivative on the measurement (no kick on command steps), low-passed with time constant
+  // derivative_filter (backward Euler: d += dt / (T_f + dt) * (raw - d)).
+  const double alpha = step ? dt / (gains_.derivative_filter + dt) : 0.0;
   for (int i = 0; i < n; ++i) {
-    const double e = (speed_cmd(i) - measured(i)) / motor_.gain;
+    if (!std::isfinite(speed_cmd(i))) {
+      invalid = true;
+      sigma(i) = 0.0;
+      integral_(i) = 0.0;
+      derivative_(i) = 0.0;
+      continue;
+    }
+    if (!std::isfinite(measured(i))) {
+      invalid = true;
+      sigma(i) = openLoopThrottle(speed_cmd(i));
+      continue;
+    }
+    const double y = bounded(measured(i) / motor_.gain, kErrorBound);  // throttle-equivalent
+    if (step) {
+      const double raw = bounded((y - last_measured_(i)) / dt, kDerivativeBound);
+      derivative_(i) += alpha * (raw - derivative_(i));
+    }
+    last_measured_(i) = y;
+
+    const double e = bounded((speed_cmd(i) - measured(i)) / motor_.gain, kErrorBound);
     const double ff = gains_.feedforward ? openLoopThrottle(speed_cmd(i)) : 0.0;
     const double without_i = ff + gains_.kp * e - gains_.kd * derivative_(i);
     const double candidate = integral_(i) + gains_.ki * e * dt;
@@ -104,8 +137,12 @@ Eigen::VectorXd MotorSpeedController::throttle(const Eigen::VectorXd& speed_cmd,
     // range.
     const bool winds_up = (u > 1.0 && e > 0.0) || (u < 0.0 && e < 0.0);
     if (!winds_up) integral_(i) = std::clamp(candidate, -1.0, 1.0);
-    sigma(i) = std::clamp(without_i + integral_(i), 0.0, 1.0);
+    const double out = without_i + integral_(i);
+    sigma(i) = std::isnan(out) ? 0.0 : std::clamp(out, 0.0, 1.0);
   }
+  has_last_ = true;
+  last_input_invalid_ = invalid;
+  if (invalid) ++invalid_inputs_;
   return sigma;
 }
 

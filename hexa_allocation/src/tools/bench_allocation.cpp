@@ -4,8 +4,8 @@
 //   rosrun hexa_allocation bench_allocation $(rospack find hexa_description)/config [demands]
 // Demand sets (seeded, normalised by the wrench authority, converted to N / N m):
 //   uniform      uniform in the attainable set (rejection from its bounding box)
-//   faces        within 1e-3 (of the ray length) inside the boundary, random ray from a uniform
-//                attainable point
+//   faces        within 1e-3 (of the ray length) inside the boundary, on a random ray from the
+//                wrench of a uniformly random rotor vector
 //   beyond       1 % to 50 % beyond the boundary on such rays
 //   failed       every single rotor failed in turn: uniform + faces
 //   weak e       every single rotor weakened to efficiency e in turn: near-hover demands (thrust
@@ -67,8 +67,11 @@ Eigen::VectorXd efficiencies(int n, int rotor, double e) {
   return eff;
 }
 
-// Uniform in the attainable set by rejection from the bounding box of M [x_min, 1].
-Eigen::Vector4d uniformAttainable(const NormalisedProblem& prob, std::mt19937& rng) {
+// Uniform in the attainable set by rejection from the bounding box of M [x_min, 1]; with
+// trp_only, uniform in the set of attainable thrust, roll and pitch (yaw uniform in its box):
+// with a failed rotor the attainable set may be flat in four dimensions.
+Eigen::Vector4d uniformAttainable(const NormalisedProblem& prob, std::mt19937& rng,
+                                  bool trp_only = false) {
   const Eigen::MatrixXd pos = prob.m.cwiseMax(0.0), neg = prob.m.cwiseMin(0.0);
   const Eigen::Vector4d lo = pos * prob.x_min + neg * prob.x_max;
   const Eigen::Vector4d hi = pos * prob.x_max + neg * prob.x_min;
@@ -76,22 +79,27 @@ Eigen::Vector4d uniformAttainable(const NormalisedProblem& prob, std::mt19937& r
   for (int tries = 0; tries < 10000; ++tries) {
     Eigen::Vector4d w;
     for (int a = 0; a < 4; ++a) w(a) = lo(a) + (hi(a) - lo(a)) * u(rng);
-    if (hexa_allocation::reference::lexicographicOptimum(prob, w).attainable) return w;
+    const Optimum o = hexa_allocation::reference::lexicographicOptimum(prob, w);
+    if (trp_only ? o.trp_attainable : o.attainable) return w;
   }
   return prob.m * (0.5 * (prob.x_min + prob.x_max));
 }
 
 Eigen::Vector4d onRay(const NormalisedProblem& prob, std::mt19937& rng, double lo_factor,
-                      double hi_factor) {
+                      double hi_factor, bool trp_only = false) {
   std::normal_distribution<double> g(0.0, 1.0);
   std::uniform_real_distribution<double> u(lo_factor, hi_factor);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int tries = 0; tries < 100; ++tries) {
-    const Eigen::Vector4d w0 = uniformAttainable(prob, rng);
+    // Start: the wrench of a uniformly random rotor vector (attainable, usually inside).
+    Eigen::VectorXd x(prob.n());
+    for (int j = 0; j < prob.n(); ++j) x(j) = prob.x_min(j) + (prob.x_max(j) - prob.x_min(j)) * unit(rng);
+    const Eigen::Vector4d w0 = prob.m * x;
     const Eigen::Vector4d d(g(rng), g(rng), g(rng), g(rng));
-    const double lambda = hexa_allocation::reference::rayToBoundary(prob, w0, d);
+    const double lambda = hexa_allocation::reference::rayToBoundary(prob, w0, d, trp_only);
     if (lambda > 0.0) return w0 + lambda * u(rng) * d;
   }
-  return uniformAttainable(prob, rng);
+  return uniformAttainable(prob, rng, trp_only);
 }
 
 Eigen::Vector4d nearHover(const hexa_model::VehicleParams& p, const Eigen::Vector4d& auth,
@@ -201,8 +209,10 @@ int main(int argc, char** argv) {
       Case c{"failed", {}};
       for (int i = 0; i < nr; ++i) {
         const NormalisedProblem prob(p, efficiencies(nr, i, 0.0));
-        for (int k = 0; k < per_set / nr + 1; ++k) add(c, uniformAttainable(prob, rng), i, 0.0);
-        for (int k = 0; k < per_set / nr + 1; ++k) add(c, onRay(prob, rng, 1 - 1e-3, 1.0), i, 0.0);
+        for (int k = 0; k < per_set / nr + 1; ++k) add(c, uniformAttainable(prob, rng, true), i, 0.0);
+        for (int k = 0; k < per_set / nr + 1; ++k) {
+          add(c, onRay(prob, rng, 1 - 1e-3, 1.0, true), i, 0.0);
+        }
       }
       cases.push_back(c);
     }
@@ -213,7 +223,9 @@ int main(int argc, char** argv) {
       for (int i = 0; i < nr; ++i) {
         const NormalisedProblem prob(p, efficiencies(nr, i, e));
         for (int k = 0; k < per_set / nr + 1; ++k) add(c, nearHover(p, auth, rng), i, e);
-        for (int k = 0; k < per_set / (2 * nr) + 1; ++k) add(c, onRay(prob, rng, 1 - 1e-3, 1.0), i, e);
+        for (int k = 0; k < per_set / (2 * nr) + 1; ++k) {
+          add(c, onRay(prob, rng, 1 - 1e-3, 1.0, prob.n() < 4), i, e);
+        }
       }
       cases.push_back(c);
     }

@@ -132,9 +132,10 @@ inline Optimum lexicographicOptimum(const NormalisedProblem& prob, const Eigen::
   return out;
 }
 
-// Largest lambda >= 0 with w0 + lambda d attainable (all four axes); -1 when Clp fails.
+// Largest lambda >= 0 with w0 + lambda d attainable (all four axes, or thrust, roll and pitch
+// only with free_yaw); -1 when Clp fails.
 inline double rayToBoundary(const NormalisedProblem& prob, const Eigen::Vector4d& w0,
-                            const Eigen::Vector4d& d) {
+                            const Eigen::Vector4d& d, bool free_yaw = false) {
   const int n = prob.n();
   std::vector<int> ri, ci;
   std::vector<double> el;
@@ -158,7 +159,13 @@ inline double rayToBoundary(const NormalisedProblem& prob, const Eigen::Vector4d
   obj.push_back(-1.0);
   ClpSimplex model;
   model.setLogLevel(0);
-  model.loadProblem(matrix, col_lo.data(), col_hi.data(), obj.data(), w0.data(), w0.data());
+  Eigen::Vector4d row_lo = w0, row_hi = w0;
+  if (free_yaw) {
+    row_lo(kYaw) = -COIN_DBL_MAX;
+    row_hi(kYaw) = COIN_DBL_MAX;
+  }
+  model.loadProblem(matrix, col_lo.data(), col_hi.data(), obj.data(), row_lo.data(),
+                    row_hi.data());
   model.setPrimalTolerance(1e-10);
   model.primal();
   if (model.status() != 0) return -1.0;
