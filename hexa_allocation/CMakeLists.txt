@@ -67,11 +67,18 @@ if(CATKIN_ENABLE_TESTING)
   # The airframe files belong to hexa_description (found by package, devel or install space).
   find_package(hexa_description REQUIRED)
 
-  foreach(test_name test_allocator test_effectiveness test_motor_controller)
+  foreach(test_name test_allocator test_effectiveness test_finite test_motor_controller)
     catkin_add_gtest(${test_name} test/${test_name}.cpp)
     target_link_libraries(${test_name} ${PROJECT_NAME} gtest_main)
     target_compile_definitions(${test_name} PRIVATE HEXA_CONFIG_DIR="${hexa_description_CONFIG_DIR}")
   endforeach()
+
+  # The prioritized strategy and the controllability check against the Clp reference LP.
+  catkin_add_gtest(test_prioritized test/test_prioritized.cpp)
+  target_include_directories(test_prioritized PRIVATE src/tools)
+  target_include_directories(test_prioritized SYSTEM PRIVATE ${CLP_INCLUDE_DIRS})
+  target_link_libraries(test_prioritized ${PROJECT_NAME} ${CLP_LIBRARIES} gtest_main)
+  target_compile_definitions(test_prioritized PRIVATE HEXA_CONFIG_DIR="${hexa_description_CONFIG_DIR}")
 
   # rostest with a gtest node (add_rostest_gtest cannot pass launch arguments).
   add_executable(test_allocation_nodelets EXCLUDE_FROM_ALL test/test_allocation_nodelets.cpp)

@@ -200,7 +200,7 @@ TEST_F(AllocationNodelets, AnswersEveryStepExactlyOnce) {
     EXPECT_NEAR(st.achieved_thrust, kHover, 1e-9);
     EXPECT_NEAR(st.achieved_torque.x, 0.1 * std::sin(0.1 * k), 1e-9);
     EXPECT_EQ(st.rejected_inputs, 0u);
-    EXPECT_EQ(st.strategy, "sequential_desaturation");
+    EXPECT_EQ(st.strategy, "prioritized");
   }
 }
 
@@ -313,7 +313,15 @@ TEST_F(AllocationNodelets, ReconfigureShowsWhatIsInForce) {
   dynamic_reconfigure::Client<hexa_allocation::AllocationConfig> client("allocation");
   hexa_allocation::AllocationConfig cfg;
   ASSERT_TRUE(client.getCurrentConfiguration(cfg, ros::Duration(5.0)));
-  EXPECT_EQ(cfg.strategy, "sequential_desaturation");
+  EXPECT_EQ(cfg.strategy, "prioritized");
+  // Every strategy of the registry is selectable live.
+  for (const char* name : {"sequential_desaturation", "wls", "airmode", "prioritized"}) {
+    cfg.strategy = name;
+    ASSERT_TRUE(client.setConfiguration(cfg));
+    hexa_allocation::AllocationConfig shown;
+    ASSERT_TRUE(client.getCurrentConfiguration(shown, ros::Duration(5.0)));
+    EXPECT_EQ(shown.strategy, name);
+  }
   cfg.strategy = "pseudo_inverse";
   cfg.yaw_margin = 5.0;  // beyond the .cfg bound [0, 1]
   ASSERT_TRUE(client.setConfiguration(cfg));

@@ -52,7 +52,7 @@ class Strategies : public ::testing::TestWithParam<const char*> {};
 }  // namespace
 
 TEST_P(Strategies, HoverIsExactOnEveryAirframe) {
-  for (const char* name : {"hexa_x_paper", "hexa_plus_lecture", "quad_x"}) {
+  for (const std::string& name : allAirframes()) {
     const auto p = airframe(name);
     const auto alloc = hexa_allocation::makeAllocator(GetParam(), p);
     EXPECT_EQ(alloc->strategy(), GetParam());
@@ -212,7 +212,44 @@ TEST_P(Strategies, EveryCombinationOfFailedRotorsIsSafe) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Allocation, Strategies,
-                         ::testing::Values("pseudo_inverse", "sequential_desaturation"));
+                         ::testing::Values("pseudo_inverse", "sequential_desaturation",
+                                           "prioritized"));
+
+// The comparison strategies: exact at hover and inside the limits for any demand.
+class ComparisonStrategies : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ComparisonStrategies, HoverAndLimitsOnEveryAirframe) {
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (const std::string& name : allAirframes()) {
+    const auto p = airframe(name);
+    const auto alloc = hexa_allocation::makeAllocator(GetParam(), p);
+    EXPECT_EQ(alloc->strategy(), GetParam());
+    const AllocationResult h = alloc->allocate(Eigen::Vector4d(hoverThrust(p), 0, 0, 0));
+    expectSpeedsInLimits(*alloc, h);
+    // wls trades 1e-4 of the thrust authority for its preferred-rotor term (gamma = 1e4).
+    EXPECT_LT(std::abs(h.achieved(kThrust) - hoverThrust(p)), 2e-3 * hoverThrust(p)) << name;
+    const Eigen::Vector4d auth = hexa_allocation::wrenchAuthority(p);
+    for (int failed : {-1, 0}) {
+      if (failed >= 0) alloc->setRotorEfficiency(failed, 0.0);
+      for (int k = 0; k < 200; ++k) {
+        const Eigen::Vector4d d(auth(0) * u(rng), auth(1) * u(rng), auth(2) * u(rng),
+                                auth(3) * u(rng));
+        expectSpeedsInLimits(*alloc, alloc->allocate(d));
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Allocation, ComparisonStrategies, ::testing::Values("wls", "airmode"));
+
+TEST(Allocator, RegistryNamesEveryStrategyDefaultFirst) {
+  const auto names = hexa_allocation::allocatorStrategies();
+  ASSERT_EQ(names.size(), 5u);
+  EXPECT_EQ(names.front(), hexa_allocation::kDefaultStrategy);
+  const auto p = airframe("quad_x");
+  for (const std::string& s : names) EXPECT_EQ(hexa_allocation::makeAllocator(s, p)->strategy(), s);
+}
 
 // ---- Saturation semantics of the sequential strategy ------------------------------------------
 
@@ -341,7 +378,8 @@ TEST(Allocator, RejectsBadArguments) {
   EXPECT_THROW(alloc->setRotorEfficiency(-1, 0.5), std::out_of_range);
   EXPECT_THROW(alloc->setRotorEfficiency(0, 1.5), std::invalid_argument);
   EXPECT_THROW(alloc->setRotorEfficiency(0, std::nan("")), std::invalid_argument);
-  EXPECT_THROW(alloc->allocate(Eigen::Vector4d(std::nan(""), 0, 0, 0)), std::invalid_argument);
+  // A non-finite demand is not an error any more: flagged and allocated as 0 (test_finite).
+  EXPECT_TRUE(alloc->allocate(Eigen::Vector4d(std::nan(""), 0, 0, 0)).input_non_finite);
   auto bad = p;
   bad.thrust_coefficient = hexa_model::kUnset;
   EXPECT_THROW(hexa_allocation::makeAllocator("pseudo_inverse", bad), std::invalid_argument);

@@ -19,7 +19,7 @@
   <arg name="controller" default="di"/>
   <arg name="altitude" default=""/>
   <arg name="use_allocation_feedback" default="true"/>
-  <arg name="strategy" default="sequential_desaturation"/>
+  <arg name="strategy" default="prioritized"/>
   <arg name="motor_input" default="throttle"/>
   <!-- open_loop by default: with the rotor-acceleration reaction torque (plant default) the
        PID mode's high-frequency gain makes the DI yaw loop limit-cycle (hexa_bringup/README.md). -->

@@ -22,7 +22,7 @@
   <!-- open_loop by default: with the rotor-acceleration reaction torque (plant default) the
        PID mode's high-frequency gain makes the DI yaw loop limit-cycle (hexa_bringup/README.md). -->
   <arg name="motor_control" default="open_loop"/>
-  <arg name="strategy" default="sequential_desaturation"/>
+  <arg name="strategy" default="prioritized"/>
   <arg name="use_allocation_feedback" default="true"/>
   <arg name="ideal_motors" default="false"/>
   <arg name="rotor_acceleration_torque" default="true"/>

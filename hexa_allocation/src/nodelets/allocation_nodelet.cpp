@@ -45,7 +45,7 @@ class AllocationNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
 
     AllocationSettings settings;
-    pnh.param<std::string>("strategy", settings.strategy, "sequential_desaturation");
+    pnh.param<std::string>("strategy", settings.strategy, kDefaultStrategy);
     pnh.param("yaw_margin", settings.yaw_margin, 0.0);
     try {
       params_ = hexa_model::loadVehicleParam(pnh);

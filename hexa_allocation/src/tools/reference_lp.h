@@ -82,8 +82,9 @@ inline Optimum lexicographicOptimum(const NormalisedProblem& prob, const Eigen::
   put(3, n + 4, 1.0);
   put(4, n + 1, 1.0);
   put(4, n + 2, 1.0);
-  const CoinPackedMatrix matrix(true, ri.data(), ci.data(), el.data(),
-                                static_cast<CoinBigIndex>(el.size()));
+  CoinPackedMatrix matrix(true, ri.data(), ci.data(), el.data(),
+                          static_cast<CoinBigIndex>(el.size()));
+  matrix.setDimensions(5, cols);
   std::vector<double> col_lo(static_cast<std::size_t>(cols), 0.0),
       col_hi(static_cast<std::size_t>(cols), COIN_DBL_MAX), obj(static_cast<std::size_t>(cols), 0.0);
   for (int j = 0; j < n; ++j) {
@@ -150,8 +151,9 @@ inline double rayToBoundary(const NormalisedProblem& prob, const Eigen::Vector4d
     ci.push_back(n);
     el.push_back(-d(a));
   }
-  const CoinPackedMatrix matrix(true, ri.data(), ci.data(), el.data(),
-                                static_cast<CoinBigIndex>(el.size()));
+  CoinPackedMatrix matrix(true, ri.data(), ci.data(), el.data(),
+                          static_cast<CoinBigIndex>(el.size()));
+  matrix.setDimensions(kNumAxes, n + 1);
   std::vector<double> col_lo(prob.x_min.data(), prob.x_min.data() + n),
       col_hi(prob.x_max.data(), prob.x_max.data() + n), obj(static_cast<std::size_t>(n), 0.0);
   col_lo.push_back(0.0);
@@ -170,6 +172,43 @@ inline double rayToBoundary(const NormalisedProblem& prob, const Eigen::Vector4d
   model.primal();
   if (model.status() != 0) return -1.0;
   return model.primalColumnSolution()[n];
+}
+
+// max (sign = +1) or min (sign = -1) of M_axis x over the box with M_a x held at t_ref (thrust)
+// or 0 (the others) for a in held: the controllability range of ControlAllocator. *ok is false
+// when the held rows cannot be met.
+inline double axisExtreme(const NormalisedProblem& prob, int axis, double sign,
+                          const std::vector<int>& held, double t_ref, bool* ok) {
+  const int n = prob.n();
+  std::vector<int> ri, ci;
+  std::vector<double> el;
+  std::vector<double> row_lo, row_hi;
+  for (std::size_t r = 0; r < held.size(); ++r) {
+    for (int j = 0; j < n; ++j) {
+      if (prob.m(held[r], j) == 0.0) continue;
+      ri.push_back(static_cast<int>(r));
+      ci.push_back(j);
+      el.push_back(prob.m(held[r], j));
+    }
+    const double v = held[r] == kThrust ? t_ref : 0.0;
+    row_lo.push_back(v);
+    row_hi.push_back(v);
+  }
+  std::vector<double> obj(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) obj[static_cast<std::size_t>(j)] = -sign * prob.m(axis, j);
+  CoinPackedMatrix matrix(true, ri.data(), ci.data(), el.data(),
+                          static_cast<CoinBigIndex>(el.size()));
+  matrix.setDimensions(static_cast<int>(held.size()), n);
+  ClpSimplex model;
+  model.setLogLevel(0);
+  model.loadProblem(matrix, prob.x_min.data(), prob.x_max.data(), obj.data(), row_lo.data(),
+                    row_hi.data());
+  model.setPrimalTolerance(1e-10);
+  model.primal();
+  *ok = model.status() == 0;
+  if (!*ok) return 0.0;
+  const Eigen::Map<const Eigen::VectorXd> x(model.primalColumnSolution(), n);
+  return prob.m.row(axis).dot(x);
 }
 
 }  // namespace reference
