@@ -161,7 +161,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string dir = argv[1];
-  const int per_set = argc > 2 ? std::max(10, std::atoi(argv[2])) : 200;
+  const int per_set = argc > 2 ? std::max(10, std::atoi(argv[2])) : 300;
   std::vector<std::string> airframes;
   if (DIR* d = opendir(dir.c_str())) {
     while (dirent* e = readdir(d)) {
