@@ -20,7 +20,7 @@ const double kInf = std::numeric_limits<double>::infinity();
 const double kNan = std::numeric_limits<double>::quiet_NaN();
 const double kDenormal = std::numeric_limits<double>::denorm_min();
 
-const std::vector<double> kFiniteExtremes = {DBL_MAX, -DBL_MAX, 1e308,  -1e308,
+const std::vector<double> kFiniteExtremes = {DBL_MAX,   -DBL_MAX,   1e308,       -1e308,
                                              kDenormal, -kDenormal, DBL_MIN / 4, 0.0};
 const std::vector<double> kNonFinite = {kNan, kInf, -kInf};
 
@@ -56,7 +56,8 @@ TEST(FiniteInFiniteOut, EveryStrategyEveryAirframeEveryField) {
             Eigen::Vector4d d = hover;
             d(field) = v;
             const AllocationResult r = alloc->allocate(d);
-            expectInLimits(*alloc, r, what + " field " + std::to_string(field) + " = " + std::to_string(v));
+            expectInLimits(*alloc, r,
+                           what + " field " + std::to_string(field) + " = " + std::to_string(v));
             EXPECT_FALSE(r.input_non_finite);
             ++cases;
           }
@@ -92,7 +93,8 @@ TEST(FiniteInFiniteOut, HugeRollPitchKeepsTheirDirection) {
   // bounding (no overflow to inf / inf).
   const auto p = airframe("hexa_x_paper");
   const auto alloc = hexa_allocation::makeAllocator("prioritized", p);
-  const AllocationResult r = alloc->allocate(Eigen::Vector4d(p.mass * p.gravity, 1e308, 0.5e308, 0));
+  const AllocationResult r =
+      alloc->allocate(Eigen::Vector4d(p.mass * p.gravity, 1e308, 0.5e308, 0));
   const Eigen::Vector4d auth = hexa_allocation::wrenchAuthority(p);
   const double demanded = std::atan2(0.5 / auth(2), 1.0 / auth(1));
   const double achieved = std::atan2(r.achieved(2) / auth(2), r.achieved(1) / auth(1));
@@ -135,7 +137,8 @@ TEST(FiniteInFiniteOut, MotorControllerEveryField) {
             EXPECT_EQ(u(0), ctrl.openLoopThrottle(cmd(0))) << what;  // documented: open loop
           }
           // The state is not poisoned: ordinary steps afterwards are finite too.
-          for (int k = 0; k < 3; ++k) ASSERT_TRUE(ctrl.throttle(hover, hover, 1e-3).allFinite()) << what;
+          for (int k = 0; k < 3; ++k)
+            ASSERT_TRUE(ctrl.throttle(hover, hover, 1e-3).allFinite()) << what;
         }
       }
     }

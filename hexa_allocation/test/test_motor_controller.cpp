@@ -174,7 +174,8 @@ TEST(MotorController, ModesAndErrors) {
   EXPECT_THROW(ctrl.throttle(Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(3), 1e-3),
                std::invalid_argument);
   // A negative dt is an invalid value, not a contract error: treated as 0 and flagged.
-  const Eigen::VectorXd back = ctrl.throttle(Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4), -1.0);
+  const Eigen::VectorXd back =
+      ctrl.throttle(Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4), -1.0);
   EXPECT_TRUE(back.allFinite());
   EXPECT_TRUE(ctrl.lastInputInvalid());
   EXPECT_EQ(ctrl.invalidInputs(), 1u);

@@ -31,8 +31,9 @@ struct Quality {
 };
 
 // Random demands in (and beyond) the attainable box, plus the near-hover set.
-std::vector<Eigen::Vector4d> demandSet(const NormalisedProblem& prob, const hexa_model::VehicleParams& p,
-                                       std::mt19937& rng, int count) {
+std::vector<Eigen::Vector4d> demandSet(const NormalisedProblem& prob,
+                                       const hexa_model::VehicleParams& p, std::mt19937& rng,
+                                       int count) {
   const Eigen::MatrixXd pos = prob.m.cwiseMax(0.0), neg = prob.m.cwiseMin(0.0);
   const Eigen::Vector4d lo = pos * prob.x_min + neg * prob.x_max;
   const Eigen::Vector4d hi = pos * prob.x_max + neg * prob.x_min;
@@ -103,7 +104,8 @@ TEST(Prioritized, MatchesTheReferenceLpHealthyAndWithOneRotorFailed) {
     hexa_allocation::PrioritizedAllocator alloc(p);
     expectOptimal(check(alloc, p, -1, 1.0, rng, 400), name + " healthy");
     for (int i = 0; i < p.numRotors(); ++i) {
-      expectOptimal(check(alloc, p, i, 0.0, rng, 120), name + " rotor " + std::to_string(i + 1) + " failed");
+      expectOptimal(check(alloc, p, i, 0.0, rng, 120),
+                    name + " rotor " + std::to_string(i + 1) + " failed");
     }
   }
 }
@@ -141,10 +143,12 @@ TEST(Prioritized, WeakenedRotorNearHoverIsExact) {
     for (int k = 0; k < 200; ++k) {
       const Eigen::Vector4d d(t(rng) * p.mass * p.gravity, 0.12 * auth(1) * s(rng),
                               0.12 * auth(2) * s(rng), 0.3 * auth(3) * s(rng));
-      ASSERT_TRUE(hexa_allocation::reference::lexicographicOptimum(prob, d.cwiseQuotient(auth)).trp_attainable);
+      ASSERT_TRUE(hexa_allocation::reference::lexicographicOptimum(prob, d.cwiseQuotient(auth))
+                      .trp_attainable);
       const AllocationResult r = alloc.allocate(d);
       for (int a : {kThrust, kRoll, kPitch}) {
-        EXPECT_LT(std::abs(r.achieved(a) - d(a)), 1e-9 * auth(a)) << "efficiency " << e << " axis " << a;
+        EXPECT_LT(std::abs(r.achieved(a) - d(a)), 1e-9 * auth(a))
+            << "efficiency " << e << " axis " << a;
       }
     }
   }
@@ -176,10 +180,12 @@ TEST(Prioritized, ContinuousAndHistoryFree) {
     double max_jump = 0.0;
     for (int k = 0; k <= steps; ++k) {
       const double f = static_cast<double>(k) / steps;
-      const Eigen::Vector4d d(hover * (1 + 0.6 * std::sin(6 * f)), 2.0 * f * auth(1) * std::cos(9 * f),
+      const Eigen::Vector4d d(hover * (1 + 0.6 * std::sin(6 * f)),
+                              2.0 * f * auth(1) * std::cos(9 * f),
                               2.0 * f * auth(2) * std::sin(7 * f), 1.5 * f * auth(3));
       const AllocationResult r = alloc.allocate(d);
-      const Eigen::VectorXd x = r.rotor_speeds.cwiseAbs2() / (p.motor.speed_max * p.motor.speed_max);
+      const Eigen::VectorXd x =
+          r.rotor_speeds.cwiseAbs2() / (p.motor.speed_max * p.motor.speed_max);
       if (previous.size() > 0) max_jump = std::max(max_jump, (x - previous).cwiseAbs().maxCoeff());
       previous = x;
       // Same answer after an unrelated demand in between.
@@ -201,7 +207,8 @@ TEST(Prioritized, YawGivenUpFirstThenThrustRollPitchLast) {
   hexa_allocation::PrioritizedAllocator alloc(p);
   const Eigen::Vector4d auth = hexa_allocation::wrenchAuthority(p);
   // Far too much yaw: roll, pitch and thrust exact, yaw as much as fits, same sign.
-  const AllocationResult r = alloc.allocate(Eigen::Vector4d(p.mass * p.gravity, 3.0, -2.0, 2.0 * auth(3)));
+  const AllocationResult r =
+      alloc.allocate(Eigen::Vector4d(p.mass * p.gravity, 3.0, -2.0, 2.0 * auth(3)));
   EXPECT_NEAR(r.achieved(kThrust), p.mass * p.gravity, 1e-9);
   EXPECT_NEAR(r.achieved(kRoll), 3.0, 1e-9);
   EXPECT_NEAR(r.achieved(kPitch), -2.0, 1e-9);
@@ -210,7 +217,8 @@ TEST(Prioritized, YawGivenUpFirstThenThrustRollPitchLast) {
   EXPECT_FALSE(r.axis_saturated[kThrust]);
   // Roll beyond the authority: reduced along its direction, thrust moved to make room.
   const AllocationResult s = alloc.allocate(Eigen::Vector4d(auth(0), 2.0 * auth(1), auth(2), 0.0));
-  const double angle = std::atan2(s.achieved(kPitch), s.achieved(kRoll)) - std::atan2(auth(2), 2.0 * auth(1));
+  const double angle =
+      std::atan2(s.achieved(kPitch), s.achieved(kRoll)) - std::atan2(auth(2), 2.0 * auth(1));
   EXPECT_LT(std::abs(angle), 1e-9);
   EXPECT_LT(s.achieved(kThrust), auth(0));
 }
@@ -229,8 +237,8 @@ TEST(Controllability, LpCheckAgreesWithClpOverTheEfficiencyRamp) {
         const NormalisedProblem prob(p, eff);
         // Same definition as the library: at the reference thrust, with the kept axes of equal
         // or higher priority held at zero (yaw free while roll/pitch is examined).
-        const double t_ref = std::min(p.mass * p.gravity / prob.authority(kThrust),
-                                      0.5 * prob.m.row(kThrust).sum());
+        const double t_ref =
+            std::min(p.mass * p.gravity / prob.authority(kThrust), 0.5 * prob.m.row(kThrust).sum());
         for (int axis : {kRoll, kPitch, kYaw}) {
           if (!alloc.axisKept()[axis]) continue;
           Eigen::Vector4d lo = Eigen::Vector4d::Zero(), hi = Eigen::Vector4d::Zero();
@@ -240,12 +248,15 @@ TEST(Controllability, LpCheckAgreesWithClpOverTheEfficiencyRamp) {
           for (int side = 0; side < 2 && ok; ++side) {
             std::vector<int> held;
             for (int a = 0; a < 4; ++a) {
-              if (a != axis && alloc.axisKept()[a] && (a != kYaw || axis == kYaw)) held.push_back(a);
+              if (a != axis && alloc.axisKept()[a] && (a != kYaw || axis == kYaw))
+                held.push_back(a);
             }
-            range[side] = hexa_allocation::reference::axisExtreme(prob, axis, side == 0 ? 1.0 : -1.0, held, t_ref, &ok);
+            range[side] = hexa_allocation::reference::axisExtreme(
+                prob, axis, side == 0 ? 1.0 : -1.0, held, t_ref, &ok);
           }
           const bool clp = ok && range[0] > 1e-9 && range[1] < -1e-9;
-          EXPECT_EQ(alloc.axisControllable()[axis], clp) << name << " rotor " << i + 1 << " at " << e << " axis " << axis;
+          EXPECT_EQ(alloc.axisControllable()[axis], clp)
+              << name << " rotor " << i + 1 << " at " << e << " axis " << axis;
           ++checked;
         }
       }

@@ -36,8 +36,7 @@ void BoundedLp::resize(int structural_columns) {
 void BoundedLp::start(const Eigen::Matrix<bool, Eigen::Dynamic, 1>& at_upper) {
   row_of_.setConstant(columns(), -1);
   for (int j = 0; j < n_structural_; ++j) z(j) = at_upper(j) ? upper(j) : lower(j);
-  Eigen::Matrix<double, kRows, 1> residual =
-      b - a.leftCols(n_structural_) * z.head(n_structural_);
+  Eigen::Matrix<double, kRows, 1> residual = b - a.leftCols(n_structural_) * z.head(n_structural_);
   for (int r = 0; r < kRows; ++r) {
     const int plus = pairColumn(r, +1), minus = pairColumn(r, -1);
     const int basic = residual(r) >= 0.0 ? plus : minus;

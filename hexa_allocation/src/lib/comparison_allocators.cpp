@@ -16,7 +16,8 @@ namespace hexa_allocation {
 namespace {
 
 constexpr int kMaxRotors = 16;
-using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRotors, kMaxRotors>;
+using SmallMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRotors, kMaxRotors>;
 using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRotors, 1>;
 
 // Paparazzi's priority weights (thrust, roll, pitch, yaw) and the objective-over-preference
@@ -63,8 +64,8 @@ double desaturationGain(const Eigen::VectorXd& u, const Eigen::VectorXd& v,
 
 struct WlsAllocator::Workspace {
   std::uint64_t generation = ~std::uint64_t{0};
-  SmallMatrix hessian;  // gamma M^T W^2 M + I
-  SmallMatrix mw;       // gamma M^T W^2 (n x 4)
+  SmallMatrix hessian;     // gamma M^T W^2 M + I
+  SmallMatrix mw;          // gamma M^T W^2 (n x 4)
   std::vector<int> state;  // -1 at lower bound, +1 at upper, 0 free
   std::vector<int> free_index;
 };
@@ -112,7 +113,8 @@ Eigen::VectorXd WlsAllocator::solve(const Eigen::Vector4d& wn) const {
         for (int j = 0; j < n; ++j) {
           if (ws.state[static_cast<std::size_t>(j)] != 0) rhs(a) -= ws.hessian(ja, j) * x(j);
         }
-        for (int b = 0; b < nf; ++b) hff(a, b) = ws.hessian(ja, ws.free_index[static_cast<std::size_t>(b)]);
+        for (int b = 0; b < nf; ++b)
+          hff(a, b) = ws.hessian(ja, ws.free_index[static_cast<std::size_t>(b)]);
       }
       xf = hff.ldlt().solve(rhs);
     }
@@ -126,10 +128,18 @@ Eigen::VectorXd WlsAllocator::solve(const Eigen::Vector4d& wn) const {
       step_size = std::max(step_size, std::abs(p));
       if (p > 0.0 && x(j) + p > x_max_(j)) {
         const double lim = (x_max_(j) - x(j)) / p;
-        if (lim < t) { t = lim; block = j; block_side = 1; }
+        if (lim < t) {
+          t = lim;
+          block = j;
+          block_side = 1;
+        }
       } else if (p < 0.0 && x(j) + p < x_min_(j)) {
         const double lim = (x_min_(j) - x(j)) / p;
-        if (lim < t) { t = lim; block = j; block_side = -1; }
+        if (lim < t) {
+          t = lim;
+          block = j;
+          block_side = -1;
+        }
       }
     }
     for (int a = 0; a < nf; ++a) {

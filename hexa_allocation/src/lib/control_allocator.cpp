@@ -296,7 +296,8 @@ AllocationResult ControlAllocator::allocate(const Eigen::Vector4d& demand_in) co
   for (int a = 0; a < kNumAxes; ++a) {
     // Halved before the difference: no overflow for demands near +-DBL_MAX.
     r.axis_saturated[static_cast<std::size_t>(a)] =
-        std::abs(0.5 * r.achieved(a) - 0.5 * demand(a)) > 0.5 * kSaturationTolerance * axis_scale_(a);
+        std::abs(0.5 * r.achieved(a) - 0.5 * demand(a)) >
+        0.5 * kSaturationTolerance * axis_scale_(a);
   }
   return r;
 }

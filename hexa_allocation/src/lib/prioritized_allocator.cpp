@@ -45,7 +45,8 @@ enum : int { kColumnS = 0 };
 
 // Fixed-capacity (no heap) matrices of the null-space QP; its dimension is n - rank(M) < 16.
 constexpr int kMaxRotors = 16;
-using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRotors, kMaxRotors>;
+using SmallMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRotors, kMaxRotors>;
 using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRotors, 1>;
 
 }  // namespace
@@ -56,7 +57,7 @@ struct PrioritizedAllocator::Workspace {
   Eigen::Matrix<double, Eigen::Dynamic, kNumAxes> pinv;  // minimum-norm inverse of M
   Eigen::MatrixXd null_basis;                            // n x k, orthonormal, M N = 0
   detail::BoundedLp lp;
-  Eigen::VectorXd c;                          // objective buffer
+  Eigen::VectorXd c;  // objective buffer
   Eigen::Matrix<bool, Eigen::Dynamic, 1> at_upper;
   // Null-space QP.
   Eigen::VectorXd x0, zq, step;

@@ -14,11 +14,11 @@
 // Times: each demand is allocated 3 times and the fastest call counts (the machine is shared);
 // "unsat" are the demands whose pseudo-inverse fits the rotor limits, "sat" the others.
 // Progress goes to stderr, the table to stdout.
+#include <dirent.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <dirent.h>
 #include <random>
 #include <string>
 #include <vector>
@@ -40,7 +40,7 @@ constexpr double kExact = 1e-6;  // of the authority: "exact" TRP and yaw
 
 struct Demand {
   Eigen::Vector4d wn = Eigen::Vector4d::Zero();  // normalised
-  int rotor = -1;        // rotor with changed efficiency (-1: none)
+  int rotor = -1;                                // rotor with changed efficiency (-1: none)
   double efficiency = 1.0;
   Optimum opt;
   bool saturated = false;  // pseudo-inverse does not fit
@@ -93,7 +93,8 @@ Eigen::Vector4d onRay(const NormalisedProblem& prob, std::mt19937& rng, double l
   for (int tries = 0; tries < 100; ++tries) {
     // Start: the wrench of a uniformly random rotor vector (attainable, usually inside).
     Eigen::VectorXd x(prob.n());
-    for (int j = 0; j < prob.n(); ++j) x(j) = prob.x_min(j) + (prob.x_max(j) - prob.x_min(j)) * unit(rng);
+    for (int j = 0; j < prob.n(); ++j)
+      x(j) = prob.x_min(j) + (prob.x_max(j) - prob.x_min(j)) * unit(rng);
     const Eigen::Vector4d w0 = prob.m * x;
     const Eigen::Vector4d d(g(rng), g(rng), g(rng), g(rng));
     const double lambda = hexa_allocation::reference::rayToBoundary(prob, w0, d, trp_only);
@@ -105,8 +106,8 @@ Eigen::Vector4d onRay(const NormalisedProblem& prob, std::mt19937& rng, double l
 Eigen::Vector4d nearHover(const hexa_model::VehicleParams& p, const Eigen::Vector4d& auth,
                           std::mt19937& rng) {
   std::uniform_real_distribution<double> t(0.8, 1.3), u(-1.0, 1.0);
-  return Eigen::Vector4d(t(rng) * p.mass * p.gravity / auth(kThrust), 0.12 * u(rng),
-                         0.12 * u(rng), 0.3 * u(rng));
+  return Eigen::Vector4d(t(rng) * p.mass * p.gravity / auth(kThrust), 0.12 * u(rng), 0.12 * u(rng),
+                         0.3 * u(rng));
 }
 
 void evaluate(const std::string& strategy, const hexa_model::VehicleParams& p,
@@ -166,7 +167,8 @@ int main(int argc, char** argv) {
   if (DIR* d = opendir(dir.c_str())) {
     while (dirent* e = readdir(d)) {
       const std::string f = e->d_name;
-      if (f.size() > 5 && f.substr(f.size() - 5) == ".yaml") airframes.push_back(f.substr(0, f.size() - 5));
+      if (f.size() > 5 && f.substr(f.size() - 5) == ".yaml")
+        airframes.push_back(f.substr(0, f.size() - 5));
     }
     closedir(d);
   }
@@ -175,9 +177,9 @@ int main(int argc, char** argv) {
   const auto t_start = std::chrono::steady_clock::now();
 
   std::printf("TRP err, yaw gap: normalised (1 = axis authority); exact = within %.0e.\n", kExact);
-  std::printf("%-18s %-12s %-24s %5s %5s %8s %9s %9s %8s %9s %4s %7s %7s %7s\n", "airframe",
-              "case", "strategy", "n", "att", "exact%", "trp_max", "trp_med", "yaw_ok%",
-              "yaw_gap", "rev", "us_uns", "us_sat", "p99_sat");
+  std::printf("%-18s %-12s %-24s %5s %5s %8s %9s %9s %8s %9s %4s %7s %7s %7s\n", "airframe", "case",
+              "strategy", "n", "att", "exact%", "trp_max", "trp_med", "yaw_ok%", "yaw_gap", "rev",
+              "us_uns", "us_sat", "p99_sat");
   for (std::size_t ai = 0; ai < airframes.size(); ++ai) {
     const auto p = hexa_model::loadVehicleParams(dir + "/" + airframes[ai] + ".yaml");
     const int nr = p.numRotors();
@@ -209,7 +211,8 @@ int main(int argc, char** argv) {
       Case c{"failed", {}};
       for (int i = 0; i < nr; ++i) {
         const NormalisedProblem prob(p, efficiencies(nr, i, 0.0));
-        for (int k = 0; k < per_set / nr + 1; ++k) add(c, uniformAttainable(prob, rng, true), i, 0.0);
+        for (int k = 0; k < per_set / nr + 1; ++k)
+          add(c, uniformAttainable(prob, rng, true), i, 0.0);
         for (int k = 0; k < per_set / nr + 1; ++k) {
           add(c, onRay(prob, rng, 1 - 1e-3, 1.0, true), i, 0.0);
         }
@@ -237,22 +240,25 @@ int main(int argc, char** argv) {
         d.opt = hexa_allocation::reference::lexicographicOptimum(prob, d.wn);
         for (int i = 0; i < nr; ++i) pinv->setRotorEfficiency(i, i == d.rotor ? d.efficiency : 1.0);
         const auto r = pinv->allocate(d.wn.cwiseProduct(auth));
-        d.saturated = std::any_of(r.axis_saturated.begin(), r.axis_saturated.end(), [](bool s) { return s; });
+        d.saturated =
+            std::any_of(r.axis_saturated.begin(), r.axis_saturated.end(), [](bool s) { return s; });
       }
-      std::fprintf(stderr, "bench_allocation: %s %s: %zu demands (%.0f s)\n", airframes[ai].c_str(),
-                   c.name.c_str(), c.demands.size(),
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
+      std::fprintf(
+          stderr, "bench_allocation: %s %s: %zu demands (%.0f s)\n", airframes[ai].c_str(),
+          c.name.c_str(), c.demands.size(),
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
     }
     for (const Case& c : cases) {
       for (const std::string& strategy : hexa_allocation::allocatorStrategies()) {
         Stats st;
         evaluate(strategy, p, c.demands, st);
-        std::printf("%-18s %-12s %-24s %5d %5d %8.2f %9.2e %9.2e %8.2f %9.2e %4d %7.2f %7.2f %7.2f\n",
-                    airframes[ai].c_str(), c.name.c_str(), strategy.c_str(), st.n, st.attainable,
-                    st.attainable ? 100.0 * st.exact / st.attainable : std::nan(""), maxOf(st.trp_err),
-                    percentile(st.trp_err, 0.5), st.n ? 100.0 * st.yaw_ok / st.n : std::nan(""),
-                    maxOf(st.yaw_gap), st.reversed, percentile(st.t_unsat, 0.5),
-                    percentile(st.t_sat, 0.5), percentile(st.t_sat, 0.99));
+        std::printf(
+            "%-18s %-12s %-24s %5d %5d %8.2f %9.2e %9.2e %8.2f %9.2e %4d %7.2f %7.2f %7.2f\n",
+            airframes[ai].c_str(), c.name.c_str(), strategy.c_str(), st.n, st.attainable,
+            st.attainable ? 100.0 * st.exact / st.attainable : std::nan(""), maxOf(st.trp_err),
+            percentile(st.trp_err, 0.5), st.n ? 100.0 * st.yaw_ok / st.n : std::nan(""),
+            maxOf(st.yaw_gap), st.reversed, percentile(st.t_unsat, 0.5), percentile(st.t_sat, 0.5),
+            percentile(st.t_sat, 0.99));
         std::fflush(stdout);
       }
     }

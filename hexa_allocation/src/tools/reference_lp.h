@@ -47,11 +47,11 @@ struct NormalisedProblem {
 };
 
 struct Optimum {
-  bool solved = false;        // Clp found the lexicographic optimum
-  double s = 0.0;             // roll/pitch fraction
+  bool solved = false;                               // Clp found the lexicographic optimum
+  double s = 0.0;                                    // roll/pitch fraction
   Eigen::Vector4d wrench = Eigen::Vector4d::Zero();  // normalised (t*, s* r, s* p, y*)
-  bool trp_attainable = false;  // s* = 1 and t* = t
-  bool attainable = false;      // and y* = y
+  bool trp_attainable = false;                       // s* = 1 and t* = t
+  bool attainable = false;                           // and y* = y
 };
 
 constexpr double kTolerance = 1e-9;
@@ -86,7 +86,8 @@ inline Optimum lexicographicOptimum(const NormalisedProblem& prob, const Eigen::
                           static_cast<CoinBigIndex>(el.size()));
   matrix.setDimensions(5, cols);
   std::vector<double> col_lo(static_cast<std::size_t>(cols), 0.0),
-      col_hi(static_cast<std::size_t>(cols), COIN_DBL_MAX), obj(static_cast<std::size_t>(cols), 0.0);
+      col_hi(static_cast<std::size_t>(cols), COIN_DBL_MAX),
+      obj(static_cast<std::size_t>(cols), 0.0);
   for (int j = 0; j < n; ++j) {
     col_lo[static_cast<std::size_t>(j)] = prob.x_min(j);
     col_hi[static_cast<std::size_t>(j)] = prob.x_max(j);
@@ -166,8 +167,7 @@ inline double rayToBoundary(const NormalisedProblem& prob, const Eigen::Vector4d
     row_lo(kYaw) = -COIN_DBL_MAX;
     row_hi(kYaw) = COIN_DBL_MAX;
   }
-  model.loadProblem(matrix, col_lo.data(), col_hi.data(), obj.data(), row_lo.data(),
-                    row_hi.data());
+  model.loadProblem(matrix, col_lo.data(), col_hi.data(), obj.data(), row_lo.data(), row_hi.data());
   model.setPrimalTolerance(1e-10);
   model.primal();
   if (model.status() != 0) return -1.0;
