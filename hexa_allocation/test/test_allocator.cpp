@@ -1,6 +1,7 @@
 // Allocation strategies: exact inside the attainable set, PX4-like saturation semantics,
 // rank guard and rotor failures.
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <Eigen/Geometry>
@@ -67,7 +68,7 @@ TEST_P(Strategies, HoverIsExactOnEveryAirframe) {
 
 TEST_P(Strategies, RandomReachableDemandsAreExact) {
   std::mt19937 rng(7);
-  for (const char* name : {"hexa_x_paper", "hexa_plus_lecture", "quad_x"}) {
+  for (const std::string& name : allAirframes()) {
     const auto p = airframe(name);
     const auto alloc = hexa_allocation::makeAllocator(GetParam(), p);
     const Eigen::Vector4d auth = hexa_allocation::wrenchAuthority(p);
@@ -227,8 +228,11 @@ TEST_P(ComparisonStrategies, HoverAndLimitsOnEveryAirframe) {
     EXPECT_EQ(alloc->strategy(), GetParam());
     const AllocationResult h = alloc->allocate(Eigen::Vector4d(hoverThrust(p), 0, 0, 0));
     expectSpeedsInLimits(*alloc, h);
-    // wls trades 1e-4 of the thrust authority for its preferred-rotor term (gamma = 1e4).
-    EXPECT_LT(std::abs(h.achieved(kThrust) - hoverThrust(p)), 2e-3 * hoverThrust(p)) << name;
+    // wls trades a little thrust for its preferred-rotor term (gamma = 1e4).
+    const double thrust_error = std::abs(h.achieved(kThrust) - hoverThrust(p)) / hoverThrust(p);
+    std::printf("%s %s: hover thrust error %.2e of hover\n", GetParam(), name.c_str(),
+                thrust_error);
+    EXPECT_LT(thrust_error, 1e-6) << name;  // measured 6e-8 (wls), 4e-16 (airmode)
     const Eigen::Vector4d auth = hexa_allocation::wrenchAuthority(p);
     for (int failed : {-1, 0}) {
       if (failed >= 0) alloc->setRotorEfficiency(failed, 0.0);
@@ -295,7 +299,7 @@ TEST(SequentialDesaturation, YawIsNeverReversed) {
 
 TEST(SequentialDesaturation, RollPitchDirectionIsPreserved) {
   std::mt19937 rng(3);
-  for (const char* name : {"hexa_x_paper", "hexa_plus_lecture", "quad_x"}) {
+  for (const std::string& name : allAirframes()) {
     const auto p = airframe(name);
     hexa_allocation::SequentialDesaturationAllocator alloc(p);
     const Eigen::Vector4d auth = hexa_allocation::wrenchAuthority(p);

@@ -95,7 +95,7 @@ TEST(Effectiveness, HexaPlusLecturePseudoInverseMatchesPrintedM6Dagger) {
   EXPECT_LT((a_frd - m6_dagger).cwiseAbs().maxCoeff(), 1e-12);
 }
 
-class EveryAirframe : public ::testing::TestWithParam<const char*> {};
+class EveryAirframe : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryAirframe, BTimesPseudoInverseIsIdentity) {
   const auto p = airframe(GetParam());
@@ -126,8 +126,8 @@ TEST_P(EveryAirframe, WrenchAuthorityIsAllRotorsAtFullSpeed) {
   EXPECT_GT(w(2), 0.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Airframes, EveryAirframe,
-                         ::testing::Values("hexa_x_paper", "hexa_plus_lecture", "quad_x"));
+// Every airframe file in hexa_description/config.
+INSTANTIATE_TEST_SUITE_P(Airframes, EveryAirframe, ::testing::ValuesIn(allAirframes()));
 
 TEST(Effectiveness, EfficiencyScalesColumns) {
   const auto p = airframe("hexa_x_paper");
