@@ -1,8 +1,9 @@
 // Tiny dense linear programs by vertex enumeration: maximise c.z subject to G z <= h in a
 // handful of dimensions (sequential desaturation has 3 unknowns; the controllability check and
 // the prioritized strategy use the simplex of bounded_lp.h instead). An optimum of a bounded LP
-// sits on a vertex, i.e. where d of the constraints are active; all d-subsets are tried. Exact (to rounding) and allocation-free enough for a few
-// hundred subsets per call. Internal to hexa_allocation.
+// sits on a vertex, i.e. where d of the constraints are active; all d-subsets are tried. Exact
+// (to rounding) and allocation-free enough for a few hundred subsets per call. Internal to
+// hexa_allocation.
 #pragma once
 
 #include <cstdint>
