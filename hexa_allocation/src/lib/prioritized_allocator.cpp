@@ -130,8 +130,7 @@ Eigen::VectorXd PrioritizedAllocator::solve(const Eigen::Vector4d& demand) const
   lp.upper.tail(2 * kNumAxes).setConstant(kInfinity);
   // Start every rotor at the bound nearer to its clipped minimum-norm value: usually a few
   // pivots from the optimum.
-  const Eigen::VectorXd mid = 0.5 * (x_min_ + x_max_);
-  for (int j = 0; j < n; ++j) ws.at_upper(j) = x(j) > mid(j);
+  for (int j = 0; j < n; ++j) ws.at_upper(j) = x(j) > 0.5 * (x_min_(j) + x_max_(j));
   ws.at_upper(n + kColumnS) = false;
   lp.start(ws.at_upper);
 
