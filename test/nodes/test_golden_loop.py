@@ -21,13 +21,15 @@ from hexa_bringup import scenario, vehicle_loop
 HERE = os.path.dirname(os.path.abspath(__file__))
 TEST_DIR = os.path.dirname(HERE)
 
-# launch/golden_<case>.test: sim.launch arguments, scenario, last compared step.
+# launch/golden_<case>.test: sim.launch arguments, scenario, last compared step. The bags were
+# recorded with the allocation strategy of that time, which the golden tests pin.
+PINNED = {"strategy": "sequential_desaturation"}
 CASES = {
-    "attitude": ({"airframe": "hexa_x_paper", "controller": "di", "mode": "attitude"},
+    "attitude": (dict(PINNED, airframe="hexa_x_paper", controller="di", mode="attitude"),
                  "pace.yaml", 2600),
-    "position": ({"airframe": "quad_x", "controller": "pid", "mode": "position"},
+    "position": (dict(PINNED, airframe="quad_x", controller="pid", mode="position"),
                  "golden_position.yaml", 1900),
-    "rate": ({"airframe": "hexa_plus_lecture", "controller": "di", "mode": "rate"},
+    "rate": (dict(PINNED, airframe="hexa_plus_lecture", controller="di", mode="rate"),
              "golden_rate.yaml", 1900),
 }
 NOT_COMPARED = {"header.seq", "stale_states"}
