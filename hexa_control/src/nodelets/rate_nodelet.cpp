@@ -70,6 +70,7 @@ class RateNodelet : public nodelet::Nodelet {
       throw;
     }
     wait_feedback_ = lockstep_ && use_allocation_feedback_;
+    gate_ = hexa_msgs::FeedbackGate<std::pair<StatePtr, SetpointPtr>>(wait_feedback_);
 
     torque_pub_ = nh.advertise<hexa_msgs::TorqueThrust>(hexa_msgs::topics::kTorqueThrust, 10);
     status_pub_ = nh.advertise<hexa_msgs::ControllerStatus>(hexa_msgs::topics::kRateStatus, 10);
@@ -140,24 +141,17 @@ class RateNodelet : public nodelet::Nodelet {
 
   void onState(const StatePtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (pending_step_) {
-      if (msg->step == pending_step_->first->step) {
+    if (auto waited = gate_.onState(msg->step)) {
+      const bool republished = waited->inputs.first->step == msg->step;
+      if (republished) {
         NODELET_WARN_THROTTLE(
             1.0,
             "allocation_status of step %lu did not arrive before the plant republished state "
             "%lu: computing without the saturation feedback",
             static_cast<unsigned long>(msg->step - 1), static_cast<unsigned long>(msg->step));
-        auto p = *pending_step_;
-        pending_step_.reset();
-        compute(p.first, p.second, false);
-        return;
       }
-      if (msg->step >
-          pending_step_->first->step) {  // the plant moved on: do not leave a step unanswered
-        auto p = *pending_step_;
-        pending_step_.reset();
-        compute(p.first, p.second, false);
-      }
+      compute(waited->inputs.first, waited->inputs.second, false);
+      if (republished) return;
     }
     std::string warning;
     const nc::StateGuard::Use use = nc::triageState(guard_, *msg, /*reads_orientation=*/false,
@@ -167,7 +161,7 @@ class RateNodelet : public nodelet::Nodelet {
     if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
     if (use == nc::StateGuard::Use::kResync) {  // setpoints and a waiting step are void
       pairing_.restartAt(msg->step);
-      pending_step_.reset();
+      gate_.reset();
     }
     if (!nc::computes(use)) return;
     if (setpoint_stream_ && lockstep_) {
@@ -179,31 +173,18 @@ class RateNodelet : public nodelet::Nodelet {
 
   void onAllocationStatus(const hexa_msgs::AllocationStatus::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    feedback_step_ = msg->step;
-    have_feedback_ = true;
     feedback_saturated_ = {{bool(msg->axis_saturated[hexa_msgs::AllocationStatus::AXIS_ROLL]),
                             bool(msg->axis_saturated[hexa_msgs::AllocationStatus::AXIS_PITCH]),
                             bool(msg->axis_saturated[hexa_msgs::AllocationStatus::AXIS_YAW])}};
-    if (pending_step_ && msg->step + 1 == pending_step_->first->step) {
-      auto p = *pending_step_;
-      pending_step_.reset();
-      compute(p.first, p.second, true);
-    }
-  }
-
-  bool feedbackReadyFor(std::uint64_t step) const {
-    return have_feedback_ && feedback_step_ + 1 == step;
+    if (auto waited = gate_.onFeedback(msg->step))
+      compute(waited->inputs.first, waited->inputs.second, true);
   }
 
   // A step's inputs are complete except possibly the allocation feedback of step k-1.
   void candidate(const StatePtr& state, const SetpointPtr& setpoint) {
-    const bool needs_feedback =
-        wait_feedback_ && guard_.hasComputed() && guard_.lastStep() + 1 == state->step;
-    if (needs_feedback && !feedbackReadyFor(state->step)) {
-      pending_step_ = std::make_pair(state, setpoint);
-      return;
-    }
-    compute(state, setpoint, feedbackReadyFor(state->step));
+    const bool follows = guard_.hasComputed() && guard_.lastStep() + 1 == state->step;
+    if (auto go = gate_.offer(state->step, follows, {state, setpoint}))
+      compute(go->inputs.first, go->inputs.second, go->with_feedback);
   }
 
   void acceptSetpoint(const hexa_msgs::RateSetpoint& sp) {
@@ -242,7 +223,7 @@ class RateNodelet : public nodelet::Nodelet {
     in.rate_cmd = hexa_msgs::toEigen(held_.body_rate);
     in.rate = hexa_msgs::toEigen(x.angular_velocity);
     in.rotor_speeds = hexa_msgs::toEigen(x.rotor_speeds);
-    if (use_feedback || (!lockstep_ && have_feedback_)) in.saturated = feedback_saturated_;
+    if (use_feedback || (!lockstep_ && gate_.hasFeedback())) in.saturated = feedback_saturated_;
     in.thrust = nc::thrustInput(held_.thrust_mode, held_.thrust, held_.altitude, x);
     const RateStageOutput out = stage_->step(in, dt, settings_.pending());
     if (!out.settings_error.empty())
@@ -301,13 +282,12 @@ class RateNodelet : public nodelet::Nodelet {
   hexa_msgs::TorqueThrust::ConstPtr
       last_output_;  // answer of the last computed step (re-sent on a republish)
   hexa_msgs::StepPairing<StatePtr, SetpointPtr> pairing_;
-  std::optional<std::pair<StatePtr, SetpointPtr>> pending_step_;  // waiting for allocation feedback
+  // Step k waits for the allocation status of step k-1 (lockstep).
+  hexa_msgs::FeedbackGate<std::pair<StatePtr, SetpointPtr>> gate_;
   hexa_msgs::RateSetpoint held_;
   bool have_setpoint_ = false;
   nc::SetpointTiming timing_;
   std::optional<double> initial_altitude_;
-  bool have_feedback_ = false;
-  std::uint64_t feedback_step_ = 0;
   std::array<bool, 3> feedback_saturated_{{false, false, false}};
   std::uint64_t rejected_setpoints_ = 0;
   std::uint64_t nonfinite_outputs_ = 0;
