@@ -57,11 +57,14 @@ class Driver {
   const std::map<std::uint64_t, hexa_msgs::PlantState::ConstPtr>& states() const { return states_; }
   hexa_msgs::PlantStatus::ConstPtr status() const { return status_; }
   bool done() const { return status_ && status_->step >= kLastStep && states_.count(kLastStep); }
+  std::uint64_t repeats() const { return repeats_; }  // states received again (republished)
 
  private:
   void stateCallback(const hexa_msgs::PlantState::ConstPtr& s) {
     // A republished state means our answer was lost (e.g. sent before the plant had connected
-    // to our new publisher): answer it again.
+    // to our new publisher): answer it again. The plant sends a republish twice, so a second
+    // answer may reach it after the first was used: a stale command (counted by the plant).
+    if (states_.count(s->step)) ++repeats_;
     states_[s->step] = s;
     if (s->step < kLastStep) script_(s->step, static_cast<int>(s->rotor_speeds.size()), pub_);
   }
@@ -71,6 +74,7 @@ class Driver {
   ros::Publisher pub_;
   ros::Subscriber sub_, status_sub_;
   std::map<std::uint64_t, hexa_msgs::PlantState::ConstPtr> states_;
+  std::uint64_t repeats_ = 0;
   hexa_msgs::PlantStatus::ConstPtr status_;
 };
 
@@ -164,7 +168,9 @@ TEST(PlantBadInput, MotorCommandsAreRejectedOrClampedAndCounted) {
   const hexa_msgs::PlantStatus& st = *driver.status();
   EXPECT_EQ(st.commands_rejected, 5u);
   EXPECT_EQ(st.commands_clamped, 2u);
-  EXPECT_EQ(st.commands_stale, 2u);
+  // The two scripted ones, plus at most one per answer to a republished copy of a state.
+  EXPECT_GE(st.commands_stale, 2u);
+  EXPECT_LE(st.commands_stale, 2u + driver.repeats());
   EXPECT_EQ(st.commands_accepted, kLastStep - 5);
   EXPECT_TRUE(st.lockstep);
 

@@ -12,5 +12,5 @@ bool[3] adaptation_frozen                # per axis: adaptation held because the
 float64 altitude_error                   # m, commanded - measured z (0 when thrust is direct)
 float64 thrust                           # N, thrust demand in force
 uint64 rejected_setpoints                # cumulative count of refused setpoints (NaN/Inf/absurd)
-uint64 stale_states                      # cumulative count of steps skipped because the state was stale or out of order
+uint64 stale_states                      # cumulative count of inputs not used: stale, repeated, out-of-order or jumping states, and streamed setpoints dropped by the step pairing
 uint64 late_setpoints                    # cumulative count of setpoints first used at a step after their (non-zero) stamp

@@ -257,8 +257,10 @@ class RateNodelet : public nodelet::Nodelet {
     for (int i = 0; i < 3; ++i) status->adaptation_frozen[i] = out.law.adaptation_frozen[i];
     status->altitude_error = out.altitude ? out.altitude->error : 0.0;
     status->thrust = y(3);
-    status->rejected_setpoints = rejected_setpoints_ + pairing_.droppedB();
-    status->stale_states = guard_.notUsed() + pairing_.droppedA();
+    status->rejected_setpoints = rejected_setpoints_;
+    // Not used: stale, repeated, jumping or forged states, and streamed setpoints the pairing
+    // dropped (a re-sent answer to a republish, an out-of-order or far-ahead step).
+    status->stale_states = guard_.notUsed() + pairing_.droppedA() + pairing_.droppedB();
     status->late_setpoints = timing_.late();
     status_pub_.publish(status);
   }
