@@ -49,7 +49,7 @@ if(CATKIN_ENABLE_TESTING)
     "test_scenario:=pace mode:=attitude"
     "test_scenario:=golden_rate mode:=rate airframe:=hexa_plus_lecture"
     "test_scenario:=golden_position mode:=position airframe:=quad_x controller:=pid"
-    "test_scenario:=user_input mode:=attitude user_input:=true"
+    "test_scenario:=user_input mode:=attitude user_input:=true real_time_factor:=1"
     "scenario:=paper_fig8 mode:=rate lockstep_timeout:=0.0002")
   foreach(replay_case ${HEXA_REPLAY_CASES})
     separate_arguments(replay_args UNIX_COMMAND "${replay_case}")

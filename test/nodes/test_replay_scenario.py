@@ -53,7 +53,8 @@ class ReplayScenario(unittest.TestCase):
 
         if user_input:
             # Like `rostopic pub`: no stamp, step 0, sent while the run goes on.
-            self.assertTrue(v.wait_sim_time(v.t0 + 0.3, 120))
+            # Paced (real_time_factor 1, see test/CMakeLists.txt), so the run is still going.
+            self.assertTrue(v.wait_sim_time(v.t0 + 0.5, 120))
             if mode == "rate":
                 pub = rospy.Publisher("/hexa/rate_setpoint", RateSetpoint, queue_size=1, latch=True)
                 msg = RateSetpoint(thrust_mode=RateSetpoint.THRUST_FROM_ALTITUDE, altitude=1.0)
@@ -70,7 +71,7 @@ class ReplayScenario(unittest.TestCase):
             fault = rospy.Publisher("/hexa/rotor_fault", RotorFault, queue_size=1, latch=True)
             self.assertTrue(sc.wait_subscribers(pub) and sc.wait_subscribers(fault))
             pub.publish(msg)
-            self.assertTrue(v.wait_sim_time(v.sim_time() + 0.2, 120))
+            self.assertTrue(v.wait_sim_time(v.sim_time() + 0.5, 120))
             fault.publish(RotorFault(rotor=4, efficiency=0.6))
 
         # Clean end: the plant holds at the scenario's last step.
@@ -86,7 +87,7 @@ class ReplayScenario(unittest.TestCase):
 
         rc, out = sc.run([sys.executable, sc.bringup_script("replay"), bag, "--launch-stages",
                           "--target-ns", "replay_check"], timeout=800)
-        print(out)
+        rospy.loginfo("replay:\n%s", out[-3000:])
         self.assertEqual(rc, 0, out[-3000:])
         self.assertIn("recorded commands reproduced exactly", out)
         if user_input:
