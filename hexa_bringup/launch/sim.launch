@@ -19,6 +19,15 @@
   <arg name="y" default="0.0"/>
   <arg name="z" default="1.0"/>
   <arg name="yaw" default="0.0"/>
+  <!-- Initial roll and pitch (rad) and body rates p, q, r (rad/s) of the plant; 0 = level, at rest. -->
+  <arg name="roll" default="0.0"/>
+  <arg name="pitch" default="0.0"/>
+  <arg name="p" default="0.0"/>
+  <arg name="q" default="0.0"/>
+  <arg name="r" default="0.0"/>
+  <!-- A YAML file of the stages' starting settings (their dynamic_reconfigure fields), e.g.
+       `rate: {adaptive: false}`; empty = the cfg defaults. -->
+  <arg name="settings" default=""/>
   <!-- control -->
   <arg name="mode" default="attitude"/>
   <arg name="controller" default="di"/>
@@ -60,6 +69,12 @@
     <arg name="y" value="$(arg y)"/>
     <arg name="z" value="$(arg z)"/>
     <arg name="yaw" value="$(arg yaw)"/>
+    <arg name="roll" value="$(arg roll)"/>
+    <arg name="pitch" value="$(arg pitch)"/>
+    <arg name="p" value="$(arg p)"/>
+    <arg name="q" value="$(arg q)"/>
+    <arg name="r" value="$(arg r)"/>
+    <arg name="settings" value="$(arg settings)"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="controller" value="$(arg controller)"/>
     <arg name="altitude" value="$(arg altitude)"/>

@@ -31,6 +31,15 @@
   <arg name="y" default="0.0"/>
   <arg name="z" default="1.0"/>
   <arg name="yaw" default="0.0"/>
+  <!-- Initial roll and pitch (rad) and body rates p, q, r (rad/s) of the plant; 0 = level, at rest. -->
+  <arg name="roll" default="0.0"/>
+  <arg name="pitch" default="0.0"/>
+  <arg name="p" default="0.0"/>
+  <arg name="q" default="0.0"/>
+  <arg name="r" default="0.0"/>
+  <!-- A YAML file of the stages' starting settings (their dynamic_reconfigure fields), e.g.
+       `rate: {adaptive: false}`; empty = the cfg defaults. -->
+  <arg name="settings" default=""/>
   <arg name="altitude" default=""/>
   <arg name="tf_prefix" default=""/>
   <arg name="publish_clock" default="true"/>
@@ -62,6 +71,9 @@
        Standalone stages (one_manager:=false) need /clock and keep it. -->
 
   <group ns="$(arg ns)">
+    <!-- Loaded into the namespace, so `rate: {adaptive: false}` is /<ns>/rate/adaptive: the
+         stage's private parameter that its dynamic_reconfigure server starts from. -->
+    <rosparam if="$(eval settings != '')" command="load" file="$(arg settings)"/>
     <node if="$(arg one_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager"
           output="screen" required="true"/>
 
@@ -139,6 +151,9 @@
       <param name="motor_input" value="$(arg _motor_input)"/>
       <rosparam param="initial_position" subst_value="true">[$(arg x), $(arg y), $(arg z)]</rosparam>
       <param name="initial_yaw" value="$(arg yaw)"/>
+      <param name="initial_roll" value="$(arg roll)"/>
+      <param name="initial_pitch" value="$(arg pitch)"/>
+      <rosparam param="initial_angular_velocity" subst_value="true">[$(arg p), $(arg q), $(arg r)]</rosparam>
       <param name="tf_prefix" value="$(arg tf_prefix)"/>
       <param name="ideal_motors" value="$(arg ideal_motors)"/>
       <param name="rotor_acceleration_torque" value="$(arg rotor_acceleration_torque)"/>

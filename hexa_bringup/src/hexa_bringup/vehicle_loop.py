@@ -99,15 +99,9 @@ def make_loop(parameters, config_directory=None):
     return _native.VehicleLoop(pairs, config_directory or config_dir())
 
 
-def fly(sc, parameters, last_step=None, config_directory=None):
-    """Flies scenario `sc` (scenario.Scenario) with the loop configured by `parameters`
-    (sim.launch's argument names, e.g. {"airframe": "quad_x", "mode": "position"}) and returns the
-    Run of steps 0..last_step (default: to the scenario's end)."""
-    mode = str(parameters.get("mode", "attitude"))
-    sc.check_mode(mode)
-    loop = make_loop(parameters, config_directory)
+def _play(sc, parameters, loop, last_step):
+    """Plays `sc` on `loop` as the player does; the (topic, values, now) events it sent."""
     tf_prefix = str(parameters.get("tf_prefix", ""))
-    loop.record(True)
     clock = LoopClock(loop)
     x, y, z, yaw = loop.first_state
     state = core.SetpointState(x, y, z, yaw)
@@ -120,7 +114,39 @@ def fly(sc, parameters, last_step=None, config_directory=None):
     core.play(sc, state, clock, publish)
     if last_step is not None and loop.step < last_step:
         loop.run_to(last_step)
+    return events
+
+
+def fly(sc, parameters, last_step=None, config_directory=None):
+    """Flies scenario `sc` (scenario.Scenario) with the loop configured by `parameters`
+    (sim.launch's argument names, e.g. {"airframe": "quad_x", "mode": "position"}) and returns the
+    Run of steps 0..last_step (default: to the scenario's end)."""
+    mode = str(parameters.get("mode", "attitude"))
+    sc.check_mode(mode)
+    loop = make_loop(parameters, config_directory)
+    loop.record(True)
+    events = _play(sc, parameters, loop, last_step)
     steps = loop.take_records()
     if last_step is not None:
         steps = steps[:last_step + 1]
     return Run(steps, events)
+
+
+def fly_trace(sc, parameters, last_step=None, config_directory=None):
+    """fly() keeping only a compact trace: (array of one row per step with the columns
+    TRACE_COLUMNS, events). The same run (same loop, same play); much cheaper to keep."""
+    mode = str(parameters.get("mode", "attitude"))
+    sc.check_mode(mode)
+    loop = make_loop(parameters, config_directory)
+    loop.trace(True)
+    events = _play(sc, parameters, loop, last_step)
+    rows = loop.take_trace()
+    if last_step is not None:
+        rows = rows[:last_step + 1]
+    return rows, events
+
+
+def trace_columns():
+    """Column name -> index of fly_trace's rows."""
+    from hexa_bringup import _native
+    return {name: i for i, name in enumerate(_native.TRACE_COLUMNS)}

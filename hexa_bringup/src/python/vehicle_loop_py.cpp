@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -155,7 +156,38 @@ Stamp stampOf(std::int64_t secs, std::int64_t nsecs) {
   return s;
 }
 
-// The loop with the steps it computed kept as dicts (when recording).
+// The columns of a compact trace row (take_trace): what a campaign's metrics need, without
+// building a dict per topic and step (several times the cost of the step itself).
+const std::vector<std::string> kTraceColumns{
+    "time",    "x",       "y",       "z",         "roll",           "pitch",
+    "yaw",     "p",       "q",       "r",         "on_ground",      "axis_saturated",
+    "rotor_saturated", "finite"};
+
+void appendTraceRow(std::vector<double>& out, const hexa_sim::StepRecord& r) {
+  const hexa_sim::StateRecord& x = r.state;
+  bool axis_saturated = false, rotor_saturated = false;
+  for (bool b : r.allocation.axis_saturated) axis_saturated = axis_saturated || b;
+  for (bool b : r.allocation.rotor_saturated) rotor_saturated = rotor_saturated || b;
+  const bool finite = x.position.allFinite() && x.velocity.allFinite() && x.euler.allFinite() &&
+                      x.angular_velocity.allFinite() && x.rotor_speeds.allFinite();
+  const double row[] = {r.time,
+                        x.position.x(),
+                        x.position.y(),
+                        x.position.z(),
+                        x.euler.x(),
+                        x.euler.y(),
+                        x.euler.z(),
+                        x.angular_velocity.x(),
+                        x.angular_velocity.y(),
+                        x.angular_velocity.z(),
+                        x.on_ground ? 1.0 : 0.0,
+                        axis_saturated ? 1.0 : 0.0,
+                        rotor_saturated ? 1.0 : 0.0,
+                        finite ? 1.0 : 0.0};
+  out.insert(out.end(), std::begin(row), std::end(row));
+}
+
+// The loop with the steps it computed kept as dicts (when recording) or as trace rows.
 class PyLoop {
  public:
   PyLoop(const std::vector<std::pair<std::string, std::string>>& parameters,
@@ -177,6 +209,7 @@ class PyLoop {
     body_frame_ = config.tf_prefix + "base_link";
     loop_->onStep([this](const hexa_sim::StepRecord& r) {
       if (recording_) records_.append(toDict(r, body_frame_));
+      if (tracing_) appendTraceRow(trace_, r);
     });
   }
 
@@ -187,12 +220,22 @@ class PyLoop {
     records_ = py::list();
     return out;
   }
+  void trace(bool on) { tracing_ = on; }
+  py::array_t<double> takeTrace() {
+    const auto columns = static_cast<py::ssize_t>(kTraceColumns.size());
+    py::array_t<double> out({static_cast<py::ssize_t>(trace_.size()) / columns, columns});
+    std::copy(trace_.begin(), trace_.end(), out.mutable_data());
+    trace_.clear();
+    return out;
+  }
 
  private:
   std::unique_ptr<hexa_sim::VehicleLoop> loop_;
   std::string body_frame_;
   bool recording_ = false;
   py::list records_;
+  bool tracing_ = false;
+  std::vector<double> trace_;
 };
 
 }  // namespace
@@ -227,6 +270,10 @@ void bindVehicleLoop(py::module& m) {
            "keep every computed step from now on (take_records returns them)")
       .def("take_records", &PyLoop::takeRecords,
            "the kept steps, oldest first, as {topic: {field: value}}; clears them")
+      .def("trace", &PyLoop::trace, py::arg("on") = true,
+           "keep one row of TRACE_COLUMNS per computed step from now on (take_trace)")
+      .def("take_trace", &PyLoop::takeTrace,
+           "the kept rows, oldest first, as a (steps, len(TRACE_COLUMNS)) array; clears them")
       .def(
           "send_rate_setpoint",
           [](PyLoop& l, double p, double q, double r, bool direct, double thrust, double altitude,
@@ -294,6 +341,7 @@ void bindVehicleLoop(py::module& m) {
             l.loop().send(in);
           },
           py::arg("rotor"), py::arg("efficiency"), py::arg("secs"), py::arg("nsecs"));
+  m.attr("TRACE_COLUMNS") = kTraceColumns;
   m.def("due_step", &hexa_sim::dueStep, py::arg("start_step"), py::arg("start_time"), py::arg("t"),
         py::arg("rate"), "hexa_sim::dueStep (= scenario.due_step)");
 }

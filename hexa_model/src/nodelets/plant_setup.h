@@ -106,8 +106,21 @@ inline PlantSetup readPlantSetup(const ros::NodeHandle& pnh,
     fail("~initial_position must be 3 finite numbers [x, y, z] (m) and ~initial_yaw finite (rad)",
          "hexa_model/Plant: bad ~initial_position or ~initial_yaw");
   }
+  // Initial attitude and body rates (campaigns start cases disturbed); 0 = level and at rest.
+  double roll = 0.0, pitch = 0.0;
+  pnh.param("initial_roll", roll, 0.0);
+  pnh.param("initial_pitch", pitch, 0.0);
+  std::vector<double> rates{0.0, 0.0, 0.0};
+  pnh.param("initial_angular_velocity", rates, rates);
+  if (!std::isfinite(roll) || !std::isfinite(pitch) || std::abs(roll) >= M_PI / 2.0 ||
+      std::abs(pitch) >= M_PI / 2.0 || rates.size() != 3 || !hexa_msgs::allFinite(rates)) {
+    fail("~initial_roll and ~initial_pitch must be finite with |angle| < pi/2 (rad) and "
+         "~initial_angular_velocity 3 finite numbers [p, q, r] (rad/s, body FLU)",
+         "hexa_model/Plant: bad ~initial_roll, ~initial_pitch or ~initial_angular_velocity");
+  }
   s.initial.position = Eigen::Vector3d(position[0], position[1], position[2]);
-  s.initial.orientation = quaternionFromEulerZYX({0.0, 0.0, yaw});
+  s.initial.orientation = quaternionFromEulerZYX({roll, pitch, yaw});
+  s.initial.angular_velocity = Eigen::Vector3d(rates[0], rates[1], rates[2]);
   // A vehicle that starts in the air starts in hover trim (rotors at the hover speed, as the
   // library-level closed-loop tests do), not with stopped rotors dropping it; on the ground the
   // rotors start at rest.

@@ -76,6 +76,8 @@ struct LoopConfig {
   double rate = 1000.0;                             // Hz, plant step rate
   Eigen::Vector3d initial_position{0.0, 0.0, 1.0};  // x, y, z (m)
   double initial_yaw = 0.0;                         // rad, yaw
+  double initial_roll = 0.0, initial_pitch = 0.0;   // rad, roll, pitch (ZYX with yaw)
+  Eigen::Vector3d initial_angular_velocity = Eigen::Vector3d::Zero();  // rad/s, p, q, r (body)
   std::string tf_prefix;
   double max_dt = 0.05;  // s, every stage's ~max_dt
   // Live settings in force at the start (dynamic_reconfigure: the cfg defaults, = the structs'
@@ -93,8 +95,9 @@ LoopConfig makeConfig(const std::string& vehicle_file, const std::string& plant_
 // Sets one parameter from text. Names: sim.launch's arguments (airframe, plant_airframe -- names
 // or paths, resolved in `config_dir` --, mode, controller, altitude, use_allocation_feedback,
 // strategy, motor_input, motor_control, ideal_motors, rotor_acceleration_torque,
-// apply_rotor_faults, rate, x, y, z, yaw, tf_prefix), plant/<name> (drag, ground_contact), the
-// stages' dynamic_reconfigure fields as attitude/<cfg name>, rate/<cfg name>, position/<cfg name>,
+// apply_rotor_faults, rate, x, y, z, yaw, roll, pitch, p, q, r, tf_prefix), plant/<name> (drag,
+// ground_contact), the stages' dynamic_reconfigure fields as attitude/<cfg name>, rate/<cfg
+// name>, position/<cfg name>,
 // allocation/yaw_margin, motor_controller/<kp|ki|kd|derivative_filter|feedforward> and max_dt.
 // Throws std::invalid_argument naming the parameter for an unknown name or a bad value.
 void setParameter(LoopConfig& config, const std::string& name, const std::string& value,

@@ -207,6 +207,12 @@ void setParameter(LoopConfig& c, const std::string& name, const std::string& v,
     c.initial_position(name[0] - 'x') = toDouble(name, v);
   } else if (name == "yaw") {
     c.initial_yaw = toDouble(name, v);
+  } else if (name == "roll") {
+    c.initial_roll = toDouble(name, v);
+  } else if (name == "pitch") {
+    c.initial_pitch = toDouble(name, v);
+  } else if (name == "p" || name == "q" || name == "r") {
+    c.initial_angular_velocity(name == "p" ? 0 : name == "q" ? 1 : 2) = toDouble(name, v);
   } else if (name == "tf_prefix") {
     c.tf_prefix = v;
   } else if (name == "max_dt") {
@@ -348,7 +354,14 @@ VehicleLoop::VehicleLoop(const LoopConfig& config) : config_(config), chain_(new
   c.plant = std::make_unique<hm::MultirotorPlant>(pv, po);
   hm::PlantState initial;
   initial.position = config.initial_position;
-  initial.orientation = hm::quaternionFromEulerZYX({0.0, 0.0, config.initial_yaw});
+  if (!std::isfinite(config.initial_roll) || !std::isfinite(config.initial_pitch) ||
+      std::abs(config.initial_roll) >= M_PI / 2.0 || std::abs(config.initial_pitch) >= M_PI / 2.0 ||
+      !config.initial_angular_velocity.allFinite())
+    throw std::invalid_argument(
+        "roll and pitch must be finite with |angle| < pi/2 (rad), p, q, r finite (rad/s)");
+  initial.orientation =
+      hm::quaternionFromEulerZYX({config.initial_roll, config.initial_pitch, config.initial_yaw});
+  initial.angular_velocity = config.initial_angular_velocity;
   // In the air: hover trim; on the ground: rotors at rest (as the plant nodelet starts).
   if (initial.position.z() > 0.0)
     initial.rotor_speeds = Eigen::VectorXd::Constant(pv.numRotors(), hm::hoverRotorSpeed(pv));
