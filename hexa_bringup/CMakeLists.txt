@@ -67,14 +67,16 @@ install(TARGETS ${PROJECT_NAME}_native LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTH
 # --- Python tools (run with /usr/bin/python3; their code is in the hexa_bringup package) --------
 catkin_install_python(PROGRAMS
   scripts/analyze
+  scripts/benchmark_campaign
   scripts/benchmark_graph
+  scripts/campaign
   scripts/replay
   scripts/scenario_player
   scripts/status
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # The airframe files are hexa_description's (launch files find them by package).
-install(DIRECTORY launch scenarios DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY campaigns launch scenarios DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

@@ -1,0 +1,330 @@
+"""campaign report: success-rate tables and heatmaps of a campaign's results (Markdown + PNG),
+and the sim.launch arguments that fly any case through the ROS graph.
+
+  campaign report RESULTS_DIR [--out DIR] [--heatmap A,B ...]
+  campaign report RESULTS_DIR --case ID      # writes the case's files, prints roslaunch ...
+"""
+import argparse
+import collections
+import itertools
+import json
+import math
+import os
+import sys
+
+from hexa_bringup import campaign
+
+# Parameters shown as axes, in this order of preference (the first two vary -> first heatmap).
+AXIS_ORDER = ["mass_scale", "inertia_scale", "motor_time_constant_scale",
+              "thrust_coefficient_scale", "torque_coefficient_scale", "fault_rotor", "fault_time",
+              "fault_efficiency", "initial_roll_deg", "initial_pitch_deg", "initial_p_deg_s",
+              "initial_q_deg_s", "initial_r_deg_s"]
+SCALES = [p for p in AXIS_ORDER if p.endswith("_scale")]
+MAX_LEVELS = 8  # a parameter with more distinct values (drawn ones) is binned
+
+
+def load_rows(path):
+    """The rows of a results directory (results.json; results.jsonl if the run was stopped)."""
+    if os.path.isdir(path):
+        if os.path.exists(os.path.join(path, "results.json")):
+            path = os.path.join(path, "results.json")
+        else:
+            path = os.path.join(path, "results.jsonl")
+    if path.endswith(".jsonl"):
+        with open(path) as f:
+            return [json.loads(line) for line in f if line.endswith("\n")]
+    with open(path) as f:
+        return json.load(f)
+
+
+def _rate(rows):
+    n = len(rows)
+    return (100.0 * sum(1 for r in rows if r.get("success")) / n) if n else math.nan
+
+
+def _levels(rows, name):
+    """(level label per row, ordered labels): the values, or bins when there are many."""
+    values = [r[name] for r in rows]
+    distinct = sorted(set(values))
+    if len(distinct) <= MAX_LEVELS:
+        labels = ["%g" % v for v in values]
+        return labels, ["%g" % v for v in distinct]
+    lo, hi = distinct[0], distinct[-1]
+    width = (hi - lo) / MAX_LEVELS
+    edges = [lo + i * width for i in range(MAX_LEVELS + 1)]
+    names = ["%.3g-%.3g" % (edges[i], edges[i + 1]) for i in range(MAX_LEVELS)]
+    labels = [names[min(MAX_LEVELS - 1, int((v - lo) / width))] for v in values]
+    return labels, names
+
+
+def varying(rows):
+    return [p for p in AXIS_ORDER if len({r.get(p) for r in rows}) > 1]
+
+
+def _table(header, lines):
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(str(x) for x in line) + " |" for line in lines]
+    return "\n".join(out)
+
+
+def _fmt(rate):
+    return "–" if math.isnan(rate) else "%.0f %%" % rate
+
+
+def controllers_of(rows):
+    seen = []
+    for r in rows:
+        if r["controller"] not in seen:
+            seen.append(r["controller"])
+    return seen
+
+
+def fault_label(r):
+    return "none" if not r["fault_rotor"] else "rotor %d (eff. %g) at %g s" % (
+        r["fault_rotor"], r["fault_efficiency"], r["fault_time"])
+
+
+def envelope(rows, scales):
+    """Largest d (from the levels in the data) such that every case with |scale - 1| <= d for
+    every scale in `scales` is successful; None when even the nominal cases fail."""
+    deviations = sorted({round(abs(r[s] - 1.0), 9) for r in rows for s in scales})
+    best = None
+    for d in deviations:
+        inside = [r for r in rows if all(abs(r[s] - 1.0) <= d + 1e-9 for s in scales)]
+        if inside and all(r.get("success") for r in inside):
+            best = d
+        else:
+            break
+    return best
+
+
+def heatmap(rows, a, b, controllers, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    la, na = _levels(rows, a)
+    lb, nb = _levels(rows, b)
+    fig, axes = plt.subplots(1, len(controllers), figsize=(3.2 * len(controllers) + 0.8, 3.4),
+                             squeeze=False)
+    image = None
+    for ax, ctrl in zip(axes[0], controllers):
+        grid = [[math.nan] * len(na) for _ in nb]
+        cells = collections.defaultdict(list)
+        for r, xa, xb in zip(rows, la, lb):
+            if r["controller"] == ctrl:
+                cells[xa, xb].append(r)
+        for (xa, xb), rs in cells.items():
+            grid[nb.index(xb)][na.index(xa)] = _rate(rs)
+        image = ax.imshow(grid, origin="lower", vmin=0, vmax=100, cmap="RdYlGn", aspect="auto")
+        for i in range(len(nb)):
+            for j in range(len(na)):
+                if not math.isnan(grid[i][j]):
+                    ax.text(j, i, "%.0f" % grid[i][j], ha="center", va="center", fontsize=7)
+        ax.set_xticks(range(len(na)))
+        ax.set_xticklabels(na, rotation=45, fontsize=7)
+        ax.set_yticks(range(len(nb)))
+        ax.set_yticklabels(nb, fontsize=7)
+        ax.set_xlabel(a, fontsize=8)
+        ax.set_title(ctrl, fontsize=9)
+    axes[0][0].set_ylabel(b, fontsize=8)
+    fig.colorbar(image, ax=list(axes[0]), label="success %", shrink=0.8)
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+
+
+def adaptation(rows):
+    """di against di_noadapt on the same plant and scenario: where the adaptive vector helps or
+    hurts (success, and the final roll/pitch error)."""
+    key = ("scenario", "mode", "airframe", "grid_point", "sample", "seed")
+    on = {tuple(r[k] for k in key): r for r in rows if r["controller"] == "di"}
+    off = {tuple(r[k] for k in key): r for r in rows if r["controller"] == "di_noadapt"}
+    pairs = [(on[k], off[k]) for k in on if k in off]
+    return pairs
+
+
+def adaptation_section(rows, out_lines):
+    pairs = adaptation(rows)
+    if not pairs:
+        return
+    out_lines.append("\n## The adaptive vector: di against di_noadapt\n")
+    out_lines.append("Pairs of cases with the same plant, fault and scenario (%d pairs). "
+                     "*helps*: only `di` succeeds; *hurts*: only `di_noadapt` succeeds.\n"
+                     % len(pairs))
+    groups = collections.defaultdict(list)
+    for a, b in pairs:
+        groups[fault_label(a)].append((a, b))
+    lines = []
+    for label in sorted(groups):
+        ps = groups[label]
+        helps = sum(1 for a, b in ps if a["success"] and not b["success"])
+        hurts = sum(1 for a, b in ps if b["success"] and not a["success"])
+        lines.append([label, len(ps), "%.0f %%" % (100.0 * sum(a["success"] for a, _ in ps)
+                                                   / len(ps)),
+                      "%.0f %%" % (100.0 * sum(b["success"] for _, b in ps) / len(ps)),
+                      helps, hurts])
+    out_lines.append(_table(["fault", "pairs", "di success", "di_noadapt success", "helps",
+                             "hurts"], lines))
+    axes = [a for a in ("roll", "pitch", "yaw", "z", "p", "q", "r", "x", "y")
+            if any("final_" + a in p[0] for p in pairs)]
+    lines = []
+    for axis in axes:
+        k = "final_" + axis
+        both = [(a[k], b[k]) for a, b in pairs if a["status"] == b["status"] == "ok"
+                and math.isfinite(a.get(k, math.nan)) and math.isfinite(b.get(k, math.nan))]
+        if not both:
+            continue
+        both_sorted = sorted(x for x, _ in both), sorted(y for _, y in both)
+        med = [v[len(v) // 2] for v in both_sorted]
+        better = sum(1 for x, y in both if x < y)
+        unit = "m" if axis in ("x", "y", "z") else ("deg/s" if axis in "pqr" else "deg")
+        lines.append([axis, unit, "%.4g" % med[0], "%.4g" % med[1],
+                      "%.0f %%" % (100.0 * better / len(both))])
+    out_lines.append("\nFinal error (mean |error| over the final window), medians over the pairs "
+                     "both flew without an error:\n")
+    out_lines.append(_table(["axis", "unit", "di median", "di_noadapt median",
+                             "pairs where di is smaller"], lines))
+
+
+def rerun_command(row, directory):
+    args = campaign.write_case_files(row, directory)
+    return "roslaunch hexa_bringup sim.launch " + " ".join(args)
+
+
+def report(rows, directory, heatmaps=None, results_dir=None):
+    """Writes report.md and the PNGs into `directory`; returns the Markdown text."""
+    os.makedirs(directory, exist_ok=True)
+    controllers = controllers_of(rows)
+    lines = ["# Campaign report\n"]
+    errors = [r for r in rows if r["status"] != "ok"]
+    lines.append("%d cases, %d successful (%.1f %%), %d failed with an error. Success: "
+                 "hexa_bringup/README.md \"Campaigns\".\n" % (
+                     len(rows), sum(1 for r in rows if r.get("success")), _rate(rows),
+                     len(errors)))
+    lines.append("## Success rate per controller\n")
+    by_ctrl = {c: [r for r in rows if r["controller"] == c] for c in controllers}
+    scales = [s for s in SCALES if s in varying(rows)]
+    head = ["controller", "cases", "successful", "rate", "errors"]
+    if scales:
+        head.append("every case successful within ± (%s)" % ", ".join(scales))
+    table = []
+    for c in controllers:
+        rs = by_ctrl[c]
+        line = [c, len(rs), sum(1 for r in rs if r.get("success")), _fmt(_rate(rs)),
+                sum(1 for r in rs if r["status"] != "ok")]
+        if scales:
+            nominal_faults = collections.defaultdict(list)
+            for r in rs:
+                nominal_faults[fault_label(r)].append(r)
+            parts = []
+            for label in sorted(nominal_faults):
+                d = envelope(nominal_faults[label], scales)
+                parts.append("%s: %s" % (label, "none" if d is None else "%.0f %%" % (100 * d)))
+            line.append("; ".join(parts))
+        table.append(line)
+    lines.append(_table(head, table))
+
+    groups = ["scenario", "fault"]
+    lines.append("\n## Per scenario and fault\n")
+    cells = collections.defaultdict(list)
+    for r in rows:
+        cells[r["scenario"], fault_label(r), r["controller"]].append(r)
+    keys = sorted({(s, f) for s, f, _ in cells})
+    lines.append(_table(groups + controllers,
+                        [[s, f] + [_fmt(_rate(cells.get((s, f, c), []))) for c in controllers]
+                         for s, f in keys]))
+
+    vary = varying(rows)
+    for p in vary:
+        labels, names = _levels(rows, p)
+        lines.append("\n### Success rate against %s\n" % p)
+        per = collections.defaultdict(list)
+        for r, lab in zip(rows, labels):
+            per[lab, r["controller"]].append(r)
+        lines.append(_table([p] + controllers, [[n] + [_fmt(_rate(per.get((n, c), [])))
+                                                       for c in controllers] for n in names]))
+
+    pairs = heatmaps or [tuple(x) for x in itertools.combinations(
+        [p for p in vary if p != "fault_time"], 2)][:6]
+    if pairs:
+        lines.append("\n## Heatmaps (success %, every other input pooled)\n")
+    for a, b in pairs:
+        for label, subset in _fault_subsets(rows):
+            name = "heatmap_%s_%s%s.png" % (a, b, label["suffix"])
+            heatmap(subset, a, b, controllers, os.path.join(directory, name))
+            lines.append("%s × %s, fault: %s\n\n![%s](%s)\n" % (a, b, label["text"], name, name))
+
+    adaptation_section(rows, lines)
+
+    reasons = collections.Counter()
+    for r in rows:
+        if not r.get("success"):
+            for part in (r.get("reason") or "").split("; "):
+                reasons[r["controller"], part.split(" ")[0] + " " + part.split(" ")[1]
+                        if part.startswith("final") else part.split(" at ")[0]] += 1
+    if reasons:
+        lines.append("\n## Why cases fail (criteria missed; a case can miss several)\n")
+        lines.append(_table(["controller", "criterion", "cases"],
+                            [[c, k, n] for (c, k), n in sorted(reasons.items())]))
+    if errors:
+        lines.append("\n## Cases that raised an error\n")
+        lines.append(_table(["id", "controller", "error"],
+                            [[r["id"], r["controller"], r.get("error", "")] for r in errors[:20]]))
+
+    if results_dir is not None:
+        lines.append("\n## Re-running a case through the ROS graph\n")
+        lines.append("`campaign report %s --case ID` writes the case's plant airframe and "
+                     "scenario (and settings) into `cases/ID/` and prints the command; the "
+                     "graph's run is bit-identical to the loop's (hexa_test "
+                     "`campaign_rerun.test`). The first unsuccessful case of each controller:\n"
+                     % results_dir)
+        for c in controllers:
+            bad = [r for r in by_ctrl[c] if not r.get("success")]
+            if bad:
+                r = bad[0]
+                cmd = rerun_command(r, os.path.join(results_dir, "cases", r["id"]))
+                lines.append("- `%s` %s (%s):\n\n  ```\n  %s\n  ```\n" % (
+                    c, r["id"], r.get("reason") or r.get("error"),
+                    cmd.replace(os.path.abspath(results_dir), "RESULTS")))
+    text = "\n".join(lines) + "\n"
+    with open(os.path.join(directory, "report.md"), "w") as f:
+        f.write(text)
+    return text
+
+
+def _fault_subsets(rows):
+    """All rows, and the rows per fault when faults vary (a fault dominates every heatmap)."""
+    faults = sorted({fault_label(r) for r in rows})
+    if len(faults) == 1:
+        return [({"suffix": "", "text": faults[0]}, rows)]
+    out = []
+    for i, f in enumerate(faults):
+        out.append(({"suffix": "_fault%d" % i, "text": f},
+                    [r for r in rows if fault_label(r) == f]))
+    return out
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="campaign report", description="Report of a campaign's "
+                                "results (success tables, heatmaps) as Markdown and PNG.")
+    p.add_argument("results", help="results directory of `campaign` (or its results.json)")
+    p.add_argument("--out", help="report directory (default: RESULTS/report)")
+    p.add_argument("--heatmap", action="append", default=[], metavar="A,B",
+                   help="parameter pair of a heatmap (repeatable; default: pairs that vary)")
+    p.add_argument("--case", help="a case id: write its files into RESULTS/cases/ID and print "
+                   "the roslaunch command that flies it through the ROS graph")
+    a = p.parse_args(argv)
+    rows = load_rows(a.results)
+    results_dir = a.results if os.path.isdir(a.results) else os.path.dirname(a.results)
+    if a.case:
+        found = [r for r in rows if r["id"].startswith(a.case)]
+        if len(found) != 1:
+            print("campaign report: %d cases match id '%s'" % (len(found), a.case),
+                  file=sys.stderr)
+            return 2
+        print(rerun_command(found[0], os.path.join(results_dir, "cases", found[0]["id"])))
+        return 0
+    pairs = [tuple(h.split(",")) for h in a.heatmap]
+    out = a.out or os.path.join(results_dir, "report")
+    report(rows, out, pairs or None, results_dir)
+    print("campaign report: %s" % os.path.join(out, "report.md"))
+    return 0
