@@ -19,7 +19,7 @@ controllers: [di, di_noadapt, pid]
 parameters:
   mass_scale: {values: [0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3]}
   inertia_scale: {values: [0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3]}
-  motor_time_constant_scale: {values: [0.7, 0.9, 1.1, 1.3]}
+  motor_time_constant_scale: {values: [0.7, 0.85, 1.0, 1.15, 1.3]}
   fault_rotor: {values: [0, 1]}       # 0: no failure
   fault_time: 3.0                     # s: after the attitude steps, during the altitude step
   fault_efficiency: 0.0               # the rotor is dead

@@ -132,6 +132,35 @@ def heatmap(rows, a, b, controllers, path):
     plt.close(fig)
 
 
+CRITERIA = [("attitude (roll, pitch)", ("final roll", "final pitch")), ("yaw", ("final yaw",)),
+            ("altitude", ("final z",)), ("position (x, y)", ("final x", "final y")),
+            ("rates", ("final p", "final q", "final r")), ("tilt", ("tilt",)),
+            ("ground contact", ("ground contact",)), ("finite state", ("state not finite",))]
+
+
+def criteria_section(rows, controllers, lines):
+    """Per success criterion, the share of the cases that meet it: which bound makes the
+    success rate."""
+    ok = [r for r in rows if r["status"] == "ok"]
+    if not ok:
+        return
+    lines.append("\n### Cases meeting each criterion\n")
+    table = []
+    for name, prefixes in CRITERIA:
+        applies = any(any(("final_" + p.split(" ")[1]) in r for r in ok)
+                      for p in prefixes if p.startswith("final"))
+        if not applies and prefixes[0].startswith("final"):
+            continue
+        line = [name]
+        for c in controllers:
+            rs = [r for r in ok if r["controller"] == c]
+            met = sum(1 for r in rs if not any(part.startswith(prefixes)
+                                               for part in (r.get("reason") or "").split("; ")))
+            line.append(_fmt(100.0 * met / len(rs)) if rs else "–")
+        table.append(line)
+    lines.append(_table(["criterion"] + controllers, table))
+
+
 def adaptation(rows):
     """di against di_noadapt on the same plant and scenario: where the adaptive vector helps or
     hurts (success, and the final roll/pitch error)."""
@@ -218,10 +247,13 @@ def report(rows, directory, heatmaps=None, results_dir=None):
             parts = []
             for label in sorted(nominal_faults):
                 d = envelope(nominal_faults[label], scales)
-                parts.append("%s: %s" % (label, "none" if d is None else "%.0f %%" % (100 * d)))
+                parts.append("fault %s: %s" % (label, "not even the nominal plant" if d is None
+                                               else "±%.0f %%" % (100 * d)))
             line.append("; ".join(parts))
         table.append(line)
     lines.append(_table(head, table))
+
+    criteria_section(rows, controllers, lines)
 
     groups = ["scenario", "fault"]
     lines.append("\n## Per scenario and fault\n")
@@ -243,8 +275,9 @@ def report(rows, directory, heatmaps=None, results_dir=None):
         lines.append(_table([p] + controllers, [[n] + [_fmt(_rate(per.get((n, c), [])))
                                                        for c in controllers] for n in names]))
 
+    # Faults are not heatmap axes: every heatmap is drawn per fault instead.
     pairs = heatmaps or [tuple(x) for x in itertools.combinations(
-        [p for p in vary if p != "fault_time"], 2)][:6]
+        [p for p in vary if not p.startswith("fault_")], 2)][:6]
     if pairs:
         lines.append("\n## Heatmaps (success %, every other input pooled)\n")
     for a, b in pairs:
