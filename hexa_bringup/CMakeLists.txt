@@ -109,6 +109,8 @@ if(CATKIN_ENABLE_TESTING)
   hexa_add_pyunit(test/test_analyze.py)
   # The C++ metrics and circle through the binding = the former Python definitions.
   hexa_add_pyunit(test/test_metrics.py)
+  # Campaign runner (helper "campaign"): validation, expansion, a LocalCluster run, resume.
+  hexa_add_pyunit(test/test_campaign.py)
   add_rostest(test/test_record_bench.test)
   add_rostest(test/test_replay_allocation.test)
   add_rostest(test/test_record_sim.test)

@@ -26,10 +26,10 @@ GOOD = """description: test
 seed: 3
 scenarios: [%s]
 controllers: [di, pid]
+samples: 2
 parameters:
   mass_scale: {values: [0.9, 1.1]}
   inertia_scale: {uniform: [0.8, 1.2]}
-samples: 2
 """ % os.path.join(DATA, "step.yaml")
 
 
@@ -51,11 +51,11 @@ class Validation(unittest.TestCase):
         self.refused(GOOD + "sedd: 4\n", 9, "unknown top-level key 'sedd'")
 
     def test_unknown_parameter_with_hint(self):
-        self.refused(GOOD.replace("  inertia_scale", "  inertia_scael"), 7, "inertia_scael",
+        self.refused(GOOD.replace("  inertia_scale", "  inertia_scael"), 8, "inertia_scael",
                      "did you mean 'inertia_scale'")
 
     def test_negative_mass(self):
-        self.refused(GOOD.replace("[0.9, 1.1]", "[0.9,\n    -0.5]"), 7, "mass_scale", "-0.5",
+        self.refused(GOOD.replace("[0.9, 1.1]", "[0.9,\n    -0.5]"), 8, "mass_scale", "-0.5",
                      "mass")
 
     def test_out_of_range(self):
@@ -189,7 +189,7 @@ class Running(unittest.TestCase):
         self.assertEqual([r["id"] for r in rows], [x["id"] for x in cases])
         for r in rows:
             self.assertEqual(r["status"], "ok", r.get("error"))
-            self.assertEqual(r["steps"], 1501)
+            self.assertEqual(r["steps"], 1500)  # states 0..1499: the scenario ends at 1.5 s
             self.assertFalse(r["ground_contact"])
             self.assertLess(r["max_roll"], 3.2)  # the 3 deg step, in deg
         nominal = [r for r in rows if r["mass_scale"] == 1.0]
