@@ -5,7 +5,8 @@
   <description>One-command simulation of the hexa nodelet suite: sim.launch (one vehicle, every
     control mode, one manager or one process per stage), multi.launch (several vehicles), the
     a scenario player (timed setpoints in sim time), a console status line, and
-    the lossless recorder, bag analysis, replay and benchmark tools.</description>
+    the lossless recorder, bag analysis, replay and benchmark tools, and the Monte Carlo
+    campaign runner (dask.distributed) with its report.</description>
   <maintainer email="dev@hexa.invalid">hexa developers</maintainer>
   <license>BSD-3-Clause</license>
 
@@ -42,6 +43,11 @@
   <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <!-- campaign: the runner (dask.distributed), its progress bar and the report's plots. -->
+  <exec_depend>python3-distributed</exec_depend>
+  <exec_depend>python3-dask</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
 
   <test_depend>hexa_description</test_depend>
   <test_depend>rostest</test_depend>

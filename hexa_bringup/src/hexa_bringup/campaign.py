@@ -701,9 +701,10 @@ def _wrap(a):
 
 
 def references(trace, columns, events, mode):
-    """Per tracked axis, the reference in force at each step (NaN where none): the held
-    setpoint of the entry topic, from the step it was sent at (= the step it is used from; see
-    hexa_sim README "Semantics"), starting from the first state's held values."""
+    """Per tracked axis, the reference in force at each step (NaN where none) and its changes
+    [(step index, old, new)]: the held setpoint of the entry topic from the step it was sent at
+    (= the step it is used from; hexa_sim README "Semantics"), starting from the first state's
+    held values (scenario.SetpointState)."""
     import numpy as np
     t = trace[:, columns["time"]]
     first = trace[0]
@@ -712,24 +713,27 @@ def references(trace, columns, events, mode):
             "x": first[columns["x"]], "y": first[columns["y"]], "z": first[columns["z"]]}
     topic = {"rate": "rate_setpoint", "attitude": "attitude_setpoint",
              "position": "position_setpoint"}[mode]
-    refs = {a: np.empty(len(t)) for a, _, _, _ in AXES[mode]}
-    changes = {a: [] for a in refs}
-    k = 0
     mine = [(now, values) for top, values, now in events if top == topic]
-    i = 0
-    while k < len(t):
-        while i < len(mine) and mine[i][0] <= t[k] + 1e-9:
-            values = mine[i][1]
-            for axis, _, field, _ in AXES[mode]:
-                new = values.get(field, math.nan) if field == "altitude" else values.get(
-                    field, held[field])
-                if not (new == held[field] or (math.isnan(new) and math.isnan(held[field]))):
-                    changes[axis].append((k, held[field], new))
-                held[field] = new
-            i += 1
-        for axis, _, field, _ in AXES[mode]:
-            refs[axis][k] = held[field]
-        k += 1
+    fields = [field for _, _, field, _ in AXES[mode]]
+    # The held values after each event (the events published whole setpoints; altitude is
+    # absent when the thrust is direct: no altitude reference then).
+    rows = [[held[f] for f in fields]]
+    for _, values in mine:
+        rows.append([values.get(f, math.nan) if f == "altitude" else values.get(f, held[f])
+                     for f in fields])
+    rows = np.array(rows, float)
+    sent = np.array([now for now, _ in mine], float)
+    index = np.searchsorted(sent, t + 1e-9, side="right")  # 0: before the first event
+    refs, changes = {}, {}
+    for j, (axis, _, _, _) in enumerate(AXES[mode]):
+        refs[axis] = rows[index, j]
+        changes[axis] = []
+        for i in range(1, len(rows)):
+            old, new = rows[i - 1, j], rows[i, j]
+            if old != new and not (math.isnan(old) and math.isnan(new)):
+                k = int(np.searchsorted(t, sent[i - 1] - 1e-9, side="left"))
+                if k < len(t):
+                    changes[axis].append((k, old, new))
     return refs, changes
 
 
@@ -821,7 +825,9 @@ def run_job(job):
                 with open(files[name], "w") as f:
                     f.write(job[name + "_yaml"])
             sc = scenarios.parse(job["scenario_yaml"], "case %s scenario" % case["id"])
-            sc.check_rotors(airframes.rotor_count(files["plant"]))
+            # (C loader: the pure-Python one costs more than a tenth of a short case)
+            loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+            sc.check_rotors(len(yaml.load(job["plant_yaml"], Loader=loader)["rotors"]))
             params = loop_parameters(case, files["plant"], files["airframe"])
             trace, events = vehicle_loop.fly_trace(sc, params, config_directory=d)
         row.update(evaluate(trace, vehicle_loop.trace_columns(), events, case["mode"],
