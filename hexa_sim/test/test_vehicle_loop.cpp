@@ -138,3 +138,28 @@ TEST(VehicleLoop, RunsAreDeterministic) {
   };
   EXPECT_EQ(fly(), fly());
 }
+
+TEST(VehicleLoop, StartsWithTheInitialAttitudeAndRates) {
+  // sim.launch roll, pitch, p, q, r (the plant's ~initial_roll, ~initial_pitch,
+  // ~initial_angular_velocity): the first state has them; the attitude stage still holds level.
+  LoopConfig c = paper(ControlMode::kAttitude);
+  setParameter(c, "roll", "0.1");
+  setParameter(c, "pitch", "-0.05");
+  setParameter(c, "yaw", "0.3");
+  setParameter(c, "q", "0.2");
+  setParameter(c, "r", "-0.1");
+  VehicleLoop loop(c);
+  loop.runTo(0);
+  const StateRecord& x = loop.last().state;
+  EXPECT_NEAR(x.euler.x(), 0.1, 1e-12);
+  EXPECT_NEAR(x.euler.y(), -0.05, 1e-12);
+  EXPECT_NEAR(x.euler.z(), 0.3, 1e-12);
+  EXPECT_EQ(x.angular_velocity, Eigen::Vector3d(0.0, 0.2, -0.1));
+  EXPECT_NEAR(loop.last().attitude_status->attitude_error.x(), -0.1, 1e-3);
+  loop.runTo(3000);  // and recovers to level
+  EXPECT_NEAR(loop.last().state.euler.x(), 0.0, 1e-3);
+  EXPECT_NEAR(loop.last().state.euler.y(), 0.0, 1e-3);
+  // |roll| or |pitch| >= 90 deg is refused, as the plant nodelet refuses it.
+  setParameter(c, "pitch", "1.6");
+  EXPECT_THROW(VehicleLoop{c}, std::invalid_argument);
+}

@@ -159,9 +159,8 @@ Stamp stampOf(std::int64_t secs, std::int64_t nsecs) {
 // The columns of a compact trace row (take_trace): what a campaign's metrics need, without
 // building a dict per topic and step (several times the cost of the step itself).
 const std::vector<std::string> kTraceColumns{
-    "time",    "x",       "y",       "z",         "roll",           "pitch",
-    "yaw",     "p",       "q",       "r",         "on_ground",      "axis_saturated",
-    "rotor_saturated", "finite"};
+    "time", "x", "y", "z",         "roll",           "pitch",           "yaw",
+    "p",    "q", "r", "on_ground", "axis_saturated", "rotor_saturated", "finite"};
 
 void appendTraceRow(std::vector<double>& out, const hexa_sim::StepRecord& r) {
   const hexa_sim::StateRecord& x = r.state;

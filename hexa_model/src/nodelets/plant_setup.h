@@ -114,9 +114,10 @@ inline PlantSetup readPlantSetup(const ros::NodeHandle& pnh,
   pnh.param("initial_angular_velocity", rates, rates);
   if (!std::isfinite(roll) || !std::isfinite(pitch) || std::abs(roll) >= M_PI / 2.0 ||
       std::abs(pitch) >= M_PI / 2.0 || rates.size() != 3 || !hexa_msgs::allFinite(rates)) {
-    fail("~initial_roll and ~initial_pitch must be finite with |angle| < pi/2 (rad) and "
-         "~initial_angular_velocity 3 finite numbers [p, q, r] (rad/s, body FLU)",
-         "hexa_model/Plant: bad ~initial_roll, ~initial_pitch or ~initial_angular_velocity");
+    fail(
+        "~initial_roll and ~initial_pitch must be finite with |angle| < pi/2 (rad) and "
+        "~initial_angular_velocity 3 finite numbers [p, q, r] (rad/s, body FLU)",
+        "hexa_model/Plant: bad ~initial_roll, ~initial_pitch or ~initial_angular_velocity");
   }
   s.initial.position = Eigen::Vector3d(position[0], position[1], position[2]);
   s.initial.orientation = quaternionFromEulerZYX({roll, pitch, yaw});
