@@ -882,6 +882,10 @@ class ResultStore(object):
         self._file.close()
 
 
+def _is_nan(value):
+    return isinstance(value, float) and math.isnan(value)
+
+
 def write_tables(cases, rows, directory):
     """results.csv and results.json: the rows of `cases` (in case order) that are finished."""
     import csv
@@ -897,8 +901,7 @@ def write_tables(cases, rows, directory):
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         for r in ordered:
-            w.writerow({k: ("" if isinstance(r.get(k), float) and math.isnan(r[k]) else r.get(k, ""))
-                        for k in keys})
+            w.writerow({k: "" if _is_nan(r.get(k)) else r.get(k, "") for k in keys})
     with open(os.path.join(directory, "results.json"), "w") as f:
         json.dump(ordered, f, indent=1, sort_keys=True)
     return ordered

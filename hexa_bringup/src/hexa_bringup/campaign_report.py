@@ -98,7 +98,9 @@ def envelope(rows, scales):
     return best
 
 
-def heatmap(rows, a, b, controllers, path):
+def heatmap(rows, a, b, controllers, path, title="", metric=None):
+    """Success % (or, with `metric`, the median of that column) of the cases in each cell of
+    a x b, one panel per controller."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -106,20 +108,34 @@ def heatmap(rows, a, b, controllers, path):
     lb, nb = _levels(rows, b)
     fig, axes = plt.subplots(1, len(controllers), figsize=(3.2 * len(controllers) + 0.8, 3.4),
                              squeeze=False)
-    image = None
-    for ax, ctrl in zip(axes[0], controllers):
+    grids = []
+    for ctrl in controllers:
         grid = [[math.nan] * len(na) for _ in nb]
         cells = collections.defaultdict(list)
         for r, xa, xb in zip(rows, la, lb):
             if r["controller"] == ctrl:
                 cells[xa, xb].append(r)
         for (xa, xb), rs in cells.items():
-            grid[nb.index(xb)][na.index(xa)] = _rate(rs)
-        image = ax.imshow(grid, origin="lower", vmin=0, vmax=100, cmap="RdYlGn", aspect="auto")
+            if metric is None:
+                value = _rate(rs)
+            else:
+                value = _median([r[metric] for r in rs if r["status"] == "ok"
+                                 and math.isfinite(r.get(metric, math.nan))])
+            grid[nb.index(xb)][na.index(xa)] = value
+        grids.append(grid)
+    if metric is None:
+        low, high, cmap, fmt, label = 0, 100, "RdYlGn", "%.0f", "success %"
+    else:  # one colour scale for every controller, so that the panels compare
+        finite = [v for g in grids for line in g for v in line if math.isfinite(v)]
+        low, high = (min(finite), max(finite)) if finite else (0, 1)
+        cmap, fmt, label = "viridis_r", "%.2g", "median " + metric
+    image = None
+    for ax, ctrl, grid in zip(axes[0], controllers, grids):
+        image = ax.imshow(grid, origin="lower", vmin=low, vmax=high, cmap=cmap, aspect="auto")
         for i in range(len(nb)):
             for j in range(len(na)):
                 if not math.isnan(grid[i][j]):
-                    ax.text(j, i, "%.0f" % grid[i][j], ha="center", va="center", fontsize=7)
+                    ax.text(j, i, fmt % grid[i][j], ha="center", va="center", fontsize=6)
         ax.set_xticks(range(len(na)))
         ax.set_xticklabels(na, rotation=45, fontsize=7)
         ax.set_yticks(range(len(nb)))
@@ -127,8 +143,10 @@ def heatmap(rows, a, b, controllers, path):
         ax.set_xlabel(a, fontsize=8)
         ax.set_title(ctrl, fontsize=9)
     axes[0][0].set_ylabel(b, fontsize=8)
-    fig.colorbar(image, ax=list(axes[0]), label="success %", shrink=0.8)
-    fig.savefig(path, dpi=80)
+    fig.colorbar(image, ax=list(axes[0]), label=label, shrink=0.8)
+    if title:
+        fig.suptitle(title, fontsize=9)
+    fig.savefig(path, dpi=80, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -159,6 +177,37 @@ def criteria_section(rows, controllers, lines):
             line.append(_fmt(100.0 * met / len(rs)) if rs else "–")
         table.append(line)
     lines.append(_table(["criterion"] + controllers, table))
+
+
+AXIS_UNITS = {"roll": "deg", "pitch": "deg", "yaw": "deg", "p": "deg/s", "q": "deg/s",
+              "r": "deg/s", "x": "m", "y": "m", "z": "m"}
+
+
+def _median(values):
+    v = sorted(values)
+    return v[len(v) // 2] if v else math.nan
+
+
+def errors_section(rows, controllers, lines):
+    """Final errors per axis (median and worst case per controller), whatever the bounds: how
+    close to their bounds the controllers come."""
+    ok = [r for r in rows if r["status"] == "ok"]
+    axes = [a for a in AXIS_UNITS if any("final_" + a in r for r in ok)]
+    if not axes:
+        return
+    lines.append("\n### Final errors (mean |error| over the final window): median / worst case\n")
+    table = []
+    for axis in axes:
+        line = ["%s (%s)" % (axis, AXIS_UNITS[axis])]
+        for c in controllers:
+            v = [r["final_" + axis] for r in ok if r["controller"] == c
+                 and math.isfinite(r.get("final_" + axis, math.nan))]
+            line.append("%.3g / %.3g" % (_median(v), max(v)) if v else "–")
+        table.append(line)
+    v = {c: [r["max_tilt_deg"] for r in ok if r["controller"] == c] for c in controllers}
+    table.append(["max tilt (deg)"] + ["%.3g / %.3g" % (_median(v[c]), max(v[c])) if v[c]
+                                       else "–" for c in controllers])
+    lines.append(_table(["axis"] + controllers, table))
 
 
 def adaptation(rows):
@@ -219,7 +268,7 @@ def rerun_command(row, directory):
     return "roslaunch hexa_bringup sim.launch " + " ".join(args)
 
 
-def report(rows, directory, heatmaps=None, results_dir=None):
+def report(rows, directory, heatmaps=None, results_dir=None, metrics=()):
     """Writes report.md and the PNGs into `directory`; returns the Markdown text."""
     os.makedirs(directory, exist_ok=True)
     controllers = controllers_of(rows)
@@ -254,6 +303,7 @@ def report(rows, directory, heatmaps=None, results_dir=None):
     lines.append(_table(head, table))
 
     criteria_section(rows, controllers, lines)
+    errors_section(rows, controllers, lines)
 
     groups = ["scenario", "fault"]
     lines.append("\n## Per scenario and fault\n")
@@ -283,8 +333,20 @@ def report(rows, directory, heatmaps=None, results_dir=None):
     for a, b in pairs:
         for label, subset in _fault_subsets(rows):
             name = "heatmap_%s_%s%s.png" % (a, b, label["suffix"])
-            heatmap(subset, a, b, controllers, os.path.join(directory, name))
+            heatmap(subset, a, b, controllers, os.path.join(directory, name),
+                    "success %% (%d cases), fault: %s" % (len(subset), label["text"]))
             lines.append("%s × %s, fault: %s\n\n![%s](%s)\n" % (a, b, label["text"], name, name))
+
+    if metrics and pairs:
+        a, b = pairs[0]
+        lines.append("\n## Heatmaps of final errors (median per cell)\n")
+        for metric in metrics:
+            for label, subset in _fault_subsets(rows):
+                name = "median_%s_%s_%s%s.png" % (metric, a, b, label["suffix"])
+                heatmap(subset, a, b, controllers, os.path.join(directory, name),
+                        "median %s, fault: %s" % (metric, label["text"]), metric)
+                lines.append("%s over %s × %s, fault: %s\n\n![%s](%s)\n" % (
+                    metric, a, b, label["text"], name, name))
 
     adaptation_section(rows, lines)
 
@@ -343,6 +405,9 @@ def main(argv=None):
     p.add_argument("--out", help="report directory (default: RESULTS/report)")
     p.add_argument("--heatmap", action="append", default=[], metavar="A,B",
                    help="parameter pair of a heatmap (repeatable; default: pairs that vary)")
+    p.add_argument("--metric", action="append", default=[], metavar="COLUMN",
+                   help="also draw heatmaps of the median of this column (e.g. final_roll) over "
+                   "the first heatmap's pair (repeatable)")
     p.add_argument("--case", help="a case id: write its files into RESULTS/cases/ID and print "
                    "the roslaunch command that flies it through the ROS graph")
     a = p.parse_args(argv)
@@ -358,6 +423,11 @@ def main(argv=None):
         return 0
     pairs = [tuple(h.split(",")) for h in a.heatmap]
     out = a.out or os.path.join(results_dir, "report")
-    report(rows, out, pairs or None, results_dir)
+    known = set(rows[0]) if rows else set()
+    for m in a.metric:
+        if m not in known:
+            print("campaign report: no column '%s' in the results" % m, file=sys.stderr)
+            return 2
+    report(rows, out, pairs or None, results_dir, a.metric)
     print("campaign report: %s" % os.path.join(out, "report.md"))
     return 0
