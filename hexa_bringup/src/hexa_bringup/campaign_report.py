@@ -245,22 +245,23 @@ def adaptation_section(rows, out_lines):
     axes = [a for a in ("roll", "pitch", "yaw", "z", "p", "q", "r", "x", "y")
             if any("final_" + a in p[0] for p in pairs)]
     lines = []
-    for axis in axes:
-        k = "final_" + axis
-        both = [(a[k], b[k]) for a, b in pairs if a["status"] == b["status"] == "ok"
-                and math.isfinite(a.get(k, math.nan)) and math.isfinite(b.get(k, math.nan))]
-        if not both:
-            continue
-        both_sorted = sorted(x for x, _ in both), sorted(y for _, y in both)
-        med = [v[len(v) // 2] for v in both_sorted]
-        better = sum(1 for x, y in both if x < y)
-        unit = "m" if axis in ("x", "y", "z") else ("deg/s" if axis in "pqr" else "deg")
-        lines.append([axis, unit, "%.4g" % med[0], "%.4g" % med[1],
-                      "%.0f %%" % (100.0 * better / len(both))])
-    out_lines.append("\nFinal error (mean |error| over the final window), medians over the pairs "
-                     "both flew without an error:\n")
-    out_lines.append(_table(["axis", "unit", "di median", "di_noadapt median",
-                             "pairs where di is smaller"], lines))
+    for label in sorted(groups):
+        for axis in axes:
+            k = "final_" + axis
+            both = [(a[k], b[k]) for a, b in groups[label] if a["status"] == b["status"] == "ok"
+                    and math.isfinite(a.get(k, math.nan)) and math.isfinite(b.get(k, math.nan))]
+            if not both:
+                continue
+            on, off = [x for x, _ in both], [y for _, y in both]
+            better = sum(1 for x, y in both if x < y)
+            worse = sum(1 for x, y in both if x > y)
+            lines.append([label, "%s (%s)" % (axis, AXIS_UNITS[axis]),
+                          "%.3g / %.3g" % (_median(on), max(on)),
+                          "%.3g / %.3g" % (_median(off), max(off)), better, worse])
+    out_lines.append("\nFinal error (mean |error| over the final window), median / worst case, "
+                     "over the pairs both flew without an error; *smaller*, *larger*: pairs where "
+                     "`di`'s error is smaller / larger than `di_noadapt`'s:\n")
+    out_lines.append(_table(["fault", "axis", "di", "di_noadapt", "smaller", "larger"], lines))
 
 
 def rerun_command(row, directory):
