@@ -33,7 +33,7 @@
   <arg name="controller" default="di"/>
   <arg name="altitude" default=""/>
   <arg name="use_allocation_feedback" default="true"/>
-  <arg name="strategy" default="sequential_desaturation"/>
+  <arg name="strategy" default="prioritized"/>
   <arg name="motor_input" default="throttle"/>
   <!-- open_loop by default: with the rotor-acceleration reaction torque (plant default) the
        PID mode's high-frequency gain makes the DI yaw loop limit-cycle (hexa_bringup/README.md). -->
@@ -55,6 +55,8 @@
   <arg name="bag" default="$(optenv PWD /tmp)/$(arg ns).bag"/>
   <arg name="scenario" default="hover"/>
   <arg name="shutdown_after" default="false"/>
+  <!-- Lockstep: the plant stops at the scenario's last step (default with shutdown_after). -->
+  <arg name="hold_at_end" default="$(arg shutdown_after)"/>
   <arg name="status" default="true"/>
   <arg name="status_period" default="2.0"/>
 
@@ -98,6 +100,7 @@
     <arg name="bag" value="$(arg bag)"/>
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="shutdown_after" value="$(arg shutdown_after)"/>
+    <arg name="hold_at_end" value="$(arg hold_at_end)"/>
     <arg name="status" value="$(arg status)"/>
     <arg name="status_period" value="$(arg status_period)"/>
   </include>
