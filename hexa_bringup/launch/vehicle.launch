@@ -186,7 +186,9 @@
          motor_input: "$(arg _motor_input)", use_allocation_feedback: "$(arg use_allocation_feedback)",
          ideal_motors: "$(arg ideal_motors)", rotor_acceleration_torque: "$(arg rotor_acceleration_torque)",
          apply_rotor_faults: "$(arg apply_rotor_faults)", rate: "$(arg rate)", lockstep: "$(arg lockstep)",
-         x: "$(arg x)", y: "$(arg y)", z: "$(arg z)", yaw: "$(arg yaw)", altitude: "$(arg altitude)"}
+         x: "$(arg x)", y: "$(arg y)", z: "$(arg z)", yaw: "$(arg yaw)", altitude: "$(arg altitude)",
+         roll: "$(arg roll)", pitch: "$(arg pitch)", p: "$(arg p)", q: "$(arg q)", r: "$(arg r)",
+         settings: "$(arg settings)"}
       </rosparam>
       <!-- It times events by its vehicle's state stamps: /clock would only cost CPU. -->
       <remap from="/clock" to="clock_not_used"/>
