@@ -922,10 +922,15 @@ def _drop_source_path():
 def make_client(scheduler=None, workers=None):
     """A dask client: on `scheduler` (tcp://HOST:8786), else a LocalCluster of `workers`
     processes (default: every core) with one thread each (the loop holds the GIL)."""
+    import dask
     from dask.distributed import Client, LocalCluster
     if scheduler:
         return Client(scheduler), None
     _drop_source_path()
+    # The workers' statistical profiler samples every thread each 10 ms: a share of a case that
+    # lasts a few tens of ms (the nanny hands this configuration to the worker processes).
+    dask.config.set({"distributed.worker.profile.enabled": False,
+                     "distributed.worker.profile.interval": "1s"})
     n = workers or os.cpu_count() or 1
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                            dashboard_address=None, silence_logs=40)
