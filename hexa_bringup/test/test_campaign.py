@@ -172,8 +172,10 @@ class Expansion(unittest.TestCase):
 class Running(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
+        import dask
         cls.tmp = tempfile.mkdtemp(prefix="hexa_test_campaign_")
-        cls.client, cls.cluster = campaign.make_client(workers=2)
+        with dask.config.set({"temporary-directory": cls.tmp}):  # dask's worker space
+            cls.client, cls.cluster = campaign.make_client(workers=2)
 
     @classmethod
     def tearDownClass(cls):
@@ -237,9 +239,12 @@ class Resume(unittest.TestCase):
                         % os.path.join(DATA, "step.yaml"))
             out = os.path.join(tmp, "results")
             jsonl = os.path.join(out, "results.jsonl")
+            # TMPDIR: what the killed processes leave (a case's files, dask's worker space) goes
+            # with this test's directory.
+            env = dict(os.environ, TMPDIR=tmp)
             proc = subprocess.Popen([sys.executable, SCRIPT, path, "--out", out, "--workers", "1",
                                      "--batch", "1", "--no-progress"], start_new_session=True,
-                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
             deadline = time.time() + 120
             done_at_kill = 0
             try:
@@ -259,7 +264,9 @@ class Resume(unittest.TestCase):
                 before = [json.loads(line) for line in f if line.endswith("\n")]
             self.assertLess(len(before), 10, "finished before the kill: nothing to resume")
             c = campaign.load(path)
-            _, rows, stats = campaign.run(c, out, workers=1, progress=False)
+            import dask
+            with dask.config.set({"temporary-directory": tmp}):
+                _, rows, stats = campaign.run(c, out, workers=1, progress=False)
             self.assertEqual(stats["resumed"], len(before))
             self.assertEqual(stats["run"], 10 - len(before))
             with open(jsonl) as f:
