@@ -13,7 +13,8 @@ PER_STEP_TOPICS = ["state", "rate_setpoint", "attitude_setpoint", "torque_thrust
                    "rotor_speed_cmd", "motor_cmd", "allocation_status", "rate_status",
                    "attitude_status"]
 # Carries `step` but is published at a low rate, not once per step.
-NOT_PER_STEP = {"plant_status"}
+# Low-rate topics, and per-input records (inputs_applied: one message per input, at its step).
+NOT_PER_STEP = {"plant_status", "inputs_applied"}
 
 
 def base_name(topic):
