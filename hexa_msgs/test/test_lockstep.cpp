@@ -300,3 +300,43 @@ TEST(FeedbackGate, OnlyTheStepAfterTheLastComputedWaitsAndOnlyInLockstep) {
   g.reset();
   EXPECT_FALSE(g.onFeedback(0));
 }
+
+TEST(TimedInputs, AnInputWaitsForTheStepItsStampNames) {
+  hexa_msgs::TimedInputs<int> q;
+  EXPECT_TRUE(q.push(at(500), 1, at(498)));  // sent while the plant holds at 498
+  EXPECT_TRUE(q.push(Stamp{}, 2, at(498)));  // unstamped: the next step
+  auto due = q.take(at(499));
+  ASSERT_EQ(due.size(), 1u);
+  EXPECT_EQ(due[0].input, 2);
+  due = q.take(at(500));
+  ASSERT_EQ(due.size(), 1u);
+  EXPECT_EQ(due[0].input, 1);
+  EXPECT_FALSE(due[0].stamped_far_ahead);
+  EXPECT_EQ(q.waiting(), 0u);
+}
+
+TEST(TimedInputs, ArrivalOrderIsKeptAndFarFutureStampsDoNotHoldAnInput) {
+  hexa_msgs::TimedInputs<int> q;
+  q.push(at(10), 1, at(5));
+  q.push(at(7), 2, at(5));
+  q.push(Stamp{1800000000, 0}, 3, at(5));  // a wall-clock stamp on a sim-time graph
+  auto due = q.take(at(6));
+  ASSERT_EQ(due.size(), 1u);
+  EXPECT_EQ(due[0].input, 3);
+  EXPECT_TRUE(due[0].stamped_far_ahead);
+  due = q.take(at(10));
+  ASSERT_EQ(due.size(), 2u);
+  EXPECT_EQ(due[0].input, 1);  // arrived first
+  EXPECT_EQ(due[1].input, 2);
+}
+
+TEST(TimedInputs, AFloodIsBoundedAndCounted) {
+  hexa_msgs::TimedInputs<int> q;
+  std::size_t dropped = 0;
+  for (int i = 0; i < static_cast<int>(hexa_msgs::TimedInputs<int>::kCapacity) + 5; ++i) {
+    if (!q.push(at(900), i, at(1))) ++dropped;
+  }
+  EXPECT_EQ(dropped, 5u);
+  EXPECT_EQ(q.waiting(), hexa_msgs::TimedInputs<int>::kCapacity);
+  EXPECT_EQ(q.take(at(900)).front().input, 5);  // the oldest went
+}

@@ -15,6 +15,7 @@
 #include "hexa_allocation/AllocationConfig.h"
 #include "hexa_allocation/control_allocator.h"
 #include "hexa_model/ros/applied_inputs.h"
+#include "hexa_msgs/lockstep.h"
 #include "hexa_model/ros/reconfigure_server.h"
 #include "hexa_model/ros/vehicle_param.h"
 #include "hexa_msgs/AllocationStatus.h"
@@ -137,7 +138,12 @@ class AllocationNodelet : public nodelet::Nodelet {
     }
     last_step_ = msg->step;
     has_step_ = true;
-    applied_.appliedAt(msg->step, msg->header.stamp);  // faults received since the last demand
+    // Rotor faults wait for the demand of the step their stamp names (hexa_msgs::TimedInputs).
+    last_demand_stamp_ = {msg->header.stamp.sec, msg->header.stamp.nsec};
+    for (auto& due : faults_.take(last_demand_stamp_)) {
+      applied_.publish(*due.input, hexa_msgs::topics::kRotorFault, msg->step, msg->header.stamp);
+      applyFault(*due.input);
+    }
     const std::string problem = checkDemand(*msg);
     if (problem.empty()) {
       last_valid_demand_ << msg->thrust, msg->torque.x, msg->torque.y, msg->torque.z;
@@ -181,17 +187,24 @@ class AllocationNodelet : public nodelet::Nodelet {
 
   void onRotorFault(const hexa_msgs::RotorFault::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    applied_.received(*msg, hexa_msgs::topics::kRotorFault);
+    if (!faults_.push({msg->header.stamp.sec, msg->header.stamp.nsec}, msg, last_demand_stamp_))
+      ++rejected_inputs_;  // a flood: the oldest waiting fault was dropped
+  }
+
+  // A fault at the demand of the step its stamp names (under mutex_).
+  void applyFault(const hexa_msgs::RotorFault& fault) {
     const int n = allocator_->numRotors();
-    if (msg->rotor < 1 || msg->rotor > n || !std::isfinite(msg->efficiency) ||
-        msg->efficiency < 0.0 || msg->efficiency > 1.0) {
+    if (fault.rotor < 1 || fault.rotor > n || !std::isfinite(fault.efficiency) ||
+        fault.efficiency < 0.0 || fault.efficiency > 1.0) {
+      ++rejected_inputs_;
       NODELET_WARN_THROTTLE(1.0,
                             "rotor_fault refused: rotor %u must be in 1..%d and efficiency %g in "
-                            "[0, 1]",
-                            static_cast<unsigned>(msg->rotor), n, msg->efficiency);
+                            "[0, 1] (%lu inputs refused so far)",
+                            static_cast<unsigned>(fault.rotor), n, fault.efficiency,
+                            static_cast<unsigned long>(rejected_inputs_));
       return;
     }
-    allocator_->setRotorEfficiency(msg->rotor - 1, msg->efficiency);
+    allocator_->setRotorEfficiency(fault.rotor - 1, fault.efficiency);
     static const char* kAxisNames[kNumAxes] = {"thrust", "roll", "pitch", "yaw"};
     std::string lost;
     for (int a = 0; a < kNumAxes; ++a) {
@@ -200,7 +213,7 @@ class AllocationNodelet : public nodelet::Nodelet {
     NODELET_WARN(
         "rotor %u efficiency set to %.3f; allocation recomputed from the remaining "
         "rotors (condition number %.2f)%s%s",
-        static_cast<unsigned>(msg->rotor), msg->efficiency, allocator_->conditionNumber(),
+        static_cast<unsigned>(fault.rotor), fault.efficiency, allocator_->conditionNumber(),
         lost.empty() ? "" : "; no longer controllable:", lost.c_str());
   }
 
@@ -209,7 +222,9 @@ class AllocationNodelet : public nodelet::Nodelet {
   hexa_model::VehicleParams params_;
   Eigen::Vector4d authority_ = Eigen::Vector4d::Ones();
   std::mutex mutex_;  // guards everything below (callbacks may run on several threads)
-  hexa_model::AppliedInputs applied_;  // rotor faults and the step they took effect at
+  hexa_msgs::TimedInputs<hexa_msgs::RotorFault::ConstPtr> faults_;  // waiting for their step
+  hexa_msgs::Stamp last_demand_stamp_;  // of the latest torque_thrust
+  hexa_model::AppliedInputs applied_;   // the record of the step each fault took effect
   std::unique_ptr<ControlAllocator> allocator_;
   // Safe output: zero demand (all healthy rotors at speed_min) until a valid demand arrives.
   Eigen::Vector4d last_valid_demand_ = Eigen::Vector4d::Zero();

@@ -111,8 +111,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
       if (auto pair = pairing_.addB(msg)) compute(pair->first, pair->second);
       return;
     }
-    applied_.received(*msg, hexa_msgs::topics::kAttitudeSetpoint);
-    acceptSetpoint(*msg);
+    if (!nc::queueInput(inputs_, msg, guard_)) ++rejected_setpoints_;  // a flood: oldest dropped
   }
 
   void onState(const StatePtr& msg) {
@@ -151,6 +150,8 @@ class AttitudeNodelet : public nodelet::Nodelet {
     const hexa_msgs::PlantState& x = *state;
     if (!nc::isFresh(guard_, x)) return;
     if (setpoint) acceptSetpoint(*setpoint);
+    nc::takeDueInputs(inputs_, applied_, hexa_msgs::topics::kAttitudeSetpoint, x,
+                      [this](const hexa_msgs::AttitudeSetpoint& sp) { acceptSetpoint(sp); });
     if (!have_setpoint_) {
       // Before the first setpoint: level, the current yaw, hold the initial altitude.
       held_ = hexa_msgs::AttitudeSetpoint();
@@ -161,7 +162,6 @@ class AttitudeNodelet : public nodelet::Nodelet {
       have_setpoint_ = true;
     }
     const double dt = nc::acceptState(guard_, x);
-    applied_.appliedAt(x.step, x.header.stamp);
     const std::string late = nc::lateWarning(timing_, "attitude_setpoint", x);
     if (!late.empty()) NODELET_WARN_THROTTLE(1.0, "%s", late.c_str());
 
@@ -223,7 +223,8 @@ class AttitudeNodelet : public nodelet::Nodelet {
   LiveSettings<Config, AttitudeSettings> settings_;
   std::unique_ptr<AttitudeStage> stage_;
   nc::StateGuard guard_;
-  hexa_model::AppliedInputs applied_;  // user setpoints and the step they took effect at
+  hexa_msgs::TimedInputs<SetpointPtr> inputs_;  // user setpoints waiting for their step
+  hexa_model::AppliedInputs applied_;            // and the record of the step they took effect
   hexa_msgs::RateSetpoint::ConstPtr
       last_output_;  // answer of the last computed step (re-sent on a republish)
   hexa_msgs::StepPairing<StatePtr, SetpointPtr> pairing_;

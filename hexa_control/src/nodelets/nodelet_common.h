@@ -26,6 +26,8 @@
 
 #include <hexa_msgs/lockstep.h>
 
+#include "hexa_model/ros/applied_inputs.h"
+
 #include "hexa_control/altitude_pid.h"
 #include "hexa_control/bumpless_fade.h"
 #include "hexa_control/controller.h"
@@ -183,6 +185,31 @@ inline bool computes(StateGuard::Use use) {
 // The guard for the stage's ~lockstep.
 inline StateGuard makeStateGuard(bool lockstep) {
   return StateGuard(lockstep ? StateGuard::Mode::kLockstep : StateGuard::Mode::kFreeRunning);
+}
+
+// User inputs wait for the step their stamp names (hexa_msgs::TimedInputs). Queues one; false
+// when a flood made the oldest waiting one go (the caller counts it as refused).
+template <class Ptr>
+bool queueInput(hexa_msgs::TimedInputs<Ptr>& inputs, const Ptr& msg, const StateGuard& guard) {
+  return inputs.push(stampOf(msg->header.stamp), msg, guard.lastStamp());
+}
+
+// The inputs due at state x, in arrival order: each is recorded (inputs_applied, so replay feeds
+// it at this step) and handed to `use`.
+template <class Ptr, class Use>
+void takeDueInputs(hexa_msgs::TimedInputs<Ptr>& inputs, hexa_model::AppliedInputs& applied,
+                   const char* topic, const hexa_msgs::PlantState& x, Use use) {
+  for (auto& due : inputs.take(stampOf(x.header.stamp))) {
+    if (due.stamped_far_ahead) {
+      ROS_WARN_THROTTLE(1.0,
+                        "%s stamped %.3f s, more than %.0f s ahead of the state (%.3f s): used "
+                        "now (a wall-clock stamp on a sim-time graph?)",
+                        topic, due.input->header.stamp.toSec(),
+                        hexa_msgs::TimedInputs<Ptr>::kMaxAhead, x.header.stamp.toSec());
+    }
+    applied.publish(*due.input, topic, x.step, x.header.stamp);
+    use(*due.input);
+  }
 }
 
 inline bool isFresh(const StateGuard& guard, const hexa_msgs::PlantState& s) {

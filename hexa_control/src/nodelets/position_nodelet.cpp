@@ -132,10 +132,14 @@ class PositionNodelet : public nodelet::Nodelet {
 
   void onSetpoint(const geometry_msgs::PoseStamped::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    applied_.received(*msg, hexa_msgs::topics::kPositionSetpoint);
+    if (!nc::queueInput(inputs_, msg, guard_)) ++rejected_setpoints_;  // a flood: oldest dropped
+  }
+
+  // A setpoint at the step its stamp names (under mutex_).
+  void applySetpoint(const geometry_msgs::PoseStamped& sp) {
     Eigen::Vector3d p;
     double yaw = 0.0;
-    const std::string bad = checkSetpoint(*msg, p, yaw);
+    const std::string bad = checkSetpoint(sp, p, yaw);
     if (!bad.empty()) {
       ++rejected_setpoints_;
       NODELET_WARN_THROTTLE(
@@ -150,7 +154,7 @@ class PositionNodelet : public nodelet::Nodelet {
                             stage_->active().trajectory.c_str());
       return;
     }
-    timing_.received(nc::stampOf(msg->header.stamp));
+    timing_.received(nc::stampOf(sp.header.stamp));
   }
 
   void onState(const hexa_msgs::PlantState::ConstPtr& msg) {
@@ -168,7 +172,8 @@ class PositionNodelet : public nodelet::Nodelet {
   // ---------------------------------------------------------------- one step (under mutex_)
   void compute(const hexa_msgs::PlantState& x) {
     const double dt = nc::acceptState(guard_, x);
-    applied_.appliedAt(x.step, x.header.stamp);
+    nc::takeDueInputs(inputs_, applied_, hexa_msgs::topics::kPositionSetpoint, x,
+                      [this](const geometry_msgs::PoseStamped& sp) { applySetpoint(sp); });
     const std::string late = nc::lateWarning(timing_, "position_setpoint", x);
     if (!late.empty()) NODELET_WARN_THROTTLE(1.0, "%s", late.c_str());
     PositionStageInput in;
@@ -229,7 +234,8 @@ class PositionNodelet : public nodelet::Nodelet {
   LiveSettings<Config, PositionSettings> settings_;
   std::unique_ptr<PositionStage> stage_;
   nc::StateGuard guard_;
-  hexa_model::AppliedInputs applied_;  // user setpoints and the step they took effect at
+  hexa_msgs::TimedInputs<geometry_msgs::PoseStamped::ConstPtr> inputs_;  // waiting setpoints
+  hexa_model::AppliedInputs applied_;  // and the record of the step they took effect
   hexa_msgs::AttitudeSetpoint::ConstPtr
       last_output_;  // answer of the last computed step (re-sent on a republish)
   nc::SetpointTiming timing_;

@@ -135,8 +135,7 @@ class RateNodelet : public nodelet::Nodelet {
       if (auto pair = pairing_.addB(msg)) candidate(pair->first, pair->second);
       return;
     }
-    applied_.received(*msg, hexa_msgs::topics::kRateSetpoint);
-    acceptSetpoint(*msg);
+    if (!nc::queueInput(inputs_, msg, guard_)) ++rejected_setpoints_;  // a flood: oldest dropped
   }
 
   void onState(const StatePtr& msg) {
@@ -206,6 +205,8 @@ class RateNodelet : public nodelet::Nodelet {
     const hexa_msgs::PlantState& x = *state;
     if (!nc::isFresh(guard_, x)) return;  // e.g. computed meanwhile
     if (setpoint) acceptSetpoint(*setpoint);
+    nc::takeDueInputs(inputs_, applied_, hexa_msgs::topics::kRateSetpoint, x,
+                      [this](const hexa_msgs::RateSetpoint& sp) { acceptSetpoint(sp); });
     if (!have_setpoint_) {
       // Rate mode before the first setpoint: zero rates, hold the initial altitude.
       held_ = hexa_msgs::RateSetpoint();
@@ -215,7 +216,6 @@ class RateNodelet : public nodelet::Nodelet {
       have_setpoint_ = true;
     }
     const double dt = nc::acceptState(guard_, x);
-    applied_.appliedAt(x.step, x.header.stamp);
     const std::string late = nc::lateWarning(timing_, "rate_setpoint", x);
     if (!late.empty()) NODELET_WARN_THROTTLE(1.0, "%s", late.c_str());
 
@@ -280,7 +280,8 @@ class RateNodelet : public nodelet::Nodelet {
   LiveSettings<Config, RateSettings> settings_;
   std::unique_ptr<RateStage> stage_;
   nc::StateGuard guard_;
-  hexa_model::AppliedInputs applied_;  // user setpoints and the step they took effect at
+  hexa_msgs::TimedInputs<SetpointPtr> inputs_;  // user setpoints waiting for their step
+  hexa_model::AppliedInputs applied_;            // and the record of the step they took effect
   hexa_msgs::TorqueThrust::ConstPtr
       last_output_;  // answer of the last computed step (re-sent on a republish)
   hexa_msgs::StepPairing<StatePtr, SetpointPtr> pairing_;

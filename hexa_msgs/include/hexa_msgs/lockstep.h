@@ -4,17 +4,20 @@
 //     with the cached answer; anything older, repeated, going back in time or jumping ahead is
 //     dropped and counted, and a confirmed stream resynchronises the stage;
 //   - SetpointTiming: a setpoint first used at a later step than its stamp is counted as late;
-//   - FeedbackGate: the rate stage's step k waits for the allocation status of step k-1.
+//   - FeedbackGate: the rate stage's step k waits for the allocation status of step k-1;
+//   - TimedInputs: an asynchronous input waits for the step its stamp names.
 // Stamps are the (sec, nsec) pairs of the message headers, and differences are converted to
 // seconds exactly as ros::Duration::toSec() does, so results are the same bits as with ros::Time.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace hexa_msgs {
 
@@ -150,6 +153,7 @@ class StateGuard {
 
   bool hasComputed() const { return has_last_; }
   std::uint64_t lastStep() const { return last_step_; }
+  Stamp lastStamp() const { return has_last_ ? last_stamp_ : Stamp{}; }
   std::uint64_t notUsed() const { return not_used_; }
   std::uint64_t resyncs() const { return resyncs_; }
   std::uint64_t maxStepJump() const { return max_step_jump_; }
@@ -281,6 +285,61 @@ class FeedbackGate {
   bool has_feedback_ = false;
   std::uint64_t feedback_step_ = 0;
   std::optional<std::pair<std::uint64_t, Inputs>> waiting_;
+};
+
+// Asynchronous inputs of a stage (a user's or the scenario player's setpoint, a rotor fault) wait
+// for the step their stamp names: an input stamped t is used at the first computed step whose
+// state stamp is >= t (1 us tolerance, as SetpointTiming), so delivery order does not matter (the
+// scenario player sends an event stamped t(s) while the plant holds at s-1; replay sends it a
+// step early). Unstamped inputs (stamp 0, `rostopic pub`) are used at the next step. One stamped
+// more than kMaxAhead past the stage's latest state is used at the next step too, and flagged:
+// a wall-clock stamp on a sim-time graph must not hold a setpoint for hours.
+template <class Input>
+class TimedInputs {
+ public:
+  static constexpr double kMaxAhead = 1.0;  // s of sim time
+  static constexpr std::size_t kCapacity = 1000;  // inputs waiting; the oldest goes first
+
+  struct Due {
+    Input input;
+    bool stamped_far_ahead;
+  };
+
+  // `latest` = stamp of the stage's latest state (zero before the first). Returns false when the
+  // store was full and the oldest waiting input was dropped to make room (the caller counts it).
+  bool push(const Stamp& stamp, Input input, const Stamp& latest) {
+    const bool far = !stamp.isZero() && !latest.isZero() &&
+                     secondsBetween(stamp, latest) > kMaxAhead;
+    waiting_.push_back({stamp, far, std::move(input)});
+    if (waiting_.size() <= kCapacity) return true;
+    waiting_.erase(waiting_.begin());
+    return false;
+  }
+
+  // The inputs to use at the step stamped `step_stamp`, in arrival order.
+  std::vector<Due> take(const Stamp& step_stamp) {
+    std::vector<Due> out;
+    for (auto it = waiting_.begin(); it != waiting_.end();) {
+      if (it->far || it->stamp.isZero() || it->stamp.toSec() <= step_stamp.toSec() + 1e-6) {
+        out.push_back({std::move(it->input), it->far});
+        it = waiting_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    return out;
+  }
+
+  std::size_t waiting() const { return waiting_.size(); }
+  void clear() { waiting_.clear(); }
+
+ private:
+  struct Entry {
+    Stamp stamp;
+    bool far;
+    Input input;
+  };
+  std::vector<Entry> waiting_;
 };
 
 }  // namespace hexa_msgs

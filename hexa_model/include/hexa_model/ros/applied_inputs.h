@@ -2,16 +2,14 @@
 // `inputs_applied`), so that a recorded run can be replayed exactly: a bag orders messages of
 // different topics by when they reached the recorder, which is not when they reached the stage.
 //
-// Usage in a stage (under its mutex): received(msg, "attitude_setpoint") for every input message
-// that arrives, refused ones included (they move the refusal counters); appliedAt(step, stamp)
-// when the stage computes a step. The inputs received since the last computed step are then
-// published, in arrival order, with that step.
+// Usage in a stage (under its mutex): publish(msg, "attitude_setpoint", step, stamp) for every
+// input the stage takes at the step it computes, refused ones included (they move the refusal
+// counters), in the order it takes them (hexa_msgs::TimedInputs).
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <utility>
-#include <vector>
 
 #include <ros/ros.h>
 #include <ros/serialization.h>
@@ -29,9 +27,12 @@ class AppliedInputs {
     pub_ = nh.advertise<hexa_msgs::InputApplied>(hexa_msgs::topics::kInputsApplied, 100);
   }
 
+  // The stage computes `step` (state stamp `stamp`) with `msg`, which arrived on `topic`.
   template <class Message>
-  void received(const Message& msg, const char* topic) {
+  void publish(const Message& msg, const char* topic, std::uint64_t step, const ros::Time& stamp) {
     hexa_msgs::InputApplied record;
+    record.header.stamp = stamp;
+    record.step = step;
     record.node = node_;
     record.topic = topic;
     record.type = ros::message_traits::DataType<Message>::value();
@@ -39,22 +40,12 @@ class AppliedInputs {
     record.data.resize(length);
     ros::serialization::OStream stream(record.data.data(), length);
     ros::serialization::serialize(stream, msg);
-    pending_.push_back(std::move(record));
-  }
-
-  void appliedAt(std::uint64_t step, const ros::Time& stamp) {
-    for (auto& record : pending_) {
-      record.header.stamp = stamp;
-      record.step = step;
-      pub_.publish(record);
-    }
-    pending_.clear();
+    pub_.publish(record);
   }
 
  private:
   std::string node_;
   ros::Publisher pub_;
-  std::vector<hexa_msgs::InputApplied> pending_;
 };
 
 }  // namespace hexa_model
