@@ -2,8 +2,8 @@
 // or dropped, the dt they give, and which setpoints count as late.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -189,12 +189,24 @@ TEST(StateGuard, RandomForgedSequencesNeverStallTheLockstep) {
       }
       std::uint64_t step = 0;
       switch (rng() % 6) {
-        case 0: step = huge; break;
-        case 1: step = huge - rng() % 5; break;
-        case 2: step = plant + 1 + rng() % 3; break;
-        case 3: step = plant > 50 ? plant - rng() % 50 : 0; break;
-        case 4: step = rng(); break;
-        default: step = last_forged; break;  // a duplicate
+        case 0:
+          step = huge;
+          break;
+        case 1:
+          step = huge - rng() % 5;
+          break;
+        case 2:
+          step = plant + 1 + rng() % 3;
+          break;
+        case 3:
+          step = plant > 50 ? plant - rng() % 50 : 0;
+          break;
+        case 4:
+          step = rng();
+          break;
+        default:
+          step = last_forged;
+          break;  // a duplicate
       }
       const Stamp stamp =
           rng() % 2 ? at(step % 100000000) : Stamp{static_cast<std::int64_t>(rng() % 1000), 0};

@@ -65,7 +65,7 @@ TEST(StepPairing, FarFutureAnswersCanNeitherPairNorEvictRealOnes) {
   EXPECT_EQ(p.droppedB(), 1u);
   // After it: however many, they go first when the store is full...
   for (int i = 0; i < 10; ++i) EXPECT_FALSE(p.addB(msg(huge - i)));
-  EXPECT_EQ(p.droppedB(), 7u);  // 4 kept
+  EXPECT_EQ(p.droppedB(), 7u);    // 4 kept
   EXPECT_FALSE(p.addB(msg(11)));  // one step ahead of the state: legitimate (delivery order)
   EXPECT_EQ(p.droppedB(), 8u);    // a forged one made room
   ASSERT_TRUE(p.addB(msg(10)));   // the real answer pairs
@@ -105,8 +105,10 @@ TEST(StepPairing, RandomForgedMessagesNeverBlockARealStep) {
       const int forged = static_cast<int>(rng() % 30);
       for (int i = 0; i < forged; ++i) {
         const std::uint64_t r = rng();
-        const std::uint64_t step = r % 4 == 0 ? huge - rng() % 3 : r % 4 == 1 ? k + 2 + rng() % 100
-                                   : r % 4 == 2 ? (k > 20 ? k - rng() % 20 : 0) : rng();
+        const std::uint64_t step = r % 4 == 0   ? huge - rng() % 3
+                                   : r % 4 == 1 ? k + 2 + rng() % 100
+                                   : r % 4 == 2 ? (k > 20 ? k - rng() % 20 : 0)
+                                                : rng();
         auto pair = p.addB(msg(step, -1));
         // Only a real state can complete a pair: a pair from a forged B has the state's step.
         if (pair) {

@@ -15,7 +15,6 @@
 #include "hexa_allocation/AllocationConfig.h"
 #include "hexa_allocation/control_allocator.h"
 #include "hexa_model/ros/applied_inputs.h"
-#include "hexa_msgs/lockstep.h"
 #include "hexa_model/ros/reconfigure_server.h"
 #include "hexa_model/ros/vehicle_param.h"
 #include "hexa_msgs/AllocationStatus.h"
@@ -23,6 +22,7 @@
 #include "hexa_msgs/RotorSpeeds.h"
 #include "hexa_msgs/TorqueThrust.h"
 #include "hexa_msgs/conversions.h"
+#include "hexa_msgs/lockstep.h"
 #include "hexa_msgs/topics.h"
 
 namespace hexa_allocation {
@@ -71,7 +71,8 @@ class AllocationNodelet : public nodelet::Nodelet {
 
     // The server reads ~strategy / ~yaw_margin itself; the callback validates and applies.
     try {  // a non-finite start-up parameter is refused here
-      reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh, "hexa_allocation/Allocation");
+      reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh,
+                                                         "hexa_allocation/Allocation");
     } catch (const std::exception& e) {
       NODELET_FATAL("%s", e.what());
       throw;
@@ -223,8 +224,8 @@ class AllocationNodelet : public nodelet::Nodelet {
   Eigen::Vector4d authority_ = Eigen::Vector4d::Ones();
   std::mutex mutex_;  // guards everything below (callbacks may run on several threads)
   hexa_msgs::TimedInputs<hexa_msgs::RotorFault::ConstPtr> faults_;  // waiting for their step
-  hexa_msgs::Stamp last_demand_stamp_;  // of the latest torque_thrust
-  hexa_model::AppliedInputs applied_;   // the record of the step each fault took effect
+  hexa_msgs::Stamp last_demand_stamp_;                              // of the latest torque_thrust
+  hexa_model::AppliedInputs applied_;  // the record of the step each fault took effect
   std::unique_ptr<ControlAllocator> allocator_;
   // Safe output: zero demand (all healthy rotors at speed_min) until a valid demand arrives.
   Eigen::Vector4d last_valid_demand_ = Eigen::Vector4d::Zero();

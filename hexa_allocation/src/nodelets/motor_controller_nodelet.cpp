@@ -78,7 +78,8 @@ class MotorControllerNodelet : public nodelet::Nodelet {
         nh.createWallTimer(ros::WallDuration(1.0), &MotorControllerNodelet::publishStatus, this);
 
     try {  // a non-finite start-up parameter is refused here
-      reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh, "hexa_allocation/MotorController");
+      reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh,
+                                                         "hexa_allocation/MotorController");
     } catch (const std::exception& e) {
       NODELET_FATAL("%s", e.what());
       throw;
@@ -121,9 +122,9 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     // and counted; a confirmed one resynchronises (hexa_msgs::StateGuard). The stage reads only
     // the rotor speeds, and falls back to open loop when they are unusable, so no field is bad.
     std::string warning;
-    const auto use = guard_.triage(msg->step, hexa_msgs::Stamp{msg->header.stamp.sec,
-                                                               msg->header.stamp.nsec},
-                                   "", last_output_ != nullptr, warning);
+    const auto use =
+        guard_.triage(msg->step, hexa_msgs::Stamp{msg->header.stamp.sec, msg->header.stamp.nsec},
+                      "", last_output_ != nullptr, warning);
     if (use == hexa_msgs::StateGuard::Use::kResendAnswer) {
       ++resent_answers_;
       motor_pub_.publish(last_output_);
@@ -131,7 +132,8 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     }
     if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
     if (use == hexa_msgs::StateGuard::Use::kDrop) return;
-    if (use == hexa_msgs::StateGuard::Use::kResync) pairing_.restartAt(msg->step);  // commands of void steps
+    if (use == hexa_msgs::StateGuard::Use::kResync)
+      pairing_.restartAt(msg->step);  // commands of void steps
     if (auto pair = pairing_.addA(msg)) compute(*pair->first, *pair->second);
   }
 
@@ -239,6 +241,7 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     kv("resyncs", std::to_string(guard_.resyncs()));
     kv("dropped_commands", std::to_string(pairing_.droppedB()));
     kv("resent_answers", std::to_string(resent_answers_));
+    kv("reconfigure_refused", std::to_string(reconfigure_ ? reconfigure_->refused() : 0));
     status_pub_.publish(s);
   }
 

@@ -71,22 +71,16 @@ ros::Time bagTime(const M& msg) {
   return t;
 }
 
-const std::vector<std::string> kDefaultTopics = {hexa_msgs::topics::kState,
-                                                 hexa_msgs::topics::kRateSetpoint,
-                                                 hexa_msgs::topics::kAttitudeSetpoint,
-                                                 hexa_msgs::topics::kTorqueThrust,
-                                                 hexa_msgs::topics::kRotorSpeedCmd,
-                                                 hexa_msgs::topics::kMotorCmd,
-                                                 hexa_msgs::topics::kAllocationStatus,
-                                                 hexa_msgs::topics::kRateStatus,
-                                                 hexa_msgs::topics::kAttitudeStatus,
-                                                 hexa_msgs::topics::kPlantStatus,
-                                                 hexa_msgs::topics::kDisturbance,
-                                                 hexa_msgs::topics::kRotorFault,
-                                                 hexa_msgs::topics::kPositionSetpoint,
-                                                 // what replay needs to feed inputs exactly
-                                                 hexa_msgs::topics::kInputsApplied,
-                                                 hexa_msgs::topics::kScenarioInfo};
+const std::vector<std::string> kDefaultTopics = {
+    hexa_msgs::topics::kState, hexa_msgs::topics::kRateSetpoint,
+    hexa_msgs::topics::kAttitudeSetpoint, hexa_msgs::topics::kTorqueThrust,
+    hexa_msgs::topics::kRotorSpeedCmd, hexa_msgs::topics::kMotorCmd,
+    hexa_msgs::topics::kAllocationStatus, hexa_msgs::topics::kRateStatus,
+    hexa_msgs::topics::kAttitudeStatus, hexa_msgs::topics::kPlantStatus,
+    hexa_msgs::topics::kDisturbance, hexa_msgs::topics::kRotorFault,
+    hexa_msgs::topics::kPositionSetpoint,
+    // what replay needs to feed inputs exactly
+    hexa_msgs::topics::kInputsApplied, hexa_msgs::topics::kScenarioInfo};
 
 std::string baseName(const std::string& topic) {
   const auto slash = topic.find_last_of('/');

@@ -122,7 +122,8 @@ class AttitudeNodelet : public nodelet::Nodelet {
     if (use == nc::StateGuard::Use::kResendAnswer)
       rate_pub_.publish(last_output_);  // not recomputed
     if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
-    if (use == nc::StateGuard::Use::kResync) pairing_.restartAt(msg->step);  // setpoints of void steps
+    if (use == nc::StateGuard::Use::kResync)
+      pairing_.restartAt(msg->step);  // setpoints of void steps
     if (!nc::computes(use)) return;
     if (setpoint_stream_ && lockstep_) {
       if (auto pair = pairing_.addA(msg)) compute(pair->first, pair->second);
@@ -224,7 +225,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
   std::unique_ptr<AttitudeStage> stage_;
   nc::StateGuard guard_;
   hexa_msgs::TimedInputs<SetpointPtr> inputs_;  // user setpoints waiting for their step
-  hexa_model::AppliedInputs applied_;            // and the record of the step they took effect
+  hexa_model::AppliedInputs applied_;           // and the record of the step they took effect
   hexa_msgs::RateSetpoint::ConstPtr
       last_output_;  // answer of the last computed step (re-sent on a republish)
   hexa_msgs::StepPairing<StatePtr, SetpointPtr> pairing_;

@@ -281,7 +281,7 @@ class RateNodelet : public nodelet::Nodelet {
   std::unique_ptr<RateStage> stage_;
   nc::StateGuard guard_;
   hexa_msgs::TimedInputs<SetpointPtr> inputs_;  // user setpoints waiting for their step
-  hexa_model::AppliedInputs applied_;            // and the record of the step they took effect
+  hexa_model::AppliedInputs applied_;           // and the record of the step they took effect
   hexa_msgs::TorqueThrust::ConstPtr
       last_output_;  // answer of the last computed step (re-sent on a republish)
   hexa_msgs::StepPairing<StatePtr, SetpointPtr> pairing_;

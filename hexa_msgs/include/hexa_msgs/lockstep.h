@@ -163,8 +163,8 @@ class StateGuard {
   bool confirmsCandidate(std::uint64_t step, const Stamp& stamp) const {
     if (!has_candidate_) return false;
     if (step == candidate_step_) return stamp == candidate_stamp_;
-    return mode_ == Mode::kFreeRunning && step > candidate_step_ && step - candidate_step_ <= max_step_jump_ &&
-           candidate_stamp_ < stamp;
+    return mode_ == Mode::kFreeRunning && step > candidate_step_ &&
+           step - candidate_step_ <= max_step_jump_ && candidate_stamp_ < stamp;
   }
 
   static const char* verdictName(Verdict v) {
@@ -297,7 +297,7 @@ class FeedbackGate {
 template <class Input>
 class TimedInputs {
  public:
-  static constexpr double kMaxAhead = 1.0;  // s of sim time
+  static constexpr double kMaxAhead = 1.0;        // s of sim time
   static constexpr std::size_t kCapacity = 1000;  // inputs waiting; the oldest goes first
 
   struct Due {
@@ -308,8 +308,8 @@ class TimedInputs {
   // `latest` = stamp of the stage's latest state (zero before the first). Returns false when the
   // store was full and the oldest waiting input was dropped to make room (the caller counts it).
   bool push(const Stamp& stamp, Input input, const Stamp& latest) {
-    const bool far = !stamp.isZero() && !latest.isZero() &&
-                     secondsBetween(stamp, latest) > kMaxAhead;
+    const bool far =
+        !stamp.isZero() && !latest.isZero() && secondsBetween(stamp, latest) > kMaxAhead;
     waiting_.push_back({stamp, far, std::move(input)});
     if (waiting_.size() <= kCapacity) return true;
     waiting_.erase(waiting_.begin());

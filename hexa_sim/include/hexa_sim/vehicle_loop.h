@@ -64,7 +64,7 @@ struct LoopConfig {
   std::optional<double> altitude;  // m, the entry stage's ~initial_altitude (attitude/rate mode)
   bool use_allocation_feedback = true;
   std::string strategy = "prioritized";  // allocation (sim.launch's default)
-  double yaw_margin = 0.0;                           // allocation
+  double yaw_margin = 0.0;               // allocation
   hexa_model::MotorInput motor_input = hexa_model::MotorInput::kThrottle;
   std::string motor_control = "open_loop";  // motor controller mode (open_loop / pid)
   hexa_allocation::MotorPidGains motor_gains;

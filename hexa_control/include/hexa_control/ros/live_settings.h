@@ -25,8 +25,8 @@
 #include <boost/thread/recursive_mutex.hpp>
 
 #include "hexa_control/ros/config_codec.h"
-#include "hexa_model/ros/reconfigure_server.h"
 #include "hexa_control/settings.h"
+#include "hexa_model/ros/reconfigure_server.h"
 
 namespace hexa_control {
 
@@ -69,9 +69,6 @@ class LiveSettings {
     pending_.reset();
     return initial;
   }
-
-  // Requests refused for a non-finite number (the codec's refusals are logged, not counted).
-  std::uint64_t refusedNonFinite() const { return server_ ? server_->refused() : 0; }
 
   // The set accepted since the last step, if any. Only under the compute mutex.
   std::optional<Settings>& pending() { return pending_; }

@@ -52,8 +52,8 @@ class ReconfigureServer {
                                   std::to_string(bad->value) + " is not finite");
     }
     initial.__clamp__();
-    descriptions_ = nh_.advertise<dynamic_reconfigure::ConfigDescription>(
-        "parameter_descriptions", 1, /*latch=*/true);
+    descriptions_ = nh_.advertise<dynamic_reconfigure::ConfigDescription>("parameter_descriptions",
+                                                                          1, /*latch=*/true);
     descriptions_.publish(describe());
     updates_ = nh_.advertise<dynamic_reconfigure::Config>("parameter_updates", 1, true);
     store(initial);
@@ -68,12 +68,6 @@ class ReconfigureServer {
     callback_ = std::move(callback);
     ConfigType config = config_;
     call(config, ~0u);
-    store(config);
-  }
-
-  // Publishes values the node changed itself.
-  void updateConfig(const ConfigType& config) {
-    boost::recursive_mutex::scoped_lock lock(mutex_);
     store(config);
   }
 
@@ -98,9 +92,10 @@ class ReconfigureServer {
     boost::recursive_mutex::scoped_lock lock(mutex_);
     if (const auto* bad = firstNonFinite(req.config)) {
       ++refused_;
-      ROS_ERROR("%s: reconfigure refused, previous values stay in force: %s = %f is not finite "
-                "(%lu refused so far)",
-                who_.c_str(), bad->name.c_str(), bad->value, static_cast<unsigned long>(refused_));
+      ROS_ERROR(
+          "%s: reconfigure refused, previous values stay in force: %s = %f is not finite "
+          "(%lu refused so far)",
+          who_.c_str(), bad->name.c_str(), bad->value, static_cast<unsigned long>(refused_));
       store(config_);  // clients waiting for an update see the values in force
       config_.__toMessage__(rsp.config);
       return true;
