@@ -67,7 +67,8 @@ if(CATKIN_ENABLE_TESTING)
   # The airframe files belong to hexa_description (found by package, devel or install space).
   find_package(hexa_description REQUIRED)
 
-  foreach(test_name test_allocator test_effectiveness test_finite test_motor_controller)
+  foreach(test_name test_allocator test_determinism test_effectiveness test_finite
+      test_motor_controller)
     catkin_add_gtest(${test_name} test/${test_name}.cpp)
     target_link_libraries(${test_name} ${PROJECT_NAME} gtest_main)
     target_compile_definitions(${test_name} PRIVATE HEXA_CONFIG_DIR="${hexa_description_CONFIG_DIR}")
