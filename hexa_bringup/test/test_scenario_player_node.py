@@ -14,6 +14,8 @@ import rospy
 from geometry_msgs.msg import WrenchStamped
 from hexa_msgs.msg import AttitudeSetpoint, PlantState, RotorFault
 from rosgraph_msgs.msg import Clock
+from std_msgs.msg import String
+import yaml
 
 STEP = 0.001  # s of sim time per fake plant step
 SPEEDUP = 4.0
@@ -32,6 +34,8 @@ class PlayerTest(unittest.TestCase):
         for topic, t in (("attitude_setpoint", AttitudeSetpoint), ("rotor_fault", RotorFault),
                          ("disturbance", WrenchStamped)):
             rospy.Subscriber(topic, t, self.keep(topic))
+        self.info = {}
+        rospy.Subscriber("scenario_info", String, lambda m: self.info.update(yaml.safe_load(m.data)))
 
     def keep(self, topic):
         def cb(msg):
@@ -74,8 +78,11 @@ class PlayerTest(unittest.TestCase):
         self.assertEqual([t for t, _, _ in got],
                          ["attitude_setpoint", "attitude_setpoint", "rotor_fault", "disturbance",
                           "attitude_setpoint"], got)
-        stamps = [m.header.stamp.to_sec() for _, m, _ in got]
-        start = stamps[0] - 0.5  # the scenario start, recovered from the first event
+        # The scenario start, as the player's scenario_info names it (the sim time of the state it
+        # started from: an event's time counts from there).
+        self.assertTrue(self.info, "no scenario_info")
+        start = self.info["start"]["time"]
+        self.assertIsNone(self.info["events"][0]["step"])  # free-running: steps not known ahead
         self.assertGreaterEqual(start, START)
         self.assertLess(start, START + 40.0)  # vehicle time, not the /clock 100 s ahead
         # Later events keep the scenario's spacing in sim time. The player wakes on /clock, so

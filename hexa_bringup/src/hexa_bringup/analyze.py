@@ -91,8 +91,8 @@ def _ffill(a):
 def scenario_window(info):
     """(first step, last step) of the scenario a recording names in its scenario_info, or None:
     from the player's start to the scenario's end (None when it has no end)."""
-    if not info or not info.get("start"):
-        return None
+    if not info or not info.get("start") or info["start"].get("step") is None:
+        return None  # free-running: the player could not know the steps
     end = info.get("end") or {}
     return int(info["start"]["step"]), (None if end.get("step") is None else int(end["step"]))
 
