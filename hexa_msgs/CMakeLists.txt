@@ -12,8 +12,8 @@ find_package(Eigen3 REQUIRED)
 add_message_files(FILES
   AllocationStatus.msg
   AttitudeSetpoint.msg
-  InputApplied.msg
   ControllerStatus.msg
+  InputApplied.msg
   MotorCommand.msg
   PlantState.msg
   PlantStatus.msg
