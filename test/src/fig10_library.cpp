@@ -45,23 +45,20 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-double toDouble(const std::string& key, const std::string& v) {
-  size_t used = 0;
-  double x = 0.0;
+// hexa_sim's parsers, their refusals reported as usage errors (exit status 2).
+template <class Parse>
+auto asUsage(Parse parse) {
   try {
-    x = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
+    return parse();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
   }
-  if (used != v.size() || !std::isfinite(x))
-    throw UsageError(key + ": not a finite number: '" + v + "'");
-  return x;
 }
-
+double toDouble(const std::string& key, const std::string& v) {
+  return asUsage([&] { return hexa_sim::parseFiniteDouble(key, v); });
+}
 bool toBool(const std::string& key, const std::string& v) {
-  if (v == "true" || v == "True" || v == "1") return true;
-  if (v == "false" || v == "False" || v == "0") return false;
-  throw UsageError(key + ": not a boolean: '" + v + "'");
+  return asUsage([&] { return hexa_sim::parseBool(key, v); });
 }
 
 // KEY=VALUE settings of one stage (name -> value), each key given once.

@@ -70,13 +70,9 @@ class AllocationNodelet : public nodelet::Nodelet {
                               this, hints);
 
     // The server reads ~strategy / ~yaw_margin itself; the callback validates and applies.
-    try {  // a non-finite start-up parameter is refused here
-      reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh,
-                                                         "hexa_allocation/Allocation");
-    } catch (const std::exception& e) {
-      NODELET_FATAL("%s", e.what());
-      throw;
-    }
+    // Throws (logged) on a non-finite start-up parameter: the load fails.
+    reconfigure_ =
+        std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh, "hexa_allocation/Allocation");
     reconfigure_->setCallback(boost::bind(&AllocationNodelet::onReconfigure, this,
                                           boost::placeholders::_1, boost::placeholders::_2));
     NODELET_INFO("hexa_allocation/Allocation: %s, %d rotors, strategy %s, yaw_margin %.2f",

@@ -77,13 +77,9 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     status_timer_ =
         nh.createWallTimer(ros::WallDuration(1.0), &MotorControllerNodelet::publishStatus, this);
 
-    try {  // a non-finite start-up parameter is refused here
-      reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh,
-                                                         "hexa_allocation/MotorController");
-    } catch (const std::exception& e) {
-      NODELET_FATAL("%s", e.what());
-      throw;
-    }
+    // Throws (logged) on a non-finite start-up parameter: the load fails.
+    reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh,
+                                                       "hexa_allocation/MotorController");
     reconfigure_->setCallback(boost::bind(&MotorControllerNodelet::onReconfigure, this,
                                           boost::placeholders::_1, boost::placeholders::_2));
     NODELET_INFO("hexa_allocation/MotorController: %s, %d motors, mode %s", params_.name.c_str(),

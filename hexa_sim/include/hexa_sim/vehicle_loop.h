@@ -46,6 +46,9 @@ using hexa_msgs::Stamp;
 
 enum class ControlMode { kRate, kAttitude, kPosition };
 ControlMode controlModeFromString(const std::string& mode);  // throws std::invalid_argument
+// A parameter value given as text (`name` for the message); throw std::invalid_argument.
+double parseFiniteDouble(const std::string& name, const std::string& text);
+bool parseBool(const std::string& name, const std::string& text);  // true/True/1, false/False/0
 std::string toString(ControlMode mode);
 
 // The stamp ros::Time(t) gives a sim time t (s): whole seconds and the rest rounded to ns.

@@ -116,7 +116,9 @@ hc::ThrustInput thrustInput(bool direct, double thrust, double altitude, const S
   return in;
 }
 
-double toDouble(const std::string& name, const std::string& v) {
+}  // namespace
+
+double parseFiniteDouble(const std::string& name, const std::string& v) {
   std::size_t used = 0;
   double x = 0.0;
   try {
@@ -129,13 +131,11 @@ double toDouble(const std::string& name, const std::string& v) {
   return x;
 }
 
-bool toBool(const std::string& name, const std::string& v) {
+bool parseBool(const std::string& name, const std::string& v) {
   if (v == "true" || v == "True" || v == "1") return true;
   if (v == "false" || v == "False" || v == "0") return false;
   throw std::invalid_argument(name + ": not a boolean: '" + v + "'");
 }
-
-}  // namespace
 
 // ------------------------------------------------------------------------------ configuration
 std::string airframePath(const std::string& airframe, const std::string& config_dir) {
@@ -183,9 +183,9 @@ void setParameter(LoopConfig& c, const std::string& name, const std::string& v,
     if (v.empty())
       c.altitude.reset();
     else
-      c.altitude = toDouble(name, v);
+      c.altitude = parseFiniteDouble(name, v);
   } else if (name == "use_allocation_feedback") {
-    c.use_allocation_feedback = toBool(name, v);
+    c.use_allocation_feedback = parseBool(name, v);
   } else if (name == "strategy") {
     c.strategy = v;
   } else if (name == "motor_input") {
@@ -196,45 +196,45 @@ void setParameter(LoopConfig& c, const std::string& name, const std::string& v,
     ha::motorControlModeFromString(v);  // throws on a bad name
     c.motor_control = v;
   } else if (name == "ideal_motors") {
-    c.ideal_motors = toBool(name, v);
+    c.ideal_motors = parseBool(name, v);
   } else if (name == "rotor_acceleration_torque") {
-    c.rotor_acceleration_torque = toBool(name, v);
+    c.rotor_acceleration_torque = parseBool(name, v);
   } else if (name == "apply_rotor_faults") {
-    c.apply_rotor_faults = toBool(name, v);
+    c.apply_rotor_faults = parseBool(name, v);
   } else if (name == "rate") {
-    c.rate = toDouble(name, v);
+    c.rate = parseFiniteDouble(name, v);
   } else if (name == "x" || name == "y" || name == "z") {
-    c.initial_position(name[0] - 'x') = toDouble(name, v);
+    c.initial_position(name[0] - 'x') = parseFiniteDouble(name, v);
   } else if (name == "yaw") {
-    c.initial_yaw = toDouble(name, v);
+    c.initial_yaw = parseFiniteDouble(name, v);
   } else if (name == "roll") {
-    c.initial_roll = toDouble(name, v);
+    c.initial_roll = parseFiniteDouble(name, v);
   } else if (name == "pitch") {
-    c.initial_pitch = toDouble(name, v);
+    c.initial_pitch = parseFiniteDouble(name, v);
   } else if (name == "p" || name == "q" || name == "r") {
-    c.initial_angular_velocity(name == "p" ? 0 : name == "q" ? 1 : 2) = toDouble(name, v);
+    c.initial_angular_velocity(name == "p" ? 0 : name == "q" ? 1 : 2) = parseFiniteDouble(name, v);
   } else if (name == "tf_prefix") {
     c.tf_prefix = v;
   } else if (name == "max_dt") {
-    c.max_dt = toDouble(name, v);
+    c.max_dt = parseFiniteDouble(name, v);
   } else if (name == "plant/drag") {
-    c.drag = toBool(name, v);
+    c.drag = parseBool(name, v);
   } else if (name == "plant/ground_contact") {
-    c.ground_contact = toBool(name, v);
+    c.ground_contact = parseBool(name, v);
   } else if (name == "allocation/yaw_margin") {
-    c.yaw_margin = toDouble(name, v);
+    c.yaw_margin = parseFiniteDouble(name, v);
   } else if (prefixed("motor_controller", field)) {
     ha::MotorPidGains& g = c.motor_gains;
     if (field == "kp")
-      g.kp = toDouble(name, v);
+      g.kp = parseFiniteDouble(name, v);
     else if (field == "ki")
-      g.ki = toDouble(name, v);
+      g.ki = parseFiniteDouble(name, v);
     else if (field == "kd")
-      g.kd = toDouble(name, v);
+      g.kd = parseFiniteDouble(name, v);
     else if (field == "derivative_filter")
-      g.derivative_filter = toDouble(name, v);
+      g.derivative_filter = parseFiniteDouble(name, v);
     else if (field == "feedforward")
-      g.feedforward = toBool(name, v);
+      g.feedforward = parseBool(name, v);
     else
       throw std::invalid_argument("unknown parameter '" + name + "'");
   } else if (prefixed("attitude", field)) {

@@ -52,13 +52,9 @@ class LiveSettings {
     who_ = std::move(who);
     hooks_ = std::move(hooks);
     compute_mutex_ = &compute_mutex;
-    try {  // a non-finite start-up parameter is refused here
-      server_ =
-          std::make_shared<hexa_model::ReconfigureServer<Config>>(reconfigure_mutex_, pnh, who_);
-    } catch (const std::exception& e) {
-      ROS_FATAL("%s", e.what());
-      throw;
-    }
+    // Throws (logged) on a non-finite start-up parameter: the load fails.
+    server_ =
+        std::make_shared<hexa_model::ReconfigureServer<Config>>(reconfigure_mutex_, pnh, who_);
     server_->setCallback([this](Config& c, uint32_t) { onReconfigure(c); });
     if (!in_force_) {
       ROS_FATAL("%s: the initial parameters were refused (see the error above)", who_.c_str());

@@ -48,8 +48,10 @@ class ReconfigureServer {
     dynamic_reconfigure::Config raw;
     initial.__toMessage__(raw);
     if (const auto* bad = firstNonFinite(raw)) {
-      throw std::invalid_argument(who_ + ": parameter " + nh_.resolveName(bad->name) + " = " +
-                                  std::to_string(bad->value) + " is not finite");
+      const std::string why = who_ + ": parameter " + nh_.resolveName(bad->name) + " = " +
+                              std::to_string(bad->value) + " is not finite";
+      ROS_FATAL("%s", why.c_str());  // the load fails: every caller's message is this one
+      throw std::invalid_argument(why);
     }
     initial.__clamp__();
     descriptions_ = nh_.advertise<dynamic_reconfigure::ConfigDescription>("parameter_descriptions",
