@@ -35,9 +35,9 @@
   <arg name="use_allocation_feedback" default="true"/>
   <arg name="strategy" default="prioritized"/>
   <arg name="motor_input" default="throttle"/>
-  <!-- open_loop by default: with the rotor-acceleration reaction torque (plant default) the
-       PID mode's high-frequency gain makes the DI yaw loop limit-cycle (hexa_bringup/README.md). -->
-  <arg name="motor_control" default="open_loop"/>
+  <!-- Closed-loop motor speed control (lecture 11 section 5), following the motor model's response
+       to the command; open_loop: sigma = (omega - omega_b) / C_R (hexa_allocation/README.md). -->
+  <arg name="motor_control" default="pid"/>
   <arg name="ideal_motors" default="false"/>
   <arg name="rotor_acceleration_torque" default="true"/>
   <arg name="apply_rotor_faults" default="true"/>

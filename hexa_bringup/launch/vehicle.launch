@@ -19,9 +19,9 @@
   <arg name="rate" default="1000"/>
   <arg name="one_manager" default="true"/>
   <arg name="motor_input" default="throttle"/>
-  <!-- open_loop by default: with the rotor-acceleration reaction torque (plant default) the
-       PID mode's high-frequency gain makes the DI yaw loop limit-cycle (hexa_bringup/README.md). -->
-  <arg name="motor_control" default="open_loop"/>
+  <!-- Closed-loop motor speed control (lecture 11 section 5), following the motor model's response
+       to the command; open_loop: sigma = (omega - omega_b) / C_R (hexa_allocation/README.md). -->
+  <arg name="motor_control" default="pid"/>
   <arg name="strategy" default="prioritized"/>
   <arg name="use_allocation_feedback" default="true"/>
   <arg name="ideal_motors" default="false"/>
@@ -59,7 +59,9 @@
 
   <!-- Refuse misspelt choices here, before anything starts (the message names the argument). -->
   <arg name="_mode" value="$(eval mode if mode in ('rate', 'attitude', 'position') else arg('mode must be rate, attitude or position, not ' + str(mode)))"/>
-  <arg name="_controller" value="$(eval controller if controller in ('di', 'pid') else arg('controller must be di or pid, not ' + str(controller)))"/>
+  <arg name="_controller" value="$(eval controller if controller in ('di', 'pid', 'indi') else arg('controller must be di, pid or indi, not ' + str(controller)))"/>
+  <!-- indi is a rate law: the DI attitude loop flies above it (hexa_control registry.h). -->
+  <arg name="_attitude_controller" value="$(eval 'di' if controller == 'indi' else controller)"/>
   <arg name="_motor_input" value="$(eval motor_input if motor_input in ('throttle', 'rotor_speed') else arg('motor_input must be throttle or rotor_speed, not ' + str(motor_input)))"/>
 
   <arg name="_cmd" value="$(eval 'load' if one_manager else 'standalone')"/>
@@ -94,7 +96,7 @@
           output="screen" required="true" args="$(arg _cmd) hexa_control/Attitude $(arg _manager)">
       <remap if="$(arg one_manager)" from="/clock" to="clock_not_used"/>
       <param name="vehicle_file" value="$(arg vehicle_file)"/>
-      <param name="controller" value="$(arg _controller)"/>
+      <param name="controller" value="$(arg _attitude_controller)"/>
       <param name="setpoint_stream" value="$(eval mode == 'position')"/>
       <param name="lockstep" value="$(arg lockstep)"/>
       <param name="tf_prefix" value="$(arg tf_prefix)"/>

@@ -22,8 +22,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 TEST_DIR = os.path.dirname(HERE)
 
 # launch/golden_<case>.test: sim.launch arguments, scenario, last compared step. The bags were
-# recorded with the allocation strategy of that time, which the golden tests pin.
-PINNED = {"strategy": "sequential_desaturation"}
+# recorded with the allocation strategy and the inner loop of that time, which the golden tests
+# pin (settings/golden_inner_loop.yaml).
+PINNED = {"strategy": "sequential_desaturation", "motor_control": "open_loop",
+          "rate/K_p_roll": 37.5, "rate/K_p_pitch": 37.5, "rate/K_p_yaw": 25.0,
+          "rate/rotor_dynamics": False}
 CASES = {
     "attitude": (dict(PINNED, airframe="hexa_x_paper", controller="di", mode="attitude"),
                  "pace.yaml", 2600),

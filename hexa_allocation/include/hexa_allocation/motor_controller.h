@@ -20,17 +20,28 @@ enum class MotorControlMode { kClosedLoopPid, kOpenLoop };
 MotorControlMode motorControlModeFromString(const std::string& mode);
 std::string toString(MotorControlMode mode);
 
-// The PID acts on the throttle-equivalent error e = (omega_cmd - omega_measured) / C_R, so the
-// gains are dimensionless (kp), 1/s (ki) and s (kd) and the same values suit motors of
-// different size. sigma = sigma_ff + kp e + ki * integral(e) - kd * d(omega_measured/C_R)/dt
-// where sigma_ff is the open-loop map when feedforward is true (default: the PID then only
-// corrects what the motor model gets wrong) and 0 otherwise (the lecture's pure PID).
+// The PID acts on a throttle-equivalent speed error e / C_R, so the gains are dimensionless
+// (kp), 1/s (ki) and s (kd) and the same values suit motors of different size:
+//   sigma = sigma_ff + kp e + ki * integral(e) + kd * de/dt      (e in throttle units)
+// sigma_ff is the open-loop map of the command when feedforward is true (default) and 0
+// otherwise (the lecture's pure PID). What e is:
+//   reference_model true (default): e = (omega_ref - omega_measured) / C_R, where omega_ref is the
+//     airframe's motor model (T_m, C_R, omega_b) driven by the command: the speed a nominal motor
+//     would have now. A nominal motor follows omega_ref exactly, so the PID is silent and the
+//     command response is the motor model's, which is what the rate loop's inversion assumes
+//     (hexa_control README "Rotor dynamics"); the PID corrects only what the model gets wrong
+//     (C_R, omega_b, T_m, thrust loss). A PID on the raw command error instead makes the rotors
+//     accelerate (1 + kp) times faster on every command step, and the reaction torque of that
+//     acceleration is what destabilised the yaw loop (README "Motor control").
+//   reference_model false: e = (omega_cmd - omega_measured) / C_R (the lecture's PID).
+// The derivative acts on -omega_measured (reference_model false) or on e (true), low-passed.
 struct MotorPidGains {
   double kp = 2.0;                   // 1
   double ki = 100.0;                 // 1/s
   double kd = 0.0;                   // s
   double derivative_filter = 0.005;  // s, time constant of the first-order filter on the derivative
   bool feedforward = true;           // add the open-loop map as feed-forward
+  bool reference_model = true;       // track the motor model's response, not the raw command
 };
 
 class MotorSpeedController {
@@ -56,6 +67,8 @@ class MotorSpeedController {
 
   // Open-loop map for one rotor, clamped to [0, 1].
   double openLoopThrottle(double speed_cmd) const;
+  // The reference model's speeds now (rad/s; empty before the first pid step).
+  const Eigen::VectorXd& referenceSpeeds() const { return reference_; }
 
   void setGains(const MotorPidGains& gains);  // keeps the integrators (bumpless)
   void setMode(MotorControlMode mode);        // resets the integrators
@@ -66,13 +79,19 @@ class MotorSpeedController {
   int numRotors() const { return static_cast<int>(integral_.size()); }
 
  private:
+  double reachableSpeed(double speed_cmd) const;
+  void advanceReference(const Eigen::VectorXd& measured, double dt);
+
   hexa_model::MotorParams motor_;
   MotorControlMode mode_;
   MotorPidGains gains_;
   Eigen::VectorXd integral_;       // throttle units (ki * integral of e)
   Eigen::VectorXd derivative_;     // filtered d(measured/C_R)/dt, 1/s
-  Eigen::VectorXd last_measured_;  // throttle-equivalent measured speed
+  Eigen::VectorXd last_measured_;  // throttle-equivalent measured speed (or -e, reference model)
+  Eigen::VectorXd reference_;      // omega_ref now, rad/s (reference model)
+  Eigen::VectorXd reference_target_;  // steady state omega_ref is heading to, rad/s
   bool has_last_ = false;
+  bool has_reference_ = false;
   bool last_input_invalid_ = false;
   std::uint64_t invalid_inputs_ = 0;
 };

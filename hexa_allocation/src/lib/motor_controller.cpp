@@ -18,6 +18,14 @@ std::string toString(MotorControlMode mode) {
 
 namespace {
 
+// Internal bounds on finite but absurd values (throttle units, 1/s): far beyond anything that
+// does not saturate the output anyway, small enough that no product overflows.
+constexpr double kErrorBound = 1e6;
+constexpr double kDerivativeBound = 1e12;
+constexpr double kSpeedBound = 1e9;  // rad/s
+
+double bounded(double v, double bound) { return std::clamp(v, -bound, bound); }
+
 void checkGains(const MotorPidGains& g) {
   const bool ok = std::isfinite(g.kp) && g.kp >= 0.0 && std::isfinite(g.ki) && g.ki >= 0.0 &&
                   std::isfinite(g.kd) && g.kd >= 0.0 && std::isfinite(g.derivative_filter) &&
@@ -38,9 +46,14 @@ MotorSpeedController::MotorSpeedController(const hexa_model::MotorParams& motor,
     throw std::invalid_argument("MotorSpeedController: motor gain C_R must be > 0, bias finite");
   }
   checkGains(gains);
+  if (!(std::isfinite(motor.time_constant) && motor.time_constant > 0.0)) {
+    throw std::invalid_argument("MotorSpeedController: motor time constant T_m must be > 0");
+  }
   integral_ = Eigen::VectorXd::Zero(num_rotors);
   derivative_ = Eigen::VectorXd::Zero(num_rotors);
   last_measured_ = Eigen::VectorXd::Zero(num_rotors);
+  reference_ = Eigen::VectorXd::Zero(num_rotors);
+  reference_target_ = Eigen::VectorXd::Zero(num_rotors);
 }
 
 double MotorSpeedController::openLoopThrottle(double speed_cmd) const {
@@ -54,6 +67,8 @@ double MotorSpeedController::openLoopThrottle(double speed_cmd) const {
 
 void MotorSpeedController::setGains(const MotorPidGains& gains) {
   checkGains(gains);
+  // Another error definition: the derivative memory means something else now.
+  if (gains.reference_model != gains_.reference_model) has_last_ = false;
   gains_ = gains;
 }
 
@@ -66,18 +81,27 @@ void MotorSpeedController::reset() {
   integral_.setZero();
   derivative_.setZero();
   has_last_ = false;
+  has_reference_ = false;
 }
 
-namespace {
+double MotorSpeedController::reachableSpeed(double speed_cmd) const {
+  // The steady state the open-loop throttle leads to: the motor model's target.
+  return std::max(0.0, motor_.gain * openLoopThrottle(speed_cmd) + motor_.bias);
+}
 
-// Internal bounds on finite but absurd values (throttle units, 1/s): far beyond anything that
-// does not saturate the output anyway, small enough that no product overflows.
-constexpr double kErrorBound = 1e6;
-constexpr double kDerivativeBound = 1e12;
-
-double bounded(double v, double bound) { return std::clamp(v, -bound, bound); }
-
-}  // namespace
+void MotorSpeedController::advanceReference(const Eigen::VectorXd& measured, double dt) {
+  // The plant's motor model over the interval the previous output was applied (exact solution
+  // of T_m omega' = omega_ss - omega); it starts from the measurement.
+  if (!has_reference_) {
+    for (int i = 0; i < numRotors(); ++i)
+      reference_(i) = std::isfinite(measured(i)) ? bounded(measured(i), kSpeedBound) : 0.0;
+    has_reference_ = true;
+    return;
+  }
+  if (!(dt > 0.0)) return;
+  const double decay = std::exp(-dt / motor_.time_constant);
+  reference_ = (reference_target_ + (reference_ - reference_target_) * decay).cwiseMax(0.0);
+}
 
 Eigen::VectorXd MotorSpeedController::throttle(const Eigen::VectorXd& speed_cmd,
                                                const Eigen::VectorXd& measured, double dt) {
@@ -104,30 +128,39 @@ Eigen::VectorXd MotorSpeedController::throttle(const Eigen::VectorXd& speed_cmd,
     dt = 0.0;
   }
   const bool step = has_last_ && dt > 0.0;
-  // Derivative on the measurement (no kick on command steps), low-passed with time constant
-  // derivative_filter (backward Euler: d += dt / (T_f + dt) * (raw - d)).
+  const bool follow_model = gains_.reference_model;
+  if (follow_model) advanceReference(measured, dt);
+  // Derivative (on the measurement, or on the model-following error: no kick on command steps
+  // either way), low-passed with time constant derivative_filter (backward Euler:
+  // d += dt / (T_f + dt) * (raw - d)).
   const double alpha = step ? dt / (gains_.derivative_filter + dt) : 0.0;
   for (int i = 0; i < n; ++i) {
+    const double target = std::isfinite(speed_cmd(i)) ? reachableSpeed(speed_cmd(i)) : 0.0;
     if (!std::isfinite(speed_cmd(i))) {
       invalid = true;
       sigma(i) = 0.0;
       integral_(i) = 0.0;
       derivative_(i) = 0.0;
+      reference_target_(i) = target;
       continue;
     }
     if (!std::isfinite(measured(i))) {
       invalid = true;
       sigma(i) = openLoopThrottle(speed_cmd(i));
+      reference_target_(i) = target;
       continue;
     }
-    const double y = bounded(measured(i) / motor_.gain, kErrorBound);  // throttle-equivalent
+    const double reference = follow_model ? reference_(i) : speed_cmd(i);
+    const double e = bounded((reference - measured(i)) / motor_.gain, kErrorBound);
+    // What the derivative acts on: -e (model following) or the measurement (lecture).
+    const double y = follow_model ? -e : bounded(measured(i) / motor_.gain, kErrorBound);
     if (step) {
       const double raw = bounded((y - last_measured_(i)) / dt, kDerivativeBound);
       derivative_(i) += alpha * (raw - derivative_(i));
     }
     last_measured_(i) = y;
+    reference_target_(i) = target;
 
-    const double e = bounded((speed_cmd(i) - measured(i)) / motor_.gain, kErrorBound);
     const double ff = gains_.feedforward ? openLoopThrottle(speed_cmd(i)) : 0.0;
     const double without_i = ff + gains_.kp * e - gains_.kd * derivative_(i);
     const double candidate = integral_(i) + gains_.ki * e * dt;

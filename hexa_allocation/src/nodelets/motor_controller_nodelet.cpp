@@ -50,6 +50,7 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     pnh.param("kd", g.kd, g.kd);
     pnh.param("derivative_filter", g.derivative_filter, g.derivative_filter);
     pnh.param("feedforward", g.feedforward, g.feedforward);
+    pnh.param("reference_model", g.reference_model, g.reference_model);
     bool lockstep = true;
     pnh.param("lockstep", lockstep, true);
     guard_ = hexa_msgs::StateGuard(lockstep ? hexa_msgs::StateGuard::Mode::kLockstep
@@ -93,6 +94,7 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     s.gains.kd = config.kd;
     s.gains.derivative_filter = config.derivative_filter;
     s.gains.feedforward = config.feedforward;
+    s.gains.reference_model = config.reference_model;
     std::lock_guard<std::mutex> lock(mutex_);
     try {
       s.mode = motorControlModeFromString(config.mode);
@@ -108,6 +110,7 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     config.kd = g.kd;
     config.derivative_filter = g.derivative_filter;
     config.feedforward = g.feedforward;
+    config.reference_model = g.reference_model;
   }
 
   void onState(const hexa_msgs::PlantState::ConstPtr& msg) {

@@ -72,10 +72,19 @@ struct RateModel {
   // Per rotor, paper numbering: +1 CCW seen from above, -1 CW (hexa_model::spinSign).
   Eigen::VectorXd spin;
   // s, first-order lag between the torque demand and the torque (motor time constant T_m of the
-  // vehicle file); used only by the adaptation's reference model. 0 = no lag.
+  // vehicle file); used by the adaptation's reference model and the yaw reaction inversion
+  // (rotor_dynamics.h). 0 = no lag.
   double actuator_time_constant = 0.0;
+  // N m/(rad/s)^2, c_Q, and N/(rad/s)^2, c_T, of one rotor; 0 = unknown (the yaw reaction
+  // inversion and INDI's actuator model need them).
+  double torque_coefficient = 0.0;
+  double thrust_coefficient = 0.0;
+  // m, rotor hub positions (3 x n, body FLU, paper numbering); empty = unknown.
+  Eigen::Matrix<double, 3, Eigen::Dynamic> rotor_positions;
+  double speed_min = 0.0;  // rad/s, lowest commanded rotor speed (motor.speed_min)
   // Throws std::invalid_argument unless the inertia is finite, symmetric and positive
-  // definite, rotor_inertia >= 0, actuator_time_constant >= 0 and every spin entry is +-1.
+  // definite, rotor_inertia, actuator_time_constant, the coefficients and speed_min are finite
+  // and >= 0, every spin entry is +-1 and rotor_positions is empty or has one column per rotor.
   void validate() const;
 };
 
@@ -91,12 +100,13 @@ enum class AdaptationLaw {
 
 struct RateDiGains {
   // 1/s, proportional gain K_p per axis (eq. 19). Closed-loop tuned, see README.md "Gains".
-  Eigen::Vector3d kp{37.5, 37.5, 25.0};
-  // dimensionless, derivative gain K_d per axis (eq. 19). Designed time constant
-  // (1 + K_d)/K_p = 0.04 s on every axis with the defaults. Yaw has no
-  // derivative: the reaction torque of accelerating rotors (plant option, on by default) makes
-  // the yaw torque respond ~37x faster than c_Q w^2 alone (a lead with its zero near 1.3 rad/s),
-  // and K_d > 0 on yaw then destabilises the loop (README.md "Yaw and the rotor reaction torque").
+  Eigen::Vector3d kp{40.0, 40.0, 37.5};
+  // dimensionless, derivative gain K_d per axis (eq. 19). Designed time constants
+  // (1 + K_d)/K_p: 37.5 ms on roll and pitch, whose torque lags by the motor time constant, and
+  // 26.7 ms on yaw, whose torque the rotor-dynamics option delivers within the step
+  // (rotor_dynamics.h; README.md "Rotor dynamics"). Yaw has no derivative: without that option
+  // the reaction torque of accelerating rotors makes the yaw torque respond ~37x faster than
+  // c_Q w^2 alone, and K_d > 0 on yaw then destabilises the loop.
   Eigen::Vector3d kd{0.5, 0.5, 0.0};
   // s, T_f of the first-order low-pass filter on the measured rate derivative (>= 0).
   double derivative_filter_time_constant = 0.0;

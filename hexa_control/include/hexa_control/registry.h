@@ -20,6 +20,11 @@ namespace hexa_control {
 const std::vector<std::string>& attitudeControllerNames();
 const std::vector<std::string>& rateControllerNames();
 
+// The attitude law that goes with the chain's `controller` (sim.launch): the same name, or "di"
+// for a rate-only law (indi: the DI attitude loop of eqs. 12-17 above it). Throws
+// std::invalid_argument for a name neither stage knows.
+std::string attitudeControllerFor(const std::string& controller);
+
 // A new controller with the gains of `s`. Throws std::invalid_argument for an unknown name or
 // gains its class refuses.
 std::unique_ptr<AttitudeController> makeAttitudeController(const std::string& name,

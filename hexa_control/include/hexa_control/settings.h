@@ -20,6 +20,7 @@
 #include "hexa_control/euler_pid.h"
 #include "hexa_control/position_control.h"
 #include "hexa_control/rate_di.h"
+#include "hexa_control/rate_indi.h"
 
 namespace hexa_control {
 
@@ -39,9 +40,14 @@ struct RateSettings {
   double bumpless_time = 0.05;
   RateDiGains di;
   RatePidGains pid;
+  RateIndiGains indi;
   AltitudeGains altitude;
   double thrust_max_fraction = 1.0;
   bool reset_adaptation = false;  // one-shot button, consumed by the step that applies it
+  // Hand the mixer the drag-torque demand that, with the rotors' acceleration reaction torque,
+  // gives the controller's yaw torque (rotor_dynamics.h); false: the controller's demand as is
+  // (the paper's DI as printed).
+  bool rotor_dynamics = true;
 };
 
 // Position stage (hexa_control/Position).

@@ -22,6 +22,7 @@
 
 #include "hexa_control/bumpless_fade.h"
 #include "hexa_control/registry.h"
+#include "hexa_control/rotor_dynamics.h"
 #include "hexa_control/settings.h"
 #include "hexa_control/thrust_loop.h"
 
@@ -59,7 +60,11 @@ struct StageOutput {
   std::string settings_error;                   // the handed-over settings were not applied
 };
 
-using RateStageOutput = StageOutput<RateOutput>;
+struct RateStageOutput : StageOutput<RateOutput> {
+  // The yaw torque the controller asked for (N m) and the mixer's share of it (y(2)) with the
+  // rotor-dynamics option; without it both are y(2).
+  YawReactionOutput yaw;
+};
 using AttitudeStageOutput = StageOutput<AttitudeOutput>;
 
 class RateStage {
@@ -75,11 +80,13 @@ class RateStage {
   struct Laws {
     ControllerSet<RateController> controllers;
     ThrustLoop thrust;
+    bool rotor_dynamics = false;
   };
-  static RateStageOutput run(Laws& laws, const RateStageInput& in, double dt);
+  RateStageOutput run(Laws& laws, const RateStageInput& in, double dt) const;
   void apply(const RateSettings& s);
 
   Laws laws_;
+  YawReactionInversion yaw_reaction_;
   RateSettings active_;
   double max_total_thrust_;
   double hover_thrust_;

@@ -17,6 +17,11 @@ inline RateModel rateModelFromVehicle(const hexa_model::VehicleParams& p) {
   m.spin.resize(p.numRotors());
   for (int i = 0; i < p.numRotors(); ++i) m.spin(i) = hexa_model::spinSign(p.rotors[i].spin);
   m.actuator_time_constant = p.motor.time_constant;
+  m.torque_coefficient = p.torque_coefficient;
+  m.thrust_coefficient = p.thrust_coefficient;
+  m.rotor_positions.resize(3, p.numRotors());
+  for (int i = 0; i < p.numRotors(); ++i) m.rotor_positions.col(i) = p.rotors[i].position();
+  m.speed_min = p.motor.speed_min;
   m.validate();
   return m;
 }

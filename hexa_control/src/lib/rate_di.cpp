@@ -32,6 +32,11 @@ void RateModel::validate() const {
           "actuator_time_constant must be finite and >= 0");
   for (int i = 0; i < spin.size(); ++i)
     require(spin(i) == 1.0 || spin(i) == -1.0, "spin entries must be +1 (CCW) or -1 (CW)");
+  for (const double v : {torque_coefficient, thrust_coefficient, speed_min})
+    require(std::isfinite(v) && v >= 0.0, "c_Q, c_T and speed_min must be finite and >= 0");
+  require(rotor_positions.cols() == 0 || rotor_positions.cols() == spin.size(),
+          "rotor_positions must have one column per rotor");
+  require(rotor_positions.allFinite(), "rotor_positions must be finite");
 }
 
 RateDi::RateDi(const RateModel& model, const RateDiGains& gains) {

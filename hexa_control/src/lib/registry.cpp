@@ -5,6 +5,7 @@
 
 #include "hexa_control/attitude_di.h"
 #include "hexa_control/euler_pid.h"
+#include "hexa_control/rate_indi.h"
 
 namespace hexa_control {
 
@@ -60,6 +61,11 @@ const std::vector<RateEntry>& rateEntries() {
       {"pid",
        [](const RateModel&, const RateSettings& s) { return std::make_unique<RatePid>(s.pid); },
        [](RateController& c, const RateSettings& s) { dynamic_cast<RatePid&>(c).setGains(s.pid); }},
+      {"indi",
+       [](const RateModel& m, const RateSettings& s) { return std::make_unique<RateIndi>(m, s.indi); },
+       [](RateController& c, const RateSettings& s) {
+         dynamic_cast<RateIndi&>(c).setGains(s.indi);
+       }},
   };
   return entries;
 }
@@ -92,6 +98,16 @@ const std::vector<std::string>& attitudeControllerNames() {
 const std::vector<std::string>& rateControllerNames() {
   static const std::vector<std::string> n = names(rateEntries());
   return n;
+}
+
+std::string attitudeControllerFor(const std::string& controller) {
+  for (const std::string& n : attitudeControllerNames())
+    if (n == controller) return controller;
+  for (const std::string& n : rateControllerNames())
+    if (n == controller) return "di";
+  std::string list;
+  for (const std::string& n : rateControllerNames()) list += (list.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("controller must be one of " + list + ", not '" + controller + "'");
 }
 
 std::unique_ptr<AttitudeController> makeAttitudeController(const std::string& name,

@@ -124,10 +124,28 @@ std::vector<SettingField<RateSettings>> rateFields() {
     f.push_back(number<S>(("pid_K_d_" + ax).c_str(), [a](S& s) -> double& { return s.pid.kd(a); }));
     f.push_back(number<S>(("pid_integral_limit_" + ax).c_str(),
                           [a](S& s) -> double& { return s.pid.integral_limit(a); }));
+    f.push_back(
+        number<S>(("indi_K_p_" + ax).c_str(), [a](S& s) -> double& { return s.indi.kp(a); }));
   }
+  f.push_back(
+      number<S>("indi_filter_cutoff", [](S& s) -> double& { return s.indi.filter_cutoff; }));
+  f.push_back(custom<S>(
+      "indi_actuator_feedback",
+      [](const S& s) {
+        return std::string(s.indi.actuator_feedback == IndiActuatorFeedback::kModel
+                               ? "model"
+                               : "rotor_speeds");
+      },
+      [](S& s, const SettingValue& v) {
+        s.indi.actuator_feedback = std::get<std::string>(v) == "model"
+                                       ? IndiActuatorFeedback::kModel
+                                       : IndiActuatorFeedback::kRotorSpeeds;
+      },
+      {"rotor_speeds", "model"}));
   f.push_back(number<S>("derivative_filter",
                         [](S& s) -> double& { return s.di.derivative_filter_time_constant; }));
   f.push_back(flag<S>("gyro_compensation", [](S& s) -> bool& { return s.di.gyro_compensation; }));
+  f.push_back(flag<S>("rotor_dynamics", [](S& s) -> bool& { return s.rotor_dynamics; }));
   f.push_back(flag<S>("adaptive", [](S& s) -> bool& { return s.di.adaptive_enabled; }));
   f.push_back(custom<S>(
       "adaptation_law",

@@ -46,6 +46,7 @@ RateStage::RateStage(const RateModel& model, const AltitudeModel& altitude_model
                      double max_total_thrust, const RateSettings& initial)
     // Library defaults first; the start-up settings are applied like any later change.
     : laws_{makeRateControllerSet(model, RateSettings()), ThrustLoop(altitude_model)},
+      yaw_reaction_(model),
       max_total_thrust_(max_total_thrust),
       hover_thrust_(altitude_model.mass * altitude_model.gravity) {
   apply(initial);
@@ -61,11 +62,12 @@ void RateStage::apply(const RateSettings& s) {
   }
   laws_.thrust.setGains(s.altitude);
   laws_.controllers.select(s.controller);
+  laws_.rotor_dynamics = s.rotor_dynamics;
   active_ = s;
   active_.reset_adaptation = false;
 }
 
-RateStageOutput RateStage::run(Laws& laws, const RateStageInput& in, double dt) {
+RateStageOutput RateStage::run(Laws& laws, const RateStageInput& in, double dt) const {
   RateStageOutput out;
   RateInput ri;
   ri.rate_cmd = in.rate_cmd;
@@ -75,6 +77,11 @@ RateStageOutput RateStage::run(Laws& laws, const RateStageInput& in, double dt) 
   const bool restart = laws.controllers.takeRestart();
   out.law = laws.controllers.active().update(ri, restart ? kReactivationDt : dt);
   out.y << out.law.torque, thrustOf(laws.thrust, in.thrust, dt, out.altitude);
+  out.yaw.mixer_torque = out.y(2);
+  if (laws.rotor_dynamics) {
+    out.yaw = yaw_reaction_.mixerTorque(out.y(2), in.rotor_speeds, dt);
+    out.y(2) = out.yaw.mixer_torque;
+  }
   return out;
 }
 

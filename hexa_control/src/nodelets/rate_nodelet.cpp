@@ -115,7 +115,7 @@ class RateNodelet : public nodelet::Nodelet {
   // ---------------------------------------------------------------- dynamic_reconfigure
   // The values that come from the airframe and ~max_dt, not from the cfg.
   RateSettings resolved(RateSettings s) const {
-    s.di.max_dt = s.pid.max_dt = s.altitude.max_dt = max_dt_;
+    s.di.max_dt = s.pid.max_dt = s.indi.max_dt = s.altitude.max_dt = max_dt_;
     s.altitude.thrust_max = s.thrust_max_fraction * max_total_thrust_;
     return s;
   }

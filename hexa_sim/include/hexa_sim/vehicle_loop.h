@@ -69,7 +69,7 @@ struct LoopConfig {
   std::string strategy = "prioritized";  // allocation (sim.launch's default)
   double yaw_margin = 0.0;               // allocation
   hexa_model::MotorInput motor_input = hexa_model::MotorInput::kThrottle;
-  std::string motor_control = "open_loop";  // motor controller mode (open_loop / pid)
+  std::string motor_control = "pid";  // motor controller mode (pid / open_loop)
   hexa_allocation::MotorPidGains motor_gains;
   bool ideal_motors = false;
   bool rotor_acceleration_torque = true;

@@ -176,8 +176,7 @@ void setParameter(LoopConfig& c, const std::string& name, const std::string& v,
   } else if (name == "mode") {
     c.mode = controlModeFromString(v);
   } else if (name == "controller") {
-    if (v != "di" && v != "pid")
-      throw std::invalid_argument("controller must be di or pid, not '" + v + "'");
+    hc::attitudeControllerFor(v);  // throws for an unknown name
     c.controller = v;
   } else if (name == "altitude") {
     if (v.empty())
@@ -235,6 +234,8 @@ void setParameter(LoopConfig& c, const std::string& name, const std::string& v,
       g.derivative_filter = parseFiniteDouble(name, v);
     else if (field == "feedforward")
       g.feedforward = parseBool(name, v);
+    else if (field == "reference_model")
+      g.reference_model = parseBool(name, v);
     else
       throw std::invalid_argument("unknown parameter '" + name + "'");
   } else if (prefixed("attitude", field)) {
@@ -387,7 +388,7 @@ VehicleLoop::VehicleLoop(const LoopConfig& config) : config_(config), chain_(new
   }
   if (config.mode != ControlMode::kRate) {
     hc::AttitudeSettings s = config.attitude;
-    s.controller = config.controller;
+    s.controller = hc::attitudeControllerFor(config.controller);
     s.altitude.thrust_max = s.thrust_max_fraction * c.max_total_thrust;
     s.altitude.max_dt = config.max_dt;
     c.attitude =
@@ -397,7 +398,7 @@ VehicleLoop::VehicleLoop(const LoopConfig& config) : config_(config), chain_(new
   }
   hc::RateSettings rs = config.rate_stage;
   rs.controller = config.controller;
-  rs.di.max_dt = rs.pid.max_dt = rs.altitude.max_dt = config.max_dt;
+  rs.di.max_dt = rs.pid.max_dt = rs.indi.max_dt = rs.altitude.max_dt = config.max_dt;
   rs.altitude.thrust_max = rs.thrust_max_fraction * c.max_total_thrust;
   c.rate = std::make_unique<hc::RateStage>(hc::rateModelFromVehicle(v),
                                            hc::altitudeModelFromVehicle(v), c.max_total_thrust, rs);
@@ -533,7 +534,7 @@ void VehicleLoop::reconfigure(const hexa_control::AttitudeSettings& settings) {
 void VehicleLoop::reconfigure(const hexa_control::RateSettings& settings) {
   Chain& c = *chain_;
   hc::RateSettings s = settings;
-  s.di.max_dt = s.pid.max_dt = s.altitude.max_dt = config_.max_dt;
+  s.di.max_dt = s.pid.max_dt = s.indi.max_dt = s.altitude.max_dt = config_.max_dt;
   s.altitude.thrust_max = s.thrust_max_fraction * c.max_total_thrust;
   // A reset_adaptive press not yet applied survives a second change (rate_nodelet.cpp).
   if (c.rate_pending) s.reset_adaptation = s.reset_adaptation || c.rate_pending->reset_adaptation;

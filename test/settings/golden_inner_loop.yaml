@@ -1,0 +1,4 @@
+# The inner loop the golden bags (data/golden) were recorded with, before issue 10 changed its
+# defaults: rate gains K_p 37.5 / 37.5 / 25, no rotor-dynamics term, open-loop motors (the last
+# one is a launch argument: motor_control:=open_loop). The golden tests pin these.
+rate: {K_p_roll: 37.5, K_p_pitch: 37.5, K_p_yaw: 25.0, rotor_dynamics: false}
