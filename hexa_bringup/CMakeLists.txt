@@ -70,6 +70,7 @@ catkin_install_python(PROGRAMS
   scripts/benchmark_campaign
   scripts/benchmark_graph
   scripts/campaign
+  scripts/compare_inner_loops
   scripts/replay
   scripts/scenario_player
   scripts/status

@@ -120,6 +120,9 @@ struct RateDiGains {
   Eigen::Vector3d v_ad_limit{10.0, 10.0, 5.0};
   // Include the rotor gyroscopic term -omega x h in F2 (needs RateInput::rotor_speeds).
   bool gyro_compensation = true;
+  // The adaptation's reference model lags the yaw torque by T_a too. Set by the rate stage:
+  // false while its rotor-dynamics term delivers the yaw torque within the step.
+  bool reference_yaw_lag = true;
   // s, largest dt that advances the filter and the adaptation (controller.h).
   double max_dt = kDefaultMaxDt;
 };

@@ -43,9 +43,11 @@ namespace hexa_control {
 enum class IndiActuatorFeedback { kRotorSpeeds, kModel };
 
 struct RateIndiGains {
-  // 1/s, desired angular acceleration per rad/s of rate error (nu = K_p e). Roll and pitch at the
-  // DI's 40 1/s with the T_m lag; yaw, delivered within the step, like the DI's yaw.
-  Eigen::Vector3d kp{40.0, 40.0, 37.5};
+  // 1/s, desired angular acceleration per rad/s of rate error (nu = K_p e). Roll and pitch: the
+  // torque lags by T_m, so the loop is T_m s^2 + s + K_p = 0, damped at 0.707 for
+  // K_p = 1 / (2 T_m) = 25 (paper airframe). Yaw, delivered within the step (rotor_dynamics.h):
+  // first order, K_p = 37.5 as the DI's yaw.
+  Eigen::Vector3d kp{25.0, 25.0, 37.5};
   double filter_cutoff = 50.0;  // Hz, F's cut-off (> 0, below the Nyquist frequency)
   IndiActuatorFeedback actuator_feedback = IndiActuatorFeedback::kRotorSpeeds;
   double max_dt = kDefaultMaxDt;  // s

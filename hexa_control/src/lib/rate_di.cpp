@@ -97,9 +97,14 @@ void RateDi::advanceReference(const Eigen::Vector3d& rate_cmd, double dt) {
   // plant reproduces omega_ref and e_ad = 0.
   const Eigen::Vector3d k = proportionalGain(dt);
   const double ta = model_.actuator_time_constant;
+  // Yaw without lag when the stage inverts the rotors' reaction torque (it is then delivered
+  // within the step, rotor_dynamics.h).
+  const Eigen::Vector3d lag(ta, ta, gains_.reference_yaw_lag ? ta : 0.0);
   const Eigen::Vector3d v = k.cwiseProduct(rate_cmd - reference_rate_) -
                             gains_.kd.cwiseProduct(reference_rate_ - reference_previous_rate_) / dt;
-  reference_acceleration_ += (dt / (ta + dt)) * (v - reference_acceleration_);  // ta = 0: = v
+  // lag = 0: = v
+  reference_acceleration_ += (dt / (lag.array() + dt)).matrix().cwiseProduct(
+      v - reference_acceleration_);
   reference_previous_rate_ = reference_rate_;
   reference_rate_ += dt * reference_acceleration_;
 }

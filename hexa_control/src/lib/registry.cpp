@@ -47,16 +47,24 @@ void checkRateDiGains(const RateDiGains& g) {
   }
 }
 
+// The DI gains with what the stage sets: no yaw lag in the reference model while the stage
+// inverts the rotors' reaction torque.
+RateDiGains diGainsOf(const RateSettings& s) {
+  RateDiGains g = s.di;
+  g.reference_yaw_lag = !s.rotor_dynamics;
+  return g;
+}
+
 const std::vector<RateEntry>& rateEntries() {
   static const std::vector<RateEntry> entries = {
       {"di",
        [](const RateModel& m, const RateSettings& s) {
          checkRateDiGains(s.di);
-         return std::make_unique<RateDi>(m, s.di);
+         return std::make_unique<RateDi>(m, diGainsOf(s));
        },
        [](RateController& c, const RateSettings& s) {
          checkRateDiGains(s.di);
-         dynamic_cast<RateDi&>(c).setGains(s.di);
+         dynamic_cast<RateDi&>(c).setGains(diGainsOf(s));
        }},
       {"pid",
        [](const RateModel&, const RateSettings& s) { return std::make_unique<RatePid>(s.pid); },
