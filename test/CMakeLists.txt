@@ -34,6 +34,12 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/nodes/test_golden_loop.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_golden_loop.xml"
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/nodes)
 
+  # Closed-loop motors fly every scenario with every rate controller on every airframe, in the
+  # in-process loop (nodes/test_inner_loop_scenarios.py, issue 10; no ROS master).
+  catkin_run_tests_target("pyunit" test_inner_loop_scenarios "pyunit-test_inner_loop_scenarios.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/nodes/test_inner_loop_scenarios.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_inner_loop_scenarios.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/nodes)
+
   # One rostest per launch/*.test (each starts sim.launch; see README.md).
   file(GLOB HEXA_SYSTEM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/launch/*.test)
   foreach(system_test ${HEXA_SYSTEM_TESTS})
@@ -43,14 +49,22 @@ if(CATKIN_ENABLE_TESTING)
   # Record -> replay of each scenario kind (launch_args/replay_scenario.test): the paper's Fig. 10,
   # attitude steps with a push and a rotor fault, rate steps on another airframe, position mode
   # with a streamed circle on the quad, a user's own messages during the run, and a run whose
-  # plant republished states (lockstep timeouts).
+  # plant republished states (lockstep timeouts). With the default closed-loop motors (issue 10)
+  # every scenario of hexa_bringup flies on the paper airframe under DI without touching the
+  # ground; max_sag is nodes/test_inner_loop_scenarios.py's bound for it (measured + 20 % + 1 mm).
   set(HEXA_REPLAY_CASES
-    "scenario:=paper_fig10 mode:=attitude"
+    "scenario:=hover mode:=attitude max_sag:=0.001"
+    "scenario:=paper_fig9 mode:=rate max_sag:=0.1137"
+    "scenario:=rotor_failure mode:=attitude max_sag:=0.0125"
+    "scenario:=disturbance mode:=attitude max_sag:=0.001"
+    "scenario:=circle mode:=position max_sag:=0.001"
+    "scenario:=waypoints mode:=position max_sag:=0.0114"
+    "scenario:=paper_fig10 mode:=attitude max_sag:=0.0034"
     "test_scenario:=pace mode:=attitude"
     "test_scenario:=golden_rate mode:=rate airframe:=hexa_plus_lecture"
     "test_scenario:=golden_position mode:=position airframe:=quad_x controller:=pid"
     "test_scenario:=user_input mode:=attitude user_input:=true real_time_factor:=1"
-    "scenario:=paper_fig8 mode:=rate lockstep_timeout:=0.0002")
+    "scenario:=paper_fig8 mode:=rate lockstep_timeout:=0.0002 max_sag:=0.001")
   foreach(replay_case ${HEXA_REPLAY_CASES})
     separate_arguments(replay_args UNIX_COMMAND "${replay_case}")
     add_rostest(launch_args/replay_scenario.test ARGS ${replay_args})

@@ -1,5 +1,7 @@
 // Motor speed control against the plant's motor model (hexa_model::MotorModel).
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -119,6 +121,9 @@ TEST(MotorPid, AntiWindupAfterSaturation) {
   for (bool feedforward : {true, false}) {
     MotorPidGains g;
     g.feedforward = feedforward;
+    // Without feed-forward: the lecture's pure PID on the command error (with the reference
+    // model the integrator would have to carry the whole throttle, and a fresh one starts at 0).
+    g.reference_model = feedforward;
     MotorSpeedController ctrl(p.motor, 1, MotorControlMode::kClosedLoopPid, g);
     // 1 s asking for more than full throttle gives (6000 rad/s); a windup integrator would gain
     // ki * 0.5 * 1 s = 50 throttle units and hold full throttle for seconds afterwards ...
@@ -131,8 +136,8 @@ TEST(MotorPid, AntiWindupAfterSaturation) {
     EXPECT_EQ(after.full_throttle_steps, 0) << "feedforward " << feedforward;
     EXPECT_NEAR(after.min_speed, ref.min_speed, 1.0) << "feedforward " << feedforward;
     EXPECT_NEAR(after.final_speed, 4000.0, 1e-6);
-    // Measured, not a bound: the PI zero gives an undershoot of about 1/8 of the step with the
-    // default gains (closed-loop poles -50 and -100 rad/s).
+    // Measured, not a bound: the model-following PID does not undershoot (0 rad/s: the nominal
+    // motor follows the reference); the lecture's PID undershoots by 983 rad/s (its PI zero).
     RecordProperty(feedforward ? "undershoot_ff_rad_s" : "undershoot_pid_rad_s",
                    std::to_string(4000.0 - after.min_speed));
   }
@@ -187,4 +192,69 @@ TEST(MotorController, ModesAndErrors) {
   const Eigen::VectorXd u =
       ctrl.throttle(Eigen::VectorXd::Constant(4, 560.0), Eigen::VectorXd(), 0.0);
   EXPECT_NEAR(u(0), 560.0 / 1148.0, 1e-12);
+}
+
+// The reference model (default): a nominal motor follows the motor model's response to the
+// command exactly, so the PID adds nothing to the open-loop throttle -- the command response the
+// rate loop's rotor-dynamics term assumes (hexa_control rotor_dynamics.h).
+TEST(MotorPid, NominalMotorFollowsTheReferenceModelAndThePidIsSilent) {
+  for (const char* name : {"hexa_x_paper", "hexa_plus_lecture", "quad_x"}) {
+    const auto p = airframe(name);
+    const int n = p.numRotors();
+    MotorSpeedController pid(p.motor, n, MotorControlMode::kClosedLoopPid);
+    MotorSpeedController open(p.motor, n, MotorControlMode::kOpenLoop);
+    hexa_model::MotorModel motor(p.motor, n);
+    const double hover = std::sqrt(p.mass * p.gravity / (n * p.thrust_coefficient));
+    motor.resetSpeeds(Eigen::VectorXd::Constant(n, 0.8 * hover));
+    double worst = 0.0;
+    for (int k = 0; k < 3000; ++k) {
+      // Steps and a ramp, some of them beyond the reachable speeds (saturated throttle).
+      Eigen::VectorXd cmd(n);
+      for (int i = 0; i < n; ++i)
+        cmd(i) = hover * (k < 1000 ? 1.0 + 0.1 * (i % 3) : k < 2000 ? 3.0 : 0.5 + 1e-4 * (k - 2000));
+      const Eigen::VectorXd u = pid.throttle(cmd, motor.speeds(), k == 0 ? 0.0 : 1e-3);
+      const Eigen::VectorXd u_open = open.throttle(cmd, motor.speeds(), 0.0);
+      worst = std::max(worst, (u - u_open).cwiseAbs().maxCoeff());
+      motor.setThrottle(u);
+      motor.advance(1e-3);
+    }
+    // Measured: exactly 0 (the reference is computed as the plant computes its motor).
+    EXPECT_EQ(worst, 0.0) << name;
+  }
+}
+
+// A mismatched motor (C_R -20 %, omega_b +200 rad/s, T_m +50 %): the PID makes it follow the
+// nominal model's response to the same commands much more closely than open loop does.
+TEST(MotorPid, ReferenceModelMakesAMismatchedMotorRespondLikeTheModel) {
+  const auto p = airframe("hexa_x_paper");
+  hexa_model::MotorParams plant = p.motor;
+  plant.gain *= 0.8;
+  plant.bias += 200.0;
+  plant.time_constant *= 1.5;
+  double rms[2] = {0.0, 0.0};
+  for (int closed = 0; closed < 2; ++closed) {
+    MotorSpeedController ctrl(p.motor, 1, closed ? MotorControlMode::kClosedLoopPid
+                                                 : MotorControlMode::kOpenLoop);
+    hexa_model::MotorModel real(plant, 1), nominal(p.motor, 1);
+    real.resetSpeeds(Eigen::VectorXd::Constant(1, 3000.0));
+    nominal.resetSpeeds(Eigen::VectorXd::Constant(1, 3000.0));
+    MotorSpeedController open(p.motor, 1, MotorControlMode::kOpenLoop);
+    double sum = 0.0;
+    const int steps = 4000;
+    for (int k = 0; k < steps; ++k) {
+      const Eigen::VectorXd cmd = Eigen::VectorXd::Constant(1, (k / 250) % 2 ? 4200.0 : 3400.0);
+      real.setThrottle(ctrl.throttle(cmd, real.speeds(), k == 0 ? 0.0 : 1e-3));
+      nominal.setThrottle(open.throttle(cmd, nominal.speeds(), 0.0));
+      real.advance(1e-3);
+      nominal.advance(1e-3);
+      if (k >= 1000) sum += std::pow(real.speeds()(0) - nominal.speeds()(0), 2);
+    }
+    rms[closed] = std::sqrt(sum / (steps - 1000));
+  }
+  RecordProperty("rms_open_loop_rad_s", std::to_string(rms[0]));
+  RecordProperty("rms_pid_rad_s", std::to_string(rms[1]));
+  std::printf("speed RMS off the nominal response: open loop %.1f rad/s, pid %.1f rad/s\n", rms[0],
+              rms[1]);
+  // Measured: 548.7 rad/s open loop, 32.1 rad/s pid (0.058 of it); bound + 20 %.
+  EXPECT_LT(rms[1], 0.07 * rms[0]);
 }

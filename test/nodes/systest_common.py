@@ -127,7 +127,7 @@ class Series:
 
 def read_states(bag_path, ns="/hexa"):
     """state of `ns` from a bag: arrays t, step, pos (N,3), vel, euler (N,3), omega (N,3),
-    rotor_speeds (N,n); republished states (same step) appear once."""
+    rotor_speeds (N,n), on_ground (N,); republished states (same step) appear once."""
     import rosbag
     from hexa_bringup import bags
     with rosbag.Bag(bag_path) as bag:
@@ -140,6 +140,7 @@ def read_states(bag_path, ns="/hexa"):
     s.euler = np.array([(m.euler.x, m.euler.y, m.euler.z) for m in rows])
     s.omega = np.array([(m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z) for m in rows])
     s.rotor_speeds = np.array([tuple(m.rotor_speeds) for m in rows])
+    s.on_ground = np.array([bool(m.on_ground) for m in rows])
     return s
 
 

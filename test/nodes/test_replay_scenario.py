@@ -84,6 +84,14 @@ class ReplayScenario(unittest.TestCase):
         self.assertEqual(int(s.step[0]), info["start"]["step"])
         self.assertEqual(int(s.step[-1]), last, "the bag runs past the scenario")
         self.assertTrue((s.step[1:] - s.step[:-1] == 1).all(), "recorded state stream has gaps")
+        # Closed-loop motors (the default) fly every scenario: no ground contact, and the sag
+        # below the start altitude within the in-process loop's measured bound (issue 10).
+        self.assertFalse(s.on_ground.any(), "%d states on the ground" % int(s.on_ground.sum()))
+        max_sag = rospy.get_param("~max_sag", "")
+        if max_sag != "":
+            sag = float(s.pos[0, 2] - s.pos[:, 2].min())
+            rospy.loginfo("sag %.4f m (bound %s m)", sag, max_sag)
+            self.assertLessEqual(sag, float(max_sag))
 
         rc, out = sc.run([sys.executable, sc.bringup_script("replay"), bag, "--launch-stages",
                           "--target-ns", "replay_check"], timeout=800)

@@ -72,14 +72,15 @@ class ButterworthLowPass {
 
 class RateIndi : public RateController {
  public:
-  // The model must have c_T, c_Q and the rotor positions (rateModelFromVehicle gives them);
-  // throws std::invalid_argument otherwise or on invalid gains.
+  // Rotor-speed feedback needs c_T, c_Q and the rotor positions of the model
+  // (rateModelFromVehicle gives them); without them the model source is used. Throws
+  // std::invalid_argument on an invalid model or gains.
   RateIndi(const RateModel& model, const RateIndiGains& gains = RateIndiGains());
   void setGains(const RateIndiGains& gains);  // filters and actuator state kept
   const RateIndiGains& gains() const { return gains_; }
 
-  // Rotor speeds missing or unusable in kRotorSpeeds: the model source is used for that step
-  // (its state follows the commands in both modes).
+  // Rotor speeds missing or unusable in kRotorSpeeds (or no rotor geometry in the model): the
+  // model source is used for that step (its state follows the commands in both modes).
   RateOutput update(const RateInput& in, double dt) override;
   void reset() override;
   std::string name() const override { return "indi"; }
@@ -90,7 +91,8 @@ class RateIndi : public RateController {
   const Eigen::Vector3d& filteredAcceleration() const { return acceleration_filter_.output(); }
   const Eigen::Vector3d& filteredActuatorTorque() const { return torque_filter_.output(); }
 
-  // The rotors' torque of speeds w (G1 only): thrust moments and drag torque, N m.
+  // The rotors' torque of squared speeds w^2 (G1 only): thrust moments and drag torque, N m
+  // (zero without the rotor geometry).
   Eigen::Vector3d rotorTorque(const Eigen::VectorXd& squared_speeds) const;
 
  private:
@@ -98,6 +100,7 @@ class RateIndi : public RateController {
   void restart(const RateInput& in);
 
   RateModel model_;
+  bool has_rotor_model_ = false;  // c_T, c_Q and rotor positions known: rotorTorque() works
   RateIndiGains gains_;
   ButterworthLowPass acceleration_filter_, torque_filter_;
   Eigen::Vector3d previous_rate_ = Eigen::Vector3d::Zero();

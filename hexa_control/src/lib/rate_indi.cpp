@@ -45,11 +45,9 @@ void checkGains(const RateIndiGains& g) {
 
 RateIndi::RateIndi(const RateModel& model, const RateIndiGains& gains) : model_(model) {
   model_.validate();
-  if (model_.rotor_positions.cols() != model_.spin.size() || model_.spin.size() == 0 ||
-      !(model_.thrust_coefficient > 0.0) || !(model_.torque_coefficient > 0.0)) {
-    throw std::invalid_argument(
-        "RateIndi: the model needs the rotor positions, c_T and c_Q (rateModelFromVehicle)");
-  }
+  has_rotor_model_ = model_.rotor_positions.cols() == model_.spin.size() &&
+                     model_.spin.size() > 0 && model_.thrust_coefficient > 0.0 &&
+                     model_.torque_coefficient > 0.0;
   setGains(gains);
 }
 
@@ -65,6 +63,8 @@ void RateIndi::reset() {
 }
 
 Eigen::Vector3d RateIndi::rotorTorque(const Eigen::VectorXd& squared_speeds) const {
+  if (!has_rotor_model_ || squared_speeds.size() != model_.spin.size())
+    return Eigen::Vector3d::Zero();
   const Eigen::ArrayXd thrust = model_.thrust_coefficient * squared_speeds.array();
   return {(model_.rotor_positions.row(1).transpose().array() * thrust).sum(),
           -(model_.rotor_positions.row(0).transpose().array() * thrust).sum(),
@@ -72,7 +72,7 @@ Eigen::Vector3d RateIndi::rotorTorque(const Eigen::VectorXd& squared_speeds) con
 }
 
 bool RateIndi::speedsUsable(const Eigen::VectorXd& w) const {
-  return w.size() == model_.spin.size() && w.allFinite();
+  return has_rotor_model_ && w.size() == model_.spin.size() && w.allFinite();
 }
 
 void RateIndi::restart(const RateInput& in) {

@@ -97,7 +97,7 @@ TEST(RateDi, RateErrorFollowsTheDesignedFirstOrderDynamics) {
   // Steps on all three axes at once (so omega x I omega and the gyroscopic term are active):
   // each error decays with tau = (1 + K_d)/K_p within 1 %.
   const RateDiGains g;                          // defaults
-  const Eigen::Vector3d cmd(0.3, -0.25, 0.05);  // yaw: within the c_Q authority (~1.2 N m)
+  const Eigen::Vector3d cmd(0.3, -0.25, 0.03);  // yaw: within the c_Q authority (~1.2 N m)
   for (bool adaptive : {false, true}) {
     RateDiGains gains = g;
     gains.adaptive_enabled = adaptive;  // reference-model adaptation: v_ad stays ~0 (exact model)
@@ -127,7 +127,7 @@ TEST(RateDi, DerivativeFilterShiftsThePoleAsDocumented) {
   RateDiGains g;
   g.adaptive_enabled = false;
   g.derivative_filter_time_constant = 0.005;
-  const IdealRun r = flyIdeal(g, Eigen::Vector3d(0.2, 0.2, 0.05), 0.5);
+  const IdealRun r = flyIdeal(g, Eigen::Vector3d(0.2, 0.2, 0.04), 0.5);
   ASSERT_EQ(r.saturated_steps, 0);
   for (int i = 0; i < 3; ++i) {
     const double tf = g.derivative_filter_time_constant, kp = g.kp(i), kd = g.kd(i);

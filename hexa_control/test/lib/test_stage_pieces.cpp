@@ -35,7 +35,11 @@ AltitudeInput hoverAt(double cmd, double z) {
 
 TEST(Registry, EveryNameMakesItsControllerAndUnknownNamesAreRefused) {
   ASSERT_EQ(attitudeControllerNames(), (std::vector<std::string>{"di", "pid"}));
-  ASSERT_EQ(rateControllerNames(), (std::vector<std::string>{"di", "pid"}));
+  ASSERT_EQ(rateControllerNames(), (std::vector<std::string>{"di", "pid", "indi"}));
+  // The chain's controller name -> the attitude law above it.
+  EXPECT_EQ(attitudeControllerFor("pid"), "pid");
+  EXPECT_EQ(attitudeControllerFor("indi"), "di");
+  EXPECT_THROW(attitudeControllerFor("lqr"), std::invalid_argument);
   for (const std::string& n : attitudeControllerNames())
     EXPECT_EQ(makeAttitudeController(n, AttitudeSettings())->name(), n);
   for (const std::string& n : rateControllerNames())

@@ -146,6 +146,7 @@ TEST(SettingsCodec, TextValuesAndRefusals) {
   EXPECT_THROW(codec.setFromText(s, "adaptive", "maybe"), std::invalid_argument);
   EXPECT_THROW(codec.setFromText(s, "no_such_gain", "1"), std::invalid_argument);
   EXPECT_THROW(codec.set(s, "K_p_yaw", true), std::invalid_argument);  // wrong kind
-  EXPECT_THROW(codec.set(s, "controller", std::string("indi")), std::invalid_argument);
+  EXPECT_THROW(codec.set(s, "controller", std::string("lqr")), std::invalid_argument);
+  EXPECT_THROW(codec.set(s, "indi_actuator_feedback", std::string("guess")), std::invalid_argument);
   EXPECT_EQ(toText(SettingValue(0.1)), "0.10000000000000001");
 }
