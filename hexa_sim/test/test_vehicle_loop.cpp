@@ -95,8 +95,11 @@ TEST(VehicleLoop, DisturbanceActsOnTheStepThatStartsAtItsStamp) {
 
 TEST(VehicleLoop, RateFeedbackIsTheAllocationStatusOfTheStepBefore) {
   // A saturating yaw demand: the allocation reports it at step k; the rate stage freezes the
-  // adaptation of that axis at step k + 1, not k.
-  VehicleLoop loop(paper(ControlMode::kRate));
+  // adaptation of that axis at step k + 1, not k. (Without the rotor-dynamics term: with it the
+  // rotors' reaction torque delivers this demand, and the mixer is not saturated.)
+  LoopConfig c = paper(ControlMode::kRate);
+  c.rate_stage.rotor_dynamics = false;
+  VehicleLoop loop(c);
   std::vector<StepRecord> steps;
   loop.onStep([&steps](const StepRecord& r) { steps.push_back(r); });
   loop.runTo(9);

@@ -46,10 +46,13 @@ class CampaignError(ValueError):
 CONTROLLERS = {
     "di": ("di", {}),
     "pid": ("pid", {}),
+    "indi": ("indi", {}),
     # The paper's DI without the adaptive vector v_ad: what the adaptation adds.
     "di_noadapt": ("di", {"rate": {"adaptive": False}}),
+    # The paper's DI as printed: without the rotor-dynamics term of the rate stage (issue 10).
+    "di_printed": ("di", {"rate": {"rotor_dynamics": False}}),
 }
-BASE_CONTROLLERS = ("di", "pid")
+BASE_CONTROLLERS = ("di", "pid", "indi")
 SETTINGS_STAGES = ("attitude", "rate", "position")
 
 # Parameters of a case: name -> (kind, low, high, default, unit / meaning).
