@@ -211,7 +211,9 @@ TEST(MotorPid, NominalMotorFollowsTheReferenceModelAndThePidIsSilent) {
       // Steps and a ramp, some of them beyond the reachable speeds (saturated throttle).
       Eigen::VectorXd cmd(n);
       for (int i = 0; i < n; ++i)
-        cmd(i) = hover * (k < 1000 ? 1.0 + 0.1 * (i % 3) : k < 2000 ? 3.0 : 0.5 + 1e-4 * (k - 2000));
+        cmd(i) = hover * (k < 1000   ? 1.0 + 0.1 * (i % 3)
+                          : k < 2000 ? 3.0
+                                     : 0.5 + 1e-4 * (k - 2000));
       const Eigen::VectorXd u = pid.throttle(cmd, motor.speeds(), k == 0 ? 0.0 : 1e-3);
       const Eigen::VectorXd u_open = open.throttle(cmd, motor.speeds(), 0.0);
       worst = std::max(worst, (u - u_open).cwiseAbs().maxCoeff());
@@ -233,8 +235,8 @@ TEST(MotorPid, ReferenceModelMakesAMismatchedMotorRespondLikeTheModel) {
   plant.time_constant *= 1.5;
   double rms[2] = {0.0, 0.0};
   for (int closed = 0; closed < 2; ++closed) {
-    MotorSpeedController ctrl(p.motor, 1, closed ? MotorControlMode::kClosedLoopPid
-                                                 : MotorControlMode::kOpenLoop);
+    MotorSpeedController ctrl(
+        p.motor, 1, closed ? MotorControlMode::kClosedLoopPid : MotorControlMode::kOpenLoop);
     hexa_model::MotorModel real(plant, 1), nominal(p.motor, 1);
     real.resetSpeeds(Eigen::VectorXd::Constant(1, 3000.0));
     nominal.resetSpeeds(Eigen::VectorXd::Constant(1, 3000.0));

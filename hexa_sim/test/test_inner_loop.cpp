@@ -70,9 +70,10 @@ TEST(RotorDynamics, RemovesTheYawLimitCycleOfAFastMotorLoop) {
     const Flight f = flyYawStep(c, 0.5, 2.0);
     const double hover = f.yawSignChanges(1, 500);
     const double after = f.yawSignChanges(500, 2000);
-    std::printf("rotor_dynamics %d: yaw torque sign changes on %.1f %% of the hover steps, %.1f %% "
-                "after the step, ground %d\n",
-                term, 100.0 * hover, 100.0 * after, f.touchedGround());
+    std::printf(
+        "rotor_dynamics %d: yaw torque sign changes on %.1f %% of the hover steps, %.1f %% "
+        "after the step, ground %d\n",
+        term, 100.0 * hover, 100.0 * after, f.touchedGround());
     if (term) {
       EXPECT_LT(hover, 0.01) << "with the term";
       EXPECT_LT(after, 0.01) << "with the term";
@@ -148,8 +149,8 @@ SwitchRun flySwitches(double bumpless_time) {
   sp.stamp = playerStampFromSec(loop.time() + 0.001);
   loop.send(sp);
   hexa_control::RateSettings s = c.rate_stage;
-  const std::pair<std::uint64_t, const char*> switches[] = {{600, "indi"}, {1200, "pid"},
-                                                           {1800, "di"}};
+  const std::pair<std::uint64_t, const char*> switches[] = {
+      {600, "indi"}, {1200, "pid"}, {1800, "di"}};
   for (const auto& [at, name] : switches) {
     loop.runTo(at - 1);
     s.controller = name;
@@ -178,9 +179,10 @@ SwitchRun flySwitches(double bumpless_time) {
 TEST(Indi, SwitchingTheRateLawInFlightIsBumpless) {
   const SwitchRun faded = flySwitches(0.05);
   const SwitchRun abrupt = flySwitches(0.0);
-  std::printf("largest roll/pitch torque change per step: %.5f N m at a switch, %.5f elsewhere; "
-              "without the fade %.5f N m at a switch\n",
-              faded.at_switch, faded.elsewhere, abrupt.at_switch);
+  std::printf(
+      "largest roll/pitch torque change per step: %.5f N m at a switch, %.5f elsewhere; "
+      "without the fade %.5f N m at a switch\n",
+      faded.at_switch, faded.elsewhere, abrupt.at_switch);
   const std::vector<StepRecord>& steps = faded.steps;
   EXPECT_EQ(steps[700].rate_status.controller, "indi");
   EXPECT_EQ(steps[1300].rate_status.controller, "pid");
@@ -189,9 +191,9 @@ TEST(Indi, SwitchingTheRateLawInFlightIsBumpless) {
   EXPECT_GT(abrupt.at_switch, 5.0 * faded.elsewhere) << "the switch must be visible without fade";
   double worst = 0.0;
   for (std::size_t k = 900; k < steps.size(); ++k) {
-    worst = std::max(worst, (steps[k].state.angular_velocity - Eigen::Vector3d(0.1, -0.1, 0.5))
-                                .cwiseAbs()
-                                .maxCoeff());
+    worst = std::max(
+        worst,
+        (steps[k].state.angular_velocity - Eigen::Vector3d(0.1, -0.1, 0.5)).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst, 0.0008 * 1.2);
   EXPECT_FALSE(Flight{steps}.touchedGround());

@@ -26,7 +26,8 @@ TEST_DIR = os.path.dirname(HERE)
 # pin (settings/golden_inner_loop.yaml).
 PINNED = {"strategy": "sequential_desaturation", "motor_control": "open_loop",
           "rate/K_p_roll": 37.5, "rate/K_p_pitch": 37.5, "rate/K_p_yaw": 25.0,
-          "rate/rotor_dynamics": False}
+          "rate/rotor_dynamics": False, "rate/pid_K_p_roll": 11.145, "rate/pid_K_p_pitch": 10.954,
+          "rate/pid_K_p_yaw": 14.5575}
 CASES = {
     "attitude": (dict(PINNED, airframe="hexa_x_paper", controller="di", mode="attitude"),
                  "pace.yaml", 2600),

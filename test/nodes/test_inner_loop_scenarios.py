@@ -41,13 +41,13 @@ YAW_WINDOW = 0.9
 # the bound is MARGIN x this + 1 mm.
 SAG = {
     ("hexa_x_paper", "di"): [0.0000, 0.0000, 0.0939, 0.0020, 0.0096, 0.0000, 0.0000, 0.0087],
-    ("hexa_x_paper", "pid"): [0.0000, 0.0000, 0.1126, 0.0017, 0.0096, 0.0000, 0.0000, 0.0074],
+    ("hexa_x_paper", "pid"): [0.0000, 0.0000, 0.1128, 0.0021, 0.0096, 0.0000, 0.0000, 0.0067],
     ("hexa_x_paper", "indi"): [0.0000, 0.0000, 0.0927, 0.0016, 0.0097, 0.0000, 0.0000, 0.0100],
     ("hexa_plus_lecture", "di"): [0.0000, 0.0000, 0.0938, 0.0018, 0.0062, 0.0004, 0.0000, 0.0119],
-    ("hexa_plus_lecture", "pid"): [0.0000, 0.0001, 0.1192, 0.0056, 0.0064, 0.0004, 0.0000, 0.0121],
+    ("hexa_plus_lecture", "pid"): [0.0000, 0.0001, 0.1191, 0.0058, 0.0064, 0.0004, 0.0000, 0.0125],
     ("hexa_plus_lecture", "indi"): [0.0000, 0.0000, 0.0928, 0.0018, 0.0062, 0.0004, 0.0000, 0.0119],
     ("quad_x", "di"): [0.0000, 0.0001, 0.0952, 0.0026, 0.0234, 0.0005, 0.0000, 0.0121],
-    ("quad_x", "pid"): [0.0000, 0.0001, 0.1194, 0.0137, 0.0112, 0.0005, 0.0000, 0.0141],
+    ("quad_x", "pid"): [0.0000, 0.0001, 0.1192, 0.0145, 0.0117, 0.0005, 0.0000, 0.0142],
     ("quad_x", "indi"): [0.0000, 0.0000, 0.0941, 0.0026, 0.0191, 0.0006, 0.0000, 0.0122],
 }
 # Paper airframe, per controller: measured step metrics (s, %); bound = MARGIN x measured.
@@ -66,13 +66,13 @@ METRICS = {
     },
     "pid": {
         "paper_fig10 roll overshoot": 0.0000,
-        "paper_fig10 roll settle": 0.3000,
-        "paper_fig8 P overshoot": 5.3549,
-        "paper_fig8 P rise": 0.0571,
-        "paper_fig9 P overshoot": 5.3487,
-        "paper_fig9 P rise": 0.0571,
-        "paper_fig9 R deviation from 0.1 s": 5.3527,
-        "paper_fig9 R settle": 0.8430,
+        "paper_fig10 roll settle": 0.3270,
+        "paper_fig8 P overshoot": 5.1974,
+        "paper_fig8 P rise": 0.0536,
+        "paper_fig9 P overshoot": 5.1938,
+        "paper_fig9 P rise": 0.0536,
+        "paper_fig9 R deviation from 0.1 s": 1.1851,
+        "paper_fig9 R settle": 0.0910,
     },
     "indi": {
         "paper_fig10 roll overshoot": 0.0000,

@@ -85,10 +85,10 @@ class MotorSpeedController {
   hexa_model::MotorParams motor_;
   MotorControlMode mode_;
   MotorPidGains gains_;
-  Eigen::VectorXd integral_;       // throttle units (ki * integral of e)
-  Eigen::VectorXd derivative_;     // filtered d(measured/C_R)/dt, 1/s
-  Eigen::VectorXd last_measured_;  // throttle-equivalent measured speed (or -e, reference model)
-  Eigen::VectorXd reference_;      // omega_ref now, rad/s (reference model)
+  Eigen::VectorXd integral_;          // throttle units (ki * integral of e)
+  Eigen::VectorXd derivative_;        // filtered d(measured/C_R)/dt, 1/s
+  Eigen::VectorXd last_measured_;     // throttle-equivalent measured speed (or -e, reference model)
+  Eigen::VectorXd reference_;         // omega_ref now, rad/s (reference model)
   Eigen::VectorXd reference_target_;  // steady state omega_ref is heading to, rad/s
   bool has_last_ = false;
   bool has_reference_ = false;

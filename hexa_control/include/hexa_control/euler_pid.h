@@ -48,7 +48,7 @@ class EulerPidAttitude : public AttitudeController {
 struct RatePidGains {
   // N m s/rad, K_wp; kp and kd = Table 1 inertia diag * RateDiGains defaults, so that both
   // controllers have the same nominal proportional/derivative action (README.md "Gains").
-  Eigen::Vector3d kp{11.145, 10.954, 14.5575};
+  Eigen::Vector3d kp{11.888, 11.684, 21.83625};
   // N m/rad, K_wi: a compromise between the disturbance rejection and the overshoot it causes
   // on rate steps (measured trade-off in README.md).
   Eigen::Vector3d ki{15.0, 15.0, 15.0};

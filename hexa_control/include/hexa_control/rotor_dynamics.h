@@ -49,8 +49,7 @@ class YawReactionInversion {
   // total: N m, the yaw torque the controller asks for; rotor_speeds: rad/s, measured at the
   // start of the step; dt: s, the step the command will be held for. Rotor speeds of the wrong
   // size or not finite, dt not finite or <= 0, or a model without c_Q, I_r or T_m: not applied.
-  YawReactionOutput mixerTorque(double total, const Eigen::VectorXd& rotor_speeds,
-                                double dt) const;
+  YawReactionOutput mixerTorque(double total, const Eigen::VectorXd& rotor_speeds, double dt) const;
 
  private:
   RateModel model_;

@@ -103,8 +103,8 @@ void RateDi::advanceReference(const Eigen::Vector3d& rate_cmd, double dt) {
   const Eigen::Vector3d v = k.cwiseProduct(rate_cmd - reference_rate_) -
                             gains_.kd.cwiseProduct(reference_rate_ - reference_previous_rate_) / dt;
   // lag = 0: = v
-  reference_acceleration_ += (dt / (lag.array() + dt)).matrix().cwiseProduct(
-      v - reference_acceleration_);
+  reference_acceleration_ +=
+      (dt / (lag.array() + dt)).matrix().cwiseProduct(v - reference_acceleration_);
   reference_previous_rate_ = reference_rate_;
   reference_rate_ += dt * reference_acceleration_;
 }

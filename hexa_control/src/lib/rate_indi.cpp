@@ -5,9 +5,7 @@
 
 namespace hexa_control {
 
-void ButterworthLowPass::reset(const Eigen::Vector3d& value) {
-  x1_ = x2_ = y1_ = y2_ = value;
-}
+void ButterworthLowPass::reset(const Eigen::Vector3d& value) { x1_ = x2_ = y1_ = y2_ = value; }
 
 Eigen::Vector3d ButterworthLowPass::filter(const Eigen::Vector3d& x, double cutoff, double dt) {
   if (cutoff != cutoff_ || dt != dt_) {
@@ -101,9 +99,9 @@ RateOutput RateIndi::update(const RateInput& in, double dt) {
   if (advance && started_) {
     const Eigen::Vector3d raw_acceleration = (in.rate - previous_rate_) / dt;
     // The actuator torque over the same step, from the rotors or from the model.
-    const double step_fraction =
-        model_.actuator_time_constant > 0.0 ? -std::expm1(-dt / model_.actuator_time_constant)
-                                            : 1.0;
+    const double step_fraction = model_.actuator_time_constant > 0.0
+                                     ? -std::expm1(-dt / model_.actuator_time_constant)
+                                     : 1.0;
     model_torque_.head<2>() += step_fraction * (last_command_.head<2>() - model_torque_.head<2>());
     model_torque_(2) = last_command_(2);
     Eigen::Vector3d actuator = model_torque_;

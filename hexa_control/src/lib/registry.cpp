@@ -70,7 +70,9 @@ const std::vector<RateEntry>& rateEntries() {
        [](const RateModel&, const RateSettings& s) { return std::make_unique<RatePid>(s.pid); },
        [](RateController& c, const RateSettings& s) { dynamic_cast<RatePid&>(c).setGains(s.pid); }},
       {"indi",
-       [](const RateModel& m, const RateSettings& s) { return std::make_unique<RateIndi>(m, s.indi); },
+       [](const RateModel& m, const RateSettings& s) {
+         return std::make_unique<RateIndi>(m, s.indi);
+       },
        [](RateController& c, const RateSettings& s) {
          dynamic_cast<RateIndi&>(c).setGains(s.indi);
        }},

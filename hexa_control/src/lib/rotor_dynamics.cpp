@@ -23,8 +23,8 @@ YawReactionOutput YawReactionInversion::mixerTorque(double total,
   // Speeds near zero (motors stopped on the ground): the floor keeps rho finite.
   const double w_mean = std::max(w.mean(), std::max(m.speed_min, 1.0));
   const double step_fraction = -std::expm1(-dt / m.actuator_time_constant);  // 1 - a
-  out.gain = std::max(
-      1.0, m.rotor_inertia * step_fraction / (2.0 * m.torque_coefficient * w_mean * dt));
+  out.gain =
+      std::max(1.0, m.rotor_inertia * step_fraction / (2.0 * m.torque_coefficient * w_mean * dt));
   out.mixer_torque = out.drag_torque + (total - out.drag_torque) / out.gain;
   out.applied = true;
   return out;

@@ -132,9 +132,8 @@ std::vector<SettingField<RateSettings>> rateFields() {
   f.push_back(custom<S>(
       "indi_actuator_feedback",
       [](const S& s) {
-        return std::string(s.indi.actuator_feedback == IndiActuatorFeedback::kModel
-                               ? "model"
-                               : "rotor_speeds");
+        return std::string(
+            s.indi.actuator_feedback == IndiActuatorFeedback::kModel ? "model" : "rotor_speeds");
       },
       [](S& s, const SettingValue& v) {
         s.indi.actuator_feedback = std::get<std::string>(v) == "model"

@@ -53,7 +53,8 @@ TEST(YawReactionInversion, TheBodyGetsTheYawTorqueAskedForWithinTheStep) {
     const auto p = airframe(name);
     const RateModel m = rateModelFromVehicle(p);
     const YawReactionInversion inversion(m);
-    const Eigen::VectorXd hover = Eigen::VectorXd::Constant(p.numRotors(), hexa_model::hoverRotorSpeed(p));
+    const Eigen::VectorXd hover =
+        Eigen::VectorXd::Constant(p.numRotors(), hexa_model::hoverRotorSpeed(p));
     const double asked = 0.2 * 3.0 * p.torque_coefficient * p.motor.speed_max * p.motor.speed_max;
     const YawReactionOutput out = inversion.mixerTorque(asked, hover, 0.001);
     ASSERT_TRUE(out.applied) << name;
@@ -90,8 +91,7 @@ TEST(YawReactionInversion, UnusableInputPassesTheDemandThrough) {
   bare.torque_coefficient = 0.0;
   EXPECT_FALSE(YawReactionInversion(bare).mixerTorque(0.3, ok, 0.001).applied);
   // Stopped rotors (on the ground): the speed floor keeps the gain finite.
-  const YawReactionOutput stopped =
-      inversion.mixerTorque(0.3, Eigen::VectorXd::Zero(6), 0.001);
+  const YawReactionOutput stopped = inversion.mixerTorque(0.3, Eigen::VectorXd::Zero(6), 0.001);
   EXPECT_TRUE(std::isfinite(stopped.mixer_torque));
 }
 
@@ -104,8 +104,8 @@ TEST(ButterworthLowPass, UnityAtDcAndMinus3dBAtTheCutoff) {
   f.reset(Eigen::Vector3d::Zero());
   double peak = 0.0;
   for (int k = 0; k < 4000; ++k) {
-    const double y = f.filter(Eigen::Vector3d::Constant(std::sin(2 * M_PI * 50.0 * k * 0.001)),
-                              50.0, 0.001)(0);
+    const double y =
+        f.filter(Eigen::Vector3d::Constant(std::sin(2 * M_PI * 50.0 * k * 0.001)), 50.0, 0.001)(0);
     if (k > 2000) peak = std::max(peak, std::abs(y));
   }
   EXPECT_NEAR(peak, 1.0 / std::sqrt(2.0), 0.01);
@@ -121,7 +121,7 @@ TEST(RateIndi, RejectsAnUnknownConstantTorqueWithoutAnIntegrator) {
   g.actuator_feedback = IndiActuatorFeedback::kModel;
   RateIndi indi(m, g);
   const Eigen::Matrix3d real_inertia = 1.3 * m.inertia;  // 30 % more than the model
-  const Eigen::Vector3d disturbance(0.4, -0.3, 0.2);      // N m
+  const Eigen::Vector3d disturbance(0.4, -0.3, 0.2);     // N m
   Eigen::Vector3d rate = Eigen::Vector3d::Zero();
   Eigen::Vector3d tau = Eigen::Vector3d::Zero();
   RateInput in;

@@ -244,8 +244,8 @@ class RateNodeletTest(unittest.TestCase):
         self.assertFalse(cfg["reset_adaptive"])
         _, _, s3 = loop.cycle()
         self.assertAlmostEqual(s3.v_ad.x, -GAMMA * 0.1 * DT, delta=1e-7)
-        cfg = self.client.update_configuration({"K_p_roll": 37.5, "gamma_pitch": 300.0, "bumpless_time": 0.05})
-        self.assertEqual(cfg["K_p_roll"], 37.5)
+        cfg = self.client.update_configuration({"K_p_roll": 40.0, "gamma_pitch": 300.0, "bumpless_time": 0.05})
+        self.assertEqual(cfg["K_p_roll"], 40.0)
         self.set_setpoint(p=0.0)
 
     def test_07_switch_di_to_pid_is_bumpless(self):
@@ -264,7 +264,7 @@ class RateNodeletTest(unittest.TestCase):
         for _ in range(400):  # 0.4 s = 8 bumpless time constants
             _, out, _ = loop.cycle()
         self.assertAlmostEqual(out.torque.x, pid_target, delta=0.01)
-        cfg = self.client.update_configuration({"controller": "di", "pid_K_p_roll": 11.145})
+        cfg = self.client.update_configuration({"controller": "di", "pid_K_p_roll": 11.888})
         self.assertEqual(cfg["controller"], "di")
         _, back, status = loop.cycle()
         self.assertEqual(status.controller, "di")
