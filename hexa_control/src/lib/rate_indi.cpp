@@ -20,7 +20,7 @@ Eigen::Vector3d ButterworthLowPass::filter(const Eigen::Vector3d& x, double cuto
     a1_ = 2.0 * (k * k - 1.0) * norm;
     a2_ = (1.0 - std::sqrt(2.0) * k + k * k) * norm;
   }
-  const Eigen::Vector3d y = b0_ * x + b1_ * x1_ + b2_ * x2_ - a1_ * y1_ - a2_ * y2_;
+  Eigen::Vector3d y = b0_ * x + b1_ * x1_ + b2_ * x2_ - a1_ * y1_ - a2_ * y2_;
   x2_ = x1_;
   x1_ = x;
   y2_ = y1_;
