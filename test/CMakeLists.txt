@@ -53,7 +53,7 @@ if(CATKIN_ENABLE_TESTING)
   # every scenario of hexa_bringup flies on the paper airframe under DI without touching the
   # ground; max_sag is nodes/test_inner_loop_scenarios.py's bound for it (measured + 20 % + 1 mm).
   set(HEXA_REPLAY_CASES
-    "scenario:=hover mode:=attitude max_sag:=0.001"
+    "test_scenario:=hover_timed mode:=attitude max_sag:=0.001"
     "scenario:=paper_fig9 mode:=rate max_sag:=0.1137"
     "scenario:=rotor_failure mode:=attitude max_sag:=0.0125"
     "scenario:=disturbance mode:=attitude max_sag:=0.001"

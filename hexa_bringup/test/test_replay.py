@@ -6,8 +6,8 @@
    so no controller package is needed) for N steps.
 2. Unloads the recorder (closes the bag) and checks one message per step on every chain topic.
 3. `replay` feeds state + torque_thrust into /replay: rotor_speed_cmd, motor_cmd and
-   allocation_status must be reproduced exactly; into /replay_open_loop (another motor mode) it
-   must report differences on motor_cmd (the comparison can fail).
+   allocation_status must be reproduced exactly; into /replay_lecture_pid (another motor
+   controller) it must report differences on motor_cmd (the comparison can fail).
 """
 import math
 import os
@@ -103,8 +103,8 @@ class ReplayAllocation(unittest.TestCase):
         self.assertTrue(compared and int(compared[0].split()[1]) >= steps,
                         "fewer motor commands compared than steps")
 
-        out = self.run_tool(*(common + ["--target-ns", "replay_open_loop", "--max-steps", "300"]))
-        self.assertEqual(out.returncode, 1, "a different motor mode must not replay as identical")
+        out = self.run_tool(*(common + ["--target-ns", "replay_lecture_pid", "--max-steps", "300"]))
+        self.assertEqual(out.returncode, 1, "a different motor controller must not replay as identical")
         self.assertIn("motor_cmd step", out.stdout)
 
 
