@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS dynamic_reconfigure geometry_msgs hexa_model hexa_msgs
-  nodelet pluginlib roscpp)
+  nodelet pluginlib roscpp trajectory_msgs)
 find_package(Eigen3 REQUIRED)
 
 # Live gains of the nodelets (cfg/*.cfg, README "Live tuning").
@@ -20,6 +20,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}
   CATKIN_DEPENDS dynamic_reconfigure geometry_msgs hexa_model hexa_msgs nodelet roscpp
+    trajectory_msgs
   DEPENDS EIGEN3
 )
 

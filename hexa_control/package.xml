@@ -18,6 +18,7 @@
   <depend>pluginlib</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>geometry_msgs</depend>
+  <depend>trajectory_msgs</depend>
   <test_depend>hexa_allocation</test_depend>
   <test_depend>hexa_description</test_depend>
   <test_depend>rostest</test_depend>

@@ -13,6 +13,8 @@ add_message_files(FILES
   AllocationStatus.msg
   AttitudeSetpoint.msg
   ControllerStatus.msg
+  FlatPoint.msg
+  FlatTrajectory.msg
   InputApplied.msg
   MotorCommand.msg
   PlantState.msg

@@ -1,10 +1,12 @@
 description: >
-  Example for position mode: fly to the start of a 1 m circle at 2 m, then one turn of it in
-  10 s (setpoints streamed at 50 Hz), then hold the last point.
+  Position mode: a 1 m circle at 0.63 m/s (one turn per 10 s) through the start point
+  (0, 0, 1), sent as one flat_trajectory message (hexa_control::CurveTrajectory sampled at 50 Hz,
+  position to snap): 2 s speed ramp, 2 turns, 2 s ramp down, then the last point is held.
+  The streamed-pose circle of the scenario format (`circle:`) is kept for golden_position.
 mode: position
-duration: 20.0
+duration: 26.0
 events:
-  - {time: 1.0, topic: position_setpoint, x: 1.0, y: 0.0, z: 2.0}
-  - time: 5.0
-    topic: position_setpoint
-    circle: {center: [0.0, 0.0, 2.0], radius: 1.0, period: 10.0, turns: 1, rate: 50}
+  - time: 1.0
+    topic: flat_trajectory
+    trajectory: {type: circle, center: [-1.0, 0.0, 1.0], radius: 1.0, speed: 0.6283185307179586,
+                 turns: 2, ramp_time: 2.0}

@@ -108,7 +108,8 @@ def load_run(path, ns=None, label=None, whole_bag=False):
     with rosbag.Bag(path) as bag:
         _, topics = bags.topic_map(bag, ns, "analyze")
         want = {topics[b]: b for b in ("state", "rate_status", "attitude_status", "allocation_status",
-                                       "rate_setpoint", "attitude_setpoint", "scenario_info") if b in topics}
+                                       "rate_setpoint", "attitude_setpoint", "scenario_info",
+                                       "inputs_applied") if b in topics}
         data = {b: [] for b in want.values()}
         for topic, msg, bt in bag.read_messages(topics=list(want)):
             data[want[topic]].append((msg, bt))
@@ -128,6 +129,17 @@ def load_run(path, ns=None, label=None, whole_bag=False):
     rates = np.array([[m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z] for m in rows])
     z = np.array([m.position.z for m in rows])
     run.rotor_speeds = np.array([list(m.rotor_speeds) for m in rows])
+    run.position = np.array([[m.position.x, m.position.y, m.position.z] for m in rows])
+    run.yaw_measured = euler[:, 2]
+    run.position_inputs = []  # (step, message) the position stage took, in its order
+    for msg, _ in data.get("inputs_applied", []):
+        if msg.node == "position":
+            import roslib.message
+            cls = roslib.message.get_message_class(msg.type)
+            if cls is not None:
+                m = cls()
+                m.deserialize(bytes(msg.data))
+                run.position_inputs.append((msg.step, m))
     index = {int(s): i for i, s in enumerate(run.step)}
     n = len(rows)
 
@@ -427,6 +439,34 @@ def check_steps(path, out=sys.stdout):
     return ok
 
 
+def tracking_report(run, out_dir, plots):
+    """Position mode: the tracking errors against the reference the position stage flew
+    (hexa_bringup.tracking), printed, and the top-view and error plots. Returns the files."""
+    mode = (run.scenario or {}).get("mode") or ((run.scenario or {}).get("launch") or {}).get("mode")
+    if mode != "position" and not run.position_inputs:
+        return []
+    from hexa_bringup import airframe, tracking
+    launch = (run.scenario or {}).get("launch") or {}
+    vehicle = airframe.resolve(launch.get("airframe", "hexa_x_paper"))
+    track = tracking.reference_track(vehicle, run.step, run.t, run.position, run.yaw_measured,
+                                     run.position_inputs)
+    run.reference = track["reference"]
+    run.tracking = tracking.errors(run.position, run.yaw_measured, run.reference)
+    run.tracking_metrics = tracking.metrics(run.tracking)
+    tracking.print_metrics(run.label, run.tracking_metrics, sys.stdout)
+    if track["refused"]:
+        sys.stdout.write("%s: %d recorded position inputs were refused by the stage\n"
+                         % (run.label, track["refused"]))
+    if run.saturated is not None:
+        sys.stdout.write("%s: allocation saturated during %.3f s\n" % (
+            run.label, float(np.count_nonzero(run.saturated)) * float(np.median(np.diff(run.t)))))
+    if not plots:
+        return []
+    os.makedirs(out_dir, exist_ok=True)
+    return tracking.plot(run.label, run.t, run.position, run.reference, run.tracking,
+                         run.saturated, out_dir)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
@@ -469,6 +509,10 @@ def main(argv=None):
         sys.stdout.write("%s: %d steps, %.3f s sim, commands from %s\n" % (
             run.label, len(run.t), run.t[-1] - run.t[0],
             ", ".join("%s: %s" % kv for kv in sorted(run.sources.items())) or "nowhere (no command recorded)"))
+    for run in runs:
+        track = tracking_report(run, a.out, not a.no_plots)
+        for f in track:
+            sys.stdout.write("wrote %s\n" % f)
     if not rows:
         sys.stdout.write("no setpoint step found\n")
     else:

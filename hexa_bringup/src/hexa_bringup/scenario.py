@@ -24,6 +24,7 @@ TOPIC_MODE = {
     "rate_setpoint": "rate",
     "attitude_setpoint": "attitude",
     "position_setpoint": "position",
+    "flat_trajectory": "position",
     "disturbance": None,
     "rotor_fault": None,
 }
@@ -57,7 +58,23 @@ FIELDS = {
 
 CIRCLE_KEYS = {"center", "radius", "period", "turns", "rate"}
 TOP_KEYS = {"description", "mode", "duration", "events"}
-EVENT_KEYS = {"time", "topic", "circle"}
+EVENT_KEYS = {"time", "topic", "circle", "trajectory"}
+# flat_trajectory events: `trajectory: {type: ..., ...}` (scenarios/README.md), one message.
+TRAJECTORY_KEYS = {
+    "common": {"type", "yaw", "yaw_deg", "sample_rate", "lead_in", "mode"},
+    "circle": {"center", "radius", "speed", "turns", "ramp_time", "yaw_rate", "yaw_rate_deg",
+               "phase0_deg"},
+    "helix": {"center", "radius", "speed", "turns", "ramp_time", "climb", "yaw_rate",
+              "yaw_rate_deg", "phase0_deg"},
+    "figure8": {"center", "size", "peak_speed", "turns", "ramp_time", "yaw_rate", "yaw_rate_deg"},
+    "minimum_snap": {"waypoints", "max_speed", "max_acceleration", "min_segment_time"},
+}
+TRAJECTORY_REQUIRED = {
+    "circle": {"center", "radius", "speed", "turns"},
+    "helix": {"center", "radius", "speed", "turns", "climb"},
+    "figure8": {"center", "size", "peak_speed", "turns"},
+    "minimum_snap": {"waypoints", "max_speed", "max_acceleration"},
+}
 MAX_TILT = 90.0 * _DEG  # roll/pitch setpoints must stay below (ZYX Euler singularity at 90 deg)
 MAX_CIRCLE_EVENTS = 200000
 
@@ -113,6 +130,30 @@ class Scenario(object):
                 raise ScenarioError(
                     "%s: events[%d] publishes %s, which only mode:=%s listens to (vehicle runs in "
                     "mode:=%s)" % (self.origin, e.index, e.topic, needed, launch_mode))
+
+    def check_feasibility(self, vehicle_file, log=lambda text: None):
+        """Reports every trajectory against the airframe's thrust and tilt limits (the Position
+        stage's defaults) before it is flown; raises ScenarioError for one that exceeds them."""
+        trajectories = [e for e in self.events if e.topic == "flat_trajectory"]
+        if not trajectories:
+            return
+        from hexa_bringup import trajectory
+        try:
+            limits = trajectory.position_limits(airframe.resolve(vehicle_file))
+        except Exception as e:  # a bad airframe file: the stages refuse it too
+            raise ScenarioError("%s: cannot read the airframe %s: %s" % (self.origin, vehicle_file, e))
+        for e in trajectories:
+            r = trajectory.feasibility(e.values["knots"], limits)
+            log("events[%d] %s trajectory: max speed %.2f m/s, acceleration %.2f m/s^2, thrust "
+                "%.1f..%.1f N (limits %.1f..%.1f), tilt %.1f deg (limit %.1f), body rate %.2f rad/s"
+                % (e.index, e.values["type"], r["max_speed"], r["max_acceleration"],
+                   r["min_thrust"], r["max_thrust"], limits["thrust_min"], limits["thrust_max"],
+                   math.degrees(r["max_tilt"]), math.degrees(limits["tilt_max"]),
+                   r["max_body_rate"]))
+            if not r["feasible"]:
+                raise ScenarioError("%s: events[%d]: the %s trajectory exceeds the vehicle's "
+                                    "limits: %s (after its start)"
+                                    % (self.origin, e.index, e.values["type"], r["reason"]))
 
     def check_rotors(self, num_rotors):
         for e in self.events:
@@ -230,6 +271,77 @@ def _expand_circle(origin, where, index, time, raw, circle):
     return events
 
 
+def _vec3(origin, where, key, value):
+    if not isinstance(value, (list, tuple)) or len(value) != 3:
+        _fail(origin, where, "'%s' must be [x, y, z] in m, not %r" % (key, value))
+    return [_finite(origin, where, key, v) for v in value]
+
+
+def _parse_trajectory(origin, where, raw, spec):
+    """A flat_trajectory event: the generator's knots (trajectory.POINT_COLUMNS, times from the
+    message's stamp, lead_in included) and the message mode."""
+    if not isinstance(spec, dict) or "type" not in spec:
+        _fail(origin, where, "'trajectory' must be a map with 'type' (one of %s)"
+              % ", ".join(sorted(TRAJECTORY_REQUIRED)))
+    kind = spec["type"]
+    if kind not in TRAJECTORY_REQUIRED:
+        _unknown(origin, where, kind, TRAJECTORY_REQUIRED, "trajectory type")
+    known = TRAJECTORY_KEYS["common"] | TRAJECTORY_KEYS[kind]
+    for key in spec:
+        if key not in known:
+            _unknown(origin, where, key, known, "key", " for a %s trajectory" % kind)
+    for key in TRAJECTORY_REQUIRED[kind]:
+        if key not in spec:
+            _fail(origin, where, "a %s trajectory needs '%s'" % (kind, key))
+    if any(k not in EVENT_KEYS for k in raw):
+        _fail(origin, where, "a flat_trajectory event has only time, topic and trajectory")
+    for a, b in (("yaw", "yaw_deg"), ("yaw_rate", "yaw_rate_deg")):
+        if a in spec and b in spec:
+            _fail(origin, where, "'%s' and '%s' both set %s" % (a, b, a))
+
+    def num(key, default=None, positive=False):
+        if key not in spec:
+            return default
+        v = _finite(origin, where, key, spec[key])
+        if positive and v <= 0:
+            _fail(origin, where, "'%s' must be > 0" % key)
+        return v
+    yaw = num("yaw", 0.0) if "yaw_deg" not in spec else num("yaw_deg") * _DEG
+    yaw_rate = num("yaw_rate", 0.0) if "yaw_rate_deg" not in spec else num("yaw_rate_deg") * _DEG
+    rate = num("sample_rate", 50.0, positive=True)
+    lead_in = num("lead_in", 0.0)
+    if lead_in < 0:
+        _fail(origin, where, "'lead_in' must be >= 0 s")
+    mode = spec.get("mode", "replace")
+    if mode not in ("replace", "append"):
+        _fail(origin, where, "'mode' must be replace or append, not %r" % (mode,))
+    from hexa_bringup import trajectory
+    try:
+        if kind == "minimum_snap":
+            wps = spec["waypoints"]
+            if not isinstance(wps, list) or len(wps) < 2:
+                _fail(origin, where, "'waypoints' must be a list of at least 2 [x, y, z]")
+            points = [_vec3(origin, where, "waypoints", w) for w in wps]
+            result = trajectory.minimum_snap_knots(
+                points, num("max_speed", positive=True), num("max_acceleration", positive=True),
+                num("min_segment_time", 0.5, positive=True), yaw, 1.0 / rate)
+            knots = result["knots"]
+        else:
+            size = num("radius" if kind != "figure8" else "size", positive=True)
+            speed = num("speed" if kind != "figure8" else "peak_speed", positive=True)
+            knots = trajectory.curve_knots(
+                kind, _vec3(origin, where, "center", spec["center"]), size, speed,
+                num("turns", positive=True), num("ramp_time", 2.0), num("climb", 0.0), yaw,
+                yaw_rate, num("phase0_deg", 0.0) * _DEG, 1.0 / rate)
+    except ScenarioError:
+        raise
+    except ValueError as e:  # the C++ generator refused a parameter
+        _fail(origin, where, "%s trajectory: %s" % (kind, e))
+    knots = knots.copy()
+    knots[:, 0] += lead_in
+    return {"type": kind, "knots": knots, "append": mode == "append"}
+
+
 def parse(text, origin="<scenario>"):
     """Parses and validates scenario YAML text; raises ScenarioError naming what is wrong."""
     try:
@@ -279,7 +391,13 @@ def parse(text, origin="<scenario>"):
             _fail(origin, where, "needs 'topic' (one of %s)" % ", ".join(sorted(TOPIC_MODE)))
         if topic not in TOPIC_MODE:
             _unknown(origin, where, topic, TOPIC_MODE, "topic")
-        if "circle" in raw:
+        if topic == "flat_trajectory" or "trajectory" in raw:
+            if topic != "flat_trajectory" or "trajectory" not in raw:
+                _fail(origin, where, "topic flat_trajectory takes a 'trajectory' map (and nothing "
+                      "else); 'trajectory' belongs to topic flat_trajectory")
+            events.append(Event(time, topic, _parse_trajectory(origin, where, raw,
+                                                               raw["trajectory"]), i))
+        elif "circle" in raw:
             if topic != "position_setpoint":
                 _fail(origin, where, "'circle' is a position_setpoint generator")
             expanded = _expand_circle(origin, where, i, time, raw, raw["circle"])
@@ -340,7 +458,7 @@ class SetpointState(object):
 
     def apply(self, event):
         """Returns the complete field set to publish for this event."""
-        if event.topic == "rotor_fault":
+        if event.topic in ("rotor_fault", "flat_trajectory"):
             return dict(event.values)
         held = self.held[event.topic]
         # Thrust and altitude are alternatives: naming one drops the other.
@@ -366,6 +484,8 @@ def describe(topic, values):
                                                    deg(values["yaw"]))
     elif topic == "disturbance":
         return "force %s N torque %s N m (body)" % (values["force"], values["torque"])
+    elif topic == "flat_trajectory":
+        return trajectory_summary(values)
     else:
         return "rotor %d efficiency %.3g" % (values["rotor"], values["efficiency"])
     if "thrust" in values:
@@ -378,8 +498,16 @@ def describe(topic, values):
 ANGLE_FIELDS = {"p", "q", "r", "roll", "pitch", "yaw"}
 
 
+def trajectory_summary(values):
+    k = values["knots"]
+    return "%s trajectory (%s): %d points over %.2f s" % (
+        values["type"], "append" if values["append"] else "replace", len(k), k[-1, 0])
+
+
 def describe_event(event):
     """The fields one event sets (angles in deg, deg/s), for listings of a file."""
+    if event.topic == "flat_trajectory":
+        return trajectory_summary(event.values)
     items = []
     for key in sorted(event.values):
         v = event.values[key]
@@ -413,6 +541,8 @@ def to_message(topic, values, stamp, body_frame):
             values["x"], values["y"], values["z"])
         m.pose.orientation.z = math.sin(values["yaw"] / 2.0)
         m.pose.orientation.w = math.cos(values["yaw"] / 2.0)
+    elif topic == "flat_trajectory":
+        m = flat_trajectory_message(values)
     elif topic == "disturbance":
         from geometry_msgs.msg import WrenchStamped
         m = WrenchStamped()
@@ -425,6 +555,22 @@ def to_message(topic, values, stamp, body_frame):
         m.efficiency = values["efficiency"]
     m.header.stamp = stamp
     m.header.frame_id = frame_id
+    return m
+
+
+def flat_trajectory_message(values):
+    """hexa_msgs/FlatTrajectory of a flat_trajectory event (stamp and frame set by the caller)."""
+    import rospy
+    from hexa_msgs.msg import FlatPoint, FlatTrajectory
+    m = FlatTrajectory()
+    m.mode = FlatTrajectory.APPEND if values["append"] else FlatTrajectory.REPLACE
+    for row in values["knots"].tolist():
+        q = FlatPoint()
+        q.time_from_start = rospy.Duration.from_sec(row[0])
+        for k, vec in enumerate((q.position, q.velocity, q.acceleration, q.jerk, q.snap)):
+            vec.x, vec.y, vec.z = row[1 + 3 * k:4 + 3 * k]
+        q.yaw, q.yaw_rate, q.yaw_acceleration = row[16:19]
+        m.points.append(q)
     return m
 
 

@@ -71,6 +71,11 @@ def send(loop, topic, values, now, body_frame="base_link"):
         loop.send_position_setpoint(values["x"], values["y"], values["z"],
                                     math.sin(values["yaw"] / 2.0), math.cos(values["yaw"] / 2.0),
                                     secs, nsecs)
+    elif topic == "flat_trajectory":
+        knots = values["knots"]
+        tfs = [_stamp(t) for t in knots[:, 0].tolist()]  # rospy.Duration.from_sec, the same
+        loop.send_trajectory(knots[:, 1:], [a for a, _ in tfs], [b for _, b in tfs],
+                             values["append"], "world", secs, nsecs)
     elif topic == "disturbance":
         loop.send_disturbance(values["force"], values["torque"], body_frame, secs, nsecs)
     elif topic == "rotor_fault":

@@ -32,6 +32,7 @@
 #include <hexa_msgs/AllocationStatus.h>
 #include <hexa_msgs/AttitudeSetpoint.h>
 #include <hexa_msgs/ControllerStatus.h>
+#include <hexa_msgs/FlatTrajectory.h>
 #include <hexa_msgs/InputApplied.h>
 #include <hexa_msgs/MotorCommand.h>
 #include <hexa_msgs/PlantState.h>
@@ -78,7 +79,8 @@ const std::vector<std::string> kDefaultTopics = {
     hexa_msgs::topics::kAllocationStatus, hexa_msgs::topics::kRateStatus,
     hexa_msgs::topics::kAttitudeStatus, hexa_msgs::topics::kPlantStatus,
     hexa_msgs::topics::kDisturbance, hexa_msgs::topics::kRotorFault,
-    hexa_msgs::topics::kPositionSetpoint,
+    hexa_msgs::topics::kPositionSetpoint, hexa_msgs::topics::kFlatTrajectory,
+    hexa_msgs::topics::kTrajectory,
     // what replay needs to feed inputs exactly
     hexa_msgs::topics::kInputsApplied, hexa_msgs::topics::kScenarioInfo};
 
@@ -182,6 +184,7 @@ class Recorder : public nodelet::Nodelet {
     if (base == t::kDisturbance) return subscribeAs<geometry_msgs::WrenchStamped>(i, hints);
     if (base == t::kRotorFault) return subscribeAs<hexa_msgs::RotorFault>(i, hints);
     if (base == t::kPositionSetpoint) return subscribeAs<geometry_msgs::PoseStamped>(i, hints);
+    if (base == t::kFlatTrajectory) return subscribeAs<hexa_msgs::FlatTrajectory>(i, hints);
     if (base == t::kOdom) return subscribeAs<nav_msgs::Odometry>(i, hints);
     if (base == t::kInputsApplied) return subscribeAs<hexa_msgs::InputApplied>(i, hints);
     if (base == t::kScenarioInfo) return subscribeAs<std_msgs::String>(i, hints);

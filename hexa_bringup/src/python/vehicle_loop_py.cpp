@@ -6,11 +6,13 @@
 #include <string>
 #include <vector>
 
+#include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include "hexa_sim/vehicle_loop.h"
+#include "points.h"
 
 namespace py = pybind11;
 
@@ -87,7 +89,7 @@ py::dict toDict(const hexa_sim::StepRecord& r, const std::string& body_frame) {
     d["roll"] = a.roll;
     d["pitch"] = a.pitch;
     d["yaw"] = a.yaw;
-    put(d, "euler_rate", Eigen::Vector3d::Zero().eval());
+    put(d, "euler_rate", a.euler_rate);
     d["thrust_mode"] = 1;  // THRUST_DIRECT
     d["altitude"] = a.altitude;
     d["thrust"] = a.thrust;
@@ -315,6 +317,28 @@ void bindVehicleLoop(py::module& m) {
           },
           py::arg("x"), py::arg("y"), py::arg("z"), py::arg("qz"), py::arg("qw"), py::arg("secs"),
           py::arg("nsecs"))
+      .def(
+          "send_trajectory",
+          [](PyLoop& l, const Eigen::MatrixXd& points, const std::vector<std::int64_t>& tfs_secs,
+             const std::vector<std::int64_t>& tfs_nsecs, bool append, const std::string& frame_id,
+             std::int64_t secs, std::int64_t nsecs) {
+            if (points.cols() != hexa_bringup_native::kPointColumns || tfs_secs.size() != static_cast<std::size_t>(points.rows()) ||
+                tfs_nsecs.size() != tfs_secs.size())
+              throw std::invalid_argument("points: (N, 18) rows, one time_from_start each");
+            hexa_sim::TrajectoryInput in;
+            for (Eigen::Index i = 0; i < points.rows(); ++i) {
+              in.time_from_start.push_back(stampOf(tfs_secs[i], tfs_nsecs[i]));
+              in.points.push_back(hexa_bringup_native::pointFromRow(points.row(i), 0));
+            }
+            in.append = append;
+            in.frame_id = frame_id;
+            in.stamp = stampOf(secs, nsecs);
+            l.loop().send(in);
+          },
+          py::arg("points"), py::arg("tfs_secs"), py::arg("tfs_nsecs"), py::arg("append"),
+          py::arg("frame_id"), py::arg("secs"), py::arg("nsecs"),
+          "hexa_msgs/FlatTrajectory: rows of trajectory.POINT_COLUMNS[1:] (no time), each with its "
+          "time_from_start as ros::Duration (secs, nsecs)")
       .def(
           "send_disturbance",
           [](PyLoop& l, const std::vector<double>& force, const std::vector<double>& torque,

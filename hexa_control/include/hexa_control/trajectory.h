@@ -1,7 +1,10 @@
 // References for the position controllers, after the lecture's classification (section 2):
 //   set-point control     SetpointTrajectory
 //   trajectory tracking   CircleTrajectory, MinimumJerkSegment, ConstantSpeedSegment:
-//                         p_d(t) with analytic feed-forward velocity and acceleration
+//                         p_d(t) with analytic feed-forward velocity and acceleration;
+//                         CurveTrajectory (circle, figure-8, helix): flat outputs up to snap and
+//                         yaw acceleration, the generators of the scenario player and of the
+//                         trajectory messages (flat_trajectory.h: knots, interpolation, min-snap)
 //   path following        PathFollower: a polyline p_d(gamma) whose parameter gamma (arc
 //                         length) is advanced by the vehicle's progress along the path, not by
 //                         time (a vehicle held back by wind is waited for, not chased).
@@ -23,11 +26,17 @@
 
 namespace hexa_control {
 
+// One point of a flat-output reference (world ENU). Trajectories that do not give the higher
+// derivatives leave them 0.
 struct TrajectorySample {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();      // m
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      // m/s
   Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();  // m/s^2
+  Eigen::Vector3d jerk = Eigen::Vector3d::Zero();          // m/s^3
+  Eigen::Vector3d snap = Eigen::Vector3d::Zero();          // m/s^4
   double yaw = 0.0;                                        // rad
+  double yaw_rate = 0.0;                                   // rad/s
+  double yaw_acceleration = 0.0;                           // rad/s^2
   bool valid = true;
 
   PositionReference reference() const;
@@ -56,7 +65,8 @@ class SetpointTrajectory : public Trajectory {
 // `speed` over `ramp_time` (0 = start at full speed), so the reference starts at rest:
 //   phase(t) = phase0 + w t^2 / (2 T)  (t < T),   phase0 + w (t - T/2)  (t >= T),  w = speed / r.
 // Feed-forward: v = r phase' (-sin, cos, 0), a = r phase'' (-sin, cos, 0) - r phase'^2 (cos, sin,
-// 0).
+// 0); jerk and snap by the chain rule of CurveTrajectory (the ramp's phase''' is 0, its jumps of
+// phase'' at 0 and T are not represented).
 class CircleTrajectory : public Trajectory {
  public:
   CircleTrajectory(const Eigen::Vector3d& center, double radius, double speed, double phase0,
@@ -75,6 +85,47 @@ class CircleTrajectory : public Trajectory {
   Eigen::Vector3d center_;
   double radius_, rate_, phase0_, ramp_time_, yaw_;
   double period_ = 0.0;  // s, > 0 only for withPeriod()
+};
+
+// A curve c(phase) flown with a smooth phase law and a yaw law (the generators of the scenario
+// player, hexa_bringup._native and the trajectory messages):
+//   phase(t) = phase0 + w W(t),  W' = s(t): s rises from 0 to 1 over ramp_time with the septic
+//   smoothstep 35u^4 - 84u^5 + 70u^6 - 20u^7 (its 1st-3rd derivatives vanish at both ends), stays
+//   1, and falls back to 0 over the last ramp_time; duration = turns 2 pi / w + ramp_time, so
+//   the vehicle starts and ends at rest and the reference is C4 (snap continuous);
+//   yaw(t) = yaw0 + yaw_rate W(t) (the yaw rate ramps with the same profile).
+// Curves (centre c, size a = radius or half-width, counter-clockwise for w > 0):
+//   kCircle   c + a (cos, sin, 0)
+//   kFigure8  c + a (sin(phase), sin(phase) cos(phase), 0)  (lemniscate of Gerono; peak speed
+//             sqrt(2) a w at the crossing, phase 0)
+//   kHelix    c + (a cos, a sin, climb (phase - phase0) / (2 pi))  (climb: m per turn)
+// The derivatives of p(t) = c(phase(t)) up to snap are the exact chain rule (Faa di Bruno).
+enum class CurveKind { kCircle, kFigure8, kHelix };
+
+struct CurveOptions {
+  CurveKind kind = CurveKind::kCircle;
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // m
+  double size = 1.0;                                 // m, radius / half-width (> 0)
+  double phase_rate = 1.0;                           // rad/s, w (!= 0)
+  double phase0 = 0.0;                               // rad
+  double turns = 1.0;                                // > 0
+  double ramp_time = 2.0;                            // s, >= 0 (0: full speed at once)
+  double climb = 0.0;                                // m per turn (helix)
+  double yaw0 = 0.0;                                 // rad
+  double yaw_rate = 0.0;                             // rad/s at full speed
+};
+
+class CurveTrajectory : public Trajectory {
+ public:
+  explicit CurveTrajectory(const CurveOptions& options);  // throws std::invalid_argument
+  // t < 0: the start at rest; t > duration(): the end at rest; non-finite: valid = false.
+  TrajectorySample sample(double t) const override;
+  double duration() const override { return duration_; }
+  const CurveOptions& options() const { return options_; }
+
+ private:
+  CurveOptions options_;
+  double duration_ = 0.0;
 };
 
 // Straight segment p0 -> p1 in `duration` s with the minimum-jerk profile

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <sstream>
 
 #include <hexa_model/rotation.h>
 
@@ -62,7 +63,75 @@ bool PositionStage::setTarget(const TrajectorySample& target) {
   if (active_.trajectory != "setpoint") return false;
   target_ = target;
   have_target_ = true;
+  flat_.reset();
   return true;
+}
+
+std::string PositionStage::setTrajectory(const TrajectoryCommand& command,
+                                         const PositionStageInput& state) {
+  if (active_.trajectory != "setpoint")
+    return "trajectory '" + active_.trajectory + "' is in force (dynparam set trajectory setpoint)";
+  std::string bad = checkKnots(command.knots);
+  if (!bad.empty()) return bad;
+  const double now = state.time;
+  const double start = command.start_now ? now : command.start;
+  if (!std::isfinite(start)) return "the start is not finite";
+  std::vector<FlatKnot> knots = command.knots;
+  for (FlatKnot& k : knots) k.time += start;
+  if (knots.front().time < now - kTrajectoryMaxDelay) {
+    std::ostringstream os;
+    os << "starts in the past: first point at " << knots.front().time << " s, now " << now
+       << " s";
+    return os.str();
+  }
+  if (!have_target_) {
+    target_ = SetpointTrajectory(state.position, state.yaw).sample(0.0);
+    have_target_ = true;
+  }
+  if (command.append && flat_) {
+    if (!(knots.front().time > flat_->end())) {
+      std::ostringstream os;
+      os << "append: the first point (" << knots.front().time
+         << " s) is not after the end of the trajectory in force (" << flat_->end() << " s)";
+      return os.str();
+    }
+    std::vector<FlatKnot> joined = flat_->knots();
+    // The old trajectory ends at rest in a hold; its last knot keeps its derivatives.
+    joined.insert(joined.end(), knots.begin(), knots.end());
+    knots = std::move(joined);
+  } else if (knots.front().time > now + 1e-9) {
+    TrajectorySample current = flat_ ? flat_->sample(now) : target_;
+    current.valid = true;
+    knots.insert(knots.begin(), FlatKnot{now, current});
+  }
+  bad = checkKnots(knots);
+  if (!bad.empty()) return bad;
+  flat_.emplace(std::move(knots));
+  return "";
+}
+
+Eigen::Vector3d eulerRateFeedForward(const std::string& controller, const TrajectorySample& ref,
+                                     const PositionPlantConstants& plant,
+                                     const PositionLimits& limits) {
+  constexpr double kEps = 1e-4;  // s
+  auto attitude = [&](double sign) -> Eigen::Vector2d {
+    const Eigen::Vector3d a = ref.acceleration + sign * kEps * ref.jerk;
+    const double yaw = ref.yaw + sign * kEps * ref.yaw_rate;
+    if (controller == "rotation_matrix") {
+      const RotationCommand c = RotationMatrixPositionController::fromAcceleration(
+          a, yaw, plant, limits, RotationConstruction::kLargeAngleEuler,
+          BranchSelection::kHeading, Eigen::Matrix3d::Identity());
+      return Eigen::Vector2d(c.roll, c.pitch);
+    }
+    return matrixAPsiInverse(yaw) * a.head<2>() / plant.gravity;  // the Euler laws' small angle
+  };
+  Eigen::Vector3d rate;
+  rate.head<2>() = (attitude(1.0) - attitude(-1.0)) / (2.0 * kEps);
+  rate(2) = ref.yaw_rate;
+  for (int i = 0; i < 3; ++i) {
+    rate(i) = std::clamp(rate(i), -kMaxEulerRateFeedForward, kMaxEulerRateFeedForward);
+  }
+  return rate.allFinite() ? rate : Eigen::Vector3d::Zero();
 }
 
 PositionStage::Command PositionStage::run(Laws& laws, const PositionSettings& s,
@@ -123,6 +192,7 @@ PositionStageOutput PositionStage::step(const PositionStageInput& in, double dt,
       circle_.emplace(center, active_.circle_radius, active_.circle_speed, 0.0,
                       active_.circle_ramp_time, target_.yaw);
       circle_start_ = in.time;
+      flat_.reset();
     } else {
       circle_.reset();  // hold where the circle's reference was, at rest
       target_.velocity.setZero();
@@ -133,6 +203,7 @@ PositionStageOutput PositionStage::step(const PositionStageInput& in, double dt,
     const TrajectorySample sample = circle_->sample(in.time - circle_start_);
     if (sample.valid) target_ = sample;
   }
+  if (flat_) target_ = flat_->sample(in.time);
 
   PositionMeasurement meas;
   meas.position = in.position;
@@ -163,6 +234,8 @@ PositionStageOutput PositionStage::step(const PositionStageInput& in, double dt,
   out.valid = c.valid;
   out.tilt_saturated = c.tilt_saturated;
   out.acceleration_saturated = c.acceleration_saturated;
+  if (flat_ && !c.tilt_saturated && (target_.jerk.squaredNorm() > 0.0 || target_.yaw_rate != 0.0))
+    out.euler_rate = eulerRateFeedForward(active_.controller, target_, plant_, active_.limits);
   return out;
 }
 

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <hexa_model/rotation.h>
+
 namespace hexa_control {
 namespace {
 
@@ -18,6 +20,32 @@ TrajectorySample atRest(const Eigen::Vector3d& p, double yaw, bool valid) {
   s.yaw = yaw;
   s.valid = valid;
   return s;
+}
+
+// d^k/dt^k of c(phase(t)), k = 1..4, from the curve's derivatives c[k] = d^k c / d phase^k and
+// the phase's time derivatives f[k] = d^k phase / dt^k (Faa di Bruno).
+struct CurveDerivatives {
+  Eigen::Vector3d v, a, j, s;
+};
+CurveDerivatives chainRule(const Eigen::Vector3d c[5], const double f[5]) {
+  CurveDerivatives d;
+  d.v = c[1] * f[1];
+  d.a = c[2] * f[1] * f[1] + c[1] * f[2];
+  d.j = c[3] * f[1] * f[1] * f[1] + 3.0 * c[2] * f[1] * f[2] + c[1] * f[3];
+  d.s = c[4] * f[1] * f[1] * f[1] * f[1] + 6.0 * c[3] * f[1] * f[1] * f[2] +
+        c[2] * (3.0 * f[2] * f[2] + 4.0 * f[1] * f[3]) + c[1] * f[4];
+  return d;
+}
+
+// The septic smoothstep s(u) = 35u^4 - 84u^5 + 70u^6 - 20u^7 and its integral and derivatives:
+// out[0] = int_0^u s, out[1] = s, out[2] = s', out[3] = s'', out[4] = s'''.
+void smoothstep(double u, double out[5]) {
+  const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u, u6 = u5 * u;
+  out[0] = 7.0 * u5 - 14.0 * u6 + 10.0 * u6 * u - 2.5 * u6 * u2;
+  out[1] = 35.0 * u4 - 84.0 * u5 + 70.0 * u6 - 20.0 * u6 * u;
+  out[2] = 140.0 * u3 - 420.0 * u4 + 420.0 * u5 - 140.0 * u6;
+  out[3] = 420.0 * u2 - 1680.0 * u3 + 2100.0 * u4 - 840.0 * u5;
+  out[4] = 840.0 * u - 5040.0 * u2 + 8400.0 * u3 - 4200.0 * u4;
 }
 
 }  // namespace
@@ -94,7 +122,89 @@ TrajectorySample CircleTrajectory::sample(double t) const {
   s.position = center_ + radius_ * radial;
   s.velocity = radius_ * rate * tangential;
   s.acceleration = radius_ * accel * tangential - radius_ * rate * rate * radial;
+  const Eigen::Vector3d c[5] = {Eigen::Vector3d::Zero(), radius_ * tangential,
+                                -radius_ * radial, -radius_ * tangential, radius_ * radial};
+  const double f[5] = {phase, rate, accel, 0.0, 0.0};
+  const CurveDerivatives d = chainRule(c, f);
+  s.jerk = d.j;
+  s.snap = d.s;
   s.yaw = yaw_;
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+CurveTrajectory::CurveTrajectory(const CurveOptions& o) : options_(o) {
+  require(o.center.allFinite(), "curve centre must be finite");
+  require(std::isfinite(o.size) && o.size > 0.0, "curve size must be finite and > 0");
+  require(std::isfinite(o.phase_rate) && o.phase_rate != 0.0,
+          "curve phase_rate must be finite and != 0");
+  require(std::isfinite(o.phase0) && std::isfinite(o.yaw0) && std::isfinite(o.yaw_rate) &&
+              std::isfinite(o.climb),
+          "curve phase0, climb, yaw0 and yaw_rate must be finite");
+  require(std::isfinite(o.turns) && o.turns > 0.0, "curve turns must be finite and > 0");
+  require(std::isfinite(o.ramp_time) && o.ramp_time >= 0.0, "curve ramp_time must be >= 0");
+  duration_ = o.turns * 2.0 * M_PI / std::abs(o.phase_rate) + o.ramp_time;
+}
+
+TrajectorySample CurveTrajectory::sample(double t) const {
+  const CurveOptions& o = options_;
+  const bool finite = std::isfinite(t);
+  const double tc = finite ? std::clamp(t, 0.0, duration_) : 0.0;
+  // Speed profile W (integral), s = W', s', s'', s''' (time derivatives).
+  double w[5] = {tc, 1.0, 0.0, 0.0, 0.0};
+  const double T = o.ramp_time;
+  if (T > 0.0 && tc < T) {
+    double u[5];
+    smoothstep(tc / T, u);
+    w[0] = T * u[0];
+    w[1] = u[1];
+    w[2] = u[2] / T;
+    w[3] = u[3] / (T * T);
+    w[4] = u[4] / (T * T * T);
+  } else if (T > 0.0 && tc > duration_ - T) {
+    double u[5];
+    smoothstep((duration_ - tc) / T, u);
+    w[0] = (duration_ - T) - T * u[0];
+    w[1] = u[1];
+    w[2] = -u[2] / T;
+    w[3] = u[3] / (T * T);
+    w[4] = -u[4] / (T * T * T);
+  } else if (T > 0.0) {
+    w[0] = tc - 0.5 * T;
+  }
+  double f[5];
+  for (int k = 0; k < 5; ++k) f[k] = o.phase_rate * w[k];
+  const double phase = o.phase0 + f[0];
+  const double a = o.size;
+  const double cs = std::cos(phase), sn = std::sin(phase);
+  Eigen::Vector3d c[5];
+  if (o.kind == CurveKind::kFigure8) {
+    const double c2 = std::cos(2.0 * phase), s2 = std::sin(2.0 * phase);
+    c[0] = Eigen::Vector3d(a * sn, 0.5 * a * s2, 0.0);
+    c[1] = Eigen::Vector3d(a * cs, a * c2, 0.0);
+    c[2] = Eigen::Vector3d(-a * sn, -2.0 * a * s2, 0.0);
+    c[3] = Eigen::Vector3d(-a * cs, -4.0 * a * c2, 0.0);
+    c[4] = Eigen::Vector3d(a * sn, 8.0 * a * s2, 0.0);
+  } else {
+    const double climb = o.kind == CurveKind::kHelix ? o.climb / (2.0 * M_PI) : 0.0;
+    c[0] = Eigen::Vector3d(a * cs, a * sn, climb * f[0]);
+    c[1] = Eigen::Vector3d(-a * sn, a * cs, climb);
+    c[2] = Eigen::Vector3d(-a * cs, -a * sn, 0.0);
+    c[3] = Eigen::Vector3d(a * sn, -a * cs, 0.0);
+    c[4] = Eigen::Vector3d(a * cs, a * sn, 0.0);
+  }
+  const CurveDerivatives d = chainRule(c, f);
+  TrajectorySample s;
+  s.position = o.center + c[0];
+  s.velocity = d.v;
+  s.acceleration = d.a;
+  s.jerk = d.j;
+  s.snap = d.s;
+  s.yaw = hexa_model::wrapAngle(o.yaw0 + o.yaw_rate * w[0]);
+  s.yaw_rate = o.yaw_rate * w[1];
+  s.yaw_acceleration = o.yaw_rate * w[2];
+  s.valid = finite;
   return s;
 }
 

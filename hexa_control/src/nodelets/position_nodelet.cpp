@@ -1,21 +1,17 @@
-// hexa_control/Position: position_setpoint (geometry_msgs/PoseStamped) or a trajectory + state ->
-// attitude_setpoint (roll, pitch, yaw + THRUST_DIRECT thrust, same step and stamp as the state) +
-// position_status. Thin wrapper of the lecture-11 section-2 controllers of position_control.h and
-// the references of trajectory.h (README "Nodelets").
-//
+// hexa_control/Position: position_setpoint (PoseStamped), flat_trajectory or trajectory + state ->
+// attitude_setpoint (roll, pitch, yaw, Euler-rate feed-forward + THRUST_DIRECT thrust, the state's
+// step and stamp) + position_status. Thin wrapper of position_stage.h (README "Nodelets").
 // Triggered by every fresh state (the position stage has one streamed input); the last valid
 // position setpoint is held (until the first one: the first state's position and yaw). With
 // ~trajectory circle (dynamic_reconfigure) a horizontal circle through the current reference
 // point is flown from the next step on; position setpoints are then ignored (warned) until
-// ~trajectory is set back to setpoint, which holds the circle's current point.
+// ~trajectory is set back to setpoint, which holds the circle's current point. flat_trajectory
+// and trajectory (position_inputs.h) are sampled at every step from the state's stamp.
 #include <memory>
-
-#include <hexa_model/rotation.h>
 #include <mutex>
 #include <optional>
 #include <string>
 
-#include <geometry_msgs/PoseStamped.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <boost/make_shared.hpp>
@@ -24,20 +20,15 @@
 #include <hexa_msgs/AttitudeSetpoint.h>
 #include <hexa_msgs/ControllerStatus.h>
 #include <hexa_msgs/PlantState.h>
-#include <hexa_msgs/conversions.h>
 #include <hexa_msgs/topics.h>
-#include <Eigen/Geometry>
 
 #include "hexa_control/PositionConfig.h"
-#include "hexa_control/attitude_di.h"
-#include "hexa_control/position_control.h"
 #include "hexa_control/position_stage.h"
 #include "hexa_control/ros/live_settings.h"
 #include "hexa_control/settings.h"
-#include "hexa_control/trajectory.h"
 #include "hexa_control/vehicle_model.h"
-#include "hexa_model/ros/applied_inputs.h"
 #include "nodelet_common.h"
+#include "position_inputs.h"
 
 namespace hexa_control {
 
@@ -46,6 +37,9 @@ namespace nc = nodelet_common;
 class PositionNodelet : public nodelet::Nodelet {
  private:
   using Config = hexa_control::PositionConfig;
+  using PoseMsg = geometry_msgs::PoseStamped;
+  using FlatMsg = hexa_msgs::FlatTrajectory;
+  using MultiDofMsg = trajectory_msgs::MultiDOFJointTrajectory;
 
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
@@ -56,8 +50,10 @@ class PositionNodelet : public nodelet::Nodelet {
       plant_.gravity = vehicle_.gravity;
       max_total_thrust_ = maxTotalThrust(vehicle_);
       limits_ = nc::readSetpointLimits(pnh, max_total_thrust_);
-      pnh.param("max_horizontal_setpoint", max_horizontal_, 1000.0);
-      if (!(std::isfinite(max_horizontal_) && max_horizontal_ > 0.0))
+      pnh.param("max_horizontal_setpoint", bounds_.max_horizontal, 1000.0);
+      bounds_.min_altitude = limits_.min_altitude;
+      bounds_.max_altitude = limits_.max_altitude;
+      if (!(std::isfinite(bounds_.max_horizontal) && bounds_.max_horizontal > 0.0))
         throw std::invalid_argument("~max_horizontal_setpoint must be finite and > 0 m");
       pnh.param("lockstep", lockstep_, true);
       guard_ = nc::makeStateGuard(lockstep_);
@@ -81,11 +77,11 @@ class PositionNodelet : public nodelet::Nodelet {
       std::lock_guard<std::mutex> lock(mutex_);
       stage_ = std::make_unique<PositionStage>(plant_, max_total_thrust_, initial);
     }
-    const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-    state_sub_ =
-        nh.subscribe(hexa_msgs::topics::kState, 10, &PositionNodelet::onState, this, hints);
-    setpoint_sub_ = nh.subscribe(hexa_msgs::topics::kPositionSetpoint, 10,
-                                 &PositionNodelet::onSetpoint, this, hints);
+    state_sub_ = nh.subscribe(hexa_msgs::topics::kState, 10, &PositionNodelet::onState, this,
+                              ros::TransportHints().tcpNoDelay());
+    setpoint_sub_ = subscribeInput<PoseMsg>(nh, hexa_msgs::topics::kPositionSetpoint, inputs_);
+    flat_sub_ = subscribeInput<FlatMsg>(nh, hexa_msgs::topics::kFlatTrajectory, flat_inputs_);
+    multidof_sub_ = subscribeInput<MultiDofMsg>(nh, hexa_msgs::topics::kTrajectory, multidof_);
     NODELET_INFO("hexa_control/Position: %s, controller %s, saturation %s", vehicle_.name.c_str(),
                  initial.controller.c_str(),
                  initial.limits.mode == SaturationMode::kPerAxis ? "per_axis" : "sat_gd");
@@ -96,8 +92,7 @@ class PositionNodelet : public nodelet::Nodelet {
     return withDerivedLimits(std::move(s), plant_, max_total_thrust_);
   }
 
-  // Checks a whole new set (the table already refused unknown controller, trajectory and
-  // saturation names; the library throws on invalid values).
+  // Checks a whole new set (the table refused unknown names; the library throws on bad values).
   void validate(const PositionSettings& s) const {
     if (!std::isfinite(s.bumpless_time))
       throw std::invalid_argument("bumpless_time must be finite");
@@ -109,44 +104,41 @@ class PositionNodelet : public nodelet::Nodelet {
   }
 
   // ---------------------------------------------------------------- inputs
-  std::string checkSetpoint(const geometry_msgs::PoseStamped& m, Eigen::Vector3d& p,
-                            double& yaw) const {
-    if (!m.header.frame_id.empty() && m.header.frame_id != world_frame_)
-      return "frame_id '" + m.header.frame_id + "' is not '" + world_frame_ +
-             "' (no tf lookup here)";
-    if (!hexa_msgs::allFinite(m.pose.position) || !hexa_msgs::allFinite(m.pose.orientation))
-      return "not finite";
-    p = hexa_msgs::toEigen(m.pose.position);
-    if (std::abs(p.x()) > max_horizontal_ || std::abs(p.y()) > max_horizontal_)
-      return nc::outside("|x| or |y| (m)", std::max(std::abs(p.x()), std::abs(p.y())), 0.0,
-                         max_horizontal_);
-    if (p.z() < limits_.min_altitude || p.z() > limits_.max_altitude)
-      return nc::outside("z (m)", p.z(), limits_.min_altitude, limits_.max_altitude);
-    const Eigen::Quaterniond q = hexa_msgs::toEigen(m.pose.orientation);
-    if (std::abs(q.norm() - 1.0) > 0.01)
-      return "orientation is not a unit quaternion (norm " + std::to_string(q.norm()) +
-             "); give e.g. orientation: {w: 1.0} for yaw 0";
-    yaw = hexa_model::eulerZYXFromQuaternion(q).z();
-    return "";
+  // Inputs wait for the step their stamp names; a flood drops the oldest (counted).
+  template <class Msg>
+  ros::Subscriber subscribeInput(ros::NodeHandle& nh, const char* topic,
+                                 hexa_msgs::TimedInputs<typename Msg::ConstPtr>& q) {
+    return nh.subscribe<Msg>(
+        topic, 10,
+        [this, &q](const typename Msg::ConstPtr& m) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (!nc::queueInput(q, m, guard_)) ++rejected_setpoints_;
+        },
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   }
 
-  void onSetpoint(const geometry_msgs::PoseStamped::ConstPtr& msg) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!nc::queueInput(inputs_, msg, guard_)) ++rejected_setpoints_;  // a flood: oldest dropped
+  void refuse(const char* topic, const std::string& why) {
+    ++rejected_setpoints_;
+    NODELET_WARN_THROTTLE(1.0, "%s refused (%s): holding the last valid reference (%lu refused)",
+                          topic, why.c_str(), static_cast<unsigned long>(rejected_setpoints_));
+  }
+
+  // A trajectory at the step its stamp names (under mutex_).
+  template <class Msg>
+  void applyTrajectory(const Msg& m, const char* topic, const PositionStageInput& in) {
+    TrajectoryCommand c;
+    std::string bad = nc::toCommand(m, bounds_, c);
+    if (bad.empty()) bad = stage_->setTrajectory(c, in);
+    if (!bad.empty()) return refuse(topic, bad);
+    if (!c.start_now) timing_.received(nc::stampOf(m.header.stamp));
   }
 
   // A setpoint at the step its stamp names (under mutex_).
   void applySetpoint(const geometry_msgs::PoseStamped& sp) {
     Eigen::Vector3d p;
     double yaw = 0.0;
-    const std::string bad = checkSetpoint(sp, p, yaw);
-    if (!bad.empty()) {
-      ++rejected_setpoints_;
-      NODELET_WARN_THROTTLE(
-          1.0, "position_setpoint refused (%s): holding the last valid setpoint (%lu refused)",
-          bad.c_str(), static_cast<unsigned long>(rejected_setpoints_));
-      return;
-    }
+    const std::string bad = nc::checkSetpoint(sp, bounds_, p, yaw);
+    if (!bad.empty()) return refuse("position_setpoint", bad);
     if (!stage_->setTarget(SetpointTrajectory(p, yaw).sample(0.0))) {
       NODELET_WARN_THROTTLE(1.0,
                             "position_setpoint ignored: trajectory '%s' is in force (dynparam set "
@@ -172,16 +164,23 @@ class PositionNodelet : public nodelet::Nodelet {
   // ---------------------------------------------------------------- one step (under mutex_)
   void compute(const hexa_msgs::PlantState& x) {
     const double dt = nc::acceptState(guard_, x);
-    nc::takeDueInputs(inputs_, applied_, hexa_msgs::topics::kPositionSetpoint, x,
-                      [this](const geometry_msgs::PoseStamped& sp) { applySetpoint(sp); });
-    const std::string late = nc::lateWarning(timing_, "position_setpoint", x);
-    if (!late.empty()) NODELET_WARN_THROTTLE(1.0, "%s", late.c_str());
     PositionStageInput in;
     in.time = x.header.stamp.toSec();
     in.position = hexa_msgs::toEigen(x.position);
     in.velocity = hexa_msgs::toEigen(x.velocity);
     in.yaw = x.euler.z;
     in.orientation = hexa_msgs::toEigen(x.orientation);
+    namespace tp = hexa_msgs::topics;
+    nc::takeDueInputs(inputs_, applied_, tp::kPositionSetpoint, x,
+                      [this](const PoseMsg& sp) { applySetpoint(sp); });
+    nc::takeDueInputs(flat_inputs_, applied_, tp::kFlatTrajectory, x, [&](const FlatMsg& m) {
+      applyTrajectory(m, tp::kFlatTrajectory, in);
+    });
+    nc::takeDueInputs(multidof_, applied_, tp::kTrajectory, x, [&](const MultiDofMsg& m) {
+      applyTrajectory(m, tp::kTrajectory, in);
+    });
+    const std::string late = nc::lateWarning(timing_, "position_setpoint", x);
+    if (!late.empty()) NODELET_WARN_THROTTLE(1.0, "%s", late.c_str());
     const PositionStageOutput out = stage_->step(in, dt, settings_.pending());
     if (!out.settings_error.empty())
       NODELET_ERROR("hexa_control/Position: settings not applied: %s", out.settings_error.c_str());
@@ -202,6 +201,9 @@ class PositionNodelet : public nodelet::Nodelet {
     cmd->roll = out.roll;
     cmd->pitch = out.pitch;
     cmd->yaw = out.yaw;
+    cmd->euler_rate.x = out.euler_rate.x();
+    cmd->euler_rate.y = out.euler_rate.y();
+    cmd->euler_rate.z = out.euler_rate.z();
     cmd->thrust_mode = hexa_msgs::AttitudeSetpoint::THRUST_DIRECT;
     cmd->thrust = out.thrust;
     cmd->altitude = z_ref;  // informative only (THRUST_DIRECT)
@@ -226,7 +228,7 @@ class PositionNodelet : public nodelet::Nodelet {
   PositionPlantConstants plant_;
   double max_total_thrust_ = 0.0;
   nc::SetpointLimits limits_;
-  double max_horizontal_ = 1000.0;
+  nc::PositionBounds bounds_;
   bool lockstep_ = true;
   std::string world_frame_, body_frame_;
 
@@ -234,7 +236,9 @@ class PositionNodelet : public nodelet::Nodelet {
   LiveSettings<Config, PositionSettings> settings_;
   std::unique_ptr<PositionStage> stage_;
   nc::StateGuard guard_;
-  hexa_msgs::TimedInputs<geometry_msgs::PoseStamped::ConstPtr> inputs_;  // waiting setpoints
+  hexa_msgs::TimedInputs<PoseMsg::ConstPtr> inputs_;  // waiting setpoints, trajectories
+  hexa_msgs::TimedInputs<FlatMsg::ConstPtr> flat_inputs_;
+  hexa_msgs::TimedInputs<MultiDofMsg::ConstPtr> multidof_;
   hexa_model::AppliedInputs applied_;  // and the record of the step they took effect
   hexa_msgs::AttitudeSetpoint::ConstPtr
       last_output_;  // answer of the last computed step (re-sent on a republish)
@@ -242,7 +246,7 @@ class PositionNodelet : public nodelet::Nodelet {
   std::uint64_t rejected_setpoints_ = 0;
 
   ros::Publisher attitude_pub_, status_pub_;
-  ros::Subscriber state_sub_, setpoint_sub_;
+  ros::Subscriber state_sub_, setpoint_sub_, flat_sub_, multidof_sub_;
 };
 
 }  // namespace hexa_control

@@ -9,6 +9,9 @@ constexpr const char* kState = "state";                         // hexa_msgs/Pla
 constexpr const char* kOdom = "odom";                           // nav_msgs/Odometry
 constexpr const char* kPlantStatus = "plant_status";            // hexa_msgs/PlantStatus
 constexpr const char* kPositionSetpoint = "position_setpoint";  // geometry_msgs/PoseStamped
+constexpr const char* kFlatTrajectory = "flat_trajectory";      // hexa_msgs/FlatTrajectory
+// trajectory_msgs/MultiDOFJointTrajectory (RotorS' convention)
+constexpr const char* kTrajectory = "trajectory";
 constexpr const char* kAttitudeSetpoint = "attitude_setpoint";  // hexa_msgs/AttitudeSetpoint
 constexpr const char* kRateSetpoint = "rate_setpoint";          // hexa_msgs/RateSetpoint
 constexpr const char* kTorqueThrust = "torque_thrust";          // hexa_msgs/TorqueThrust

@@ -131,6 +131,17 @@ struct PositionSetpointInput {  // geometry_msgs/PoseStamped in `world`
   // The pose the scenario player sends for (p, yaw): orientation (0, 0, sin(yaw/2), cos(yaw/2)).
   static PositionSetpointInput fromYaw(const Eigen::Vector3d& p, double yaw, Stamp stamp = {});
 };
+// hexa_msgs/FlatTrajectory: points with their time_from_start (as ros::Duration: sec, nsec), the
+// header stamp (0: starts at the step it is used at) and REPLACE / APPEND. Waits for the step its
+// stamp names like the nodelet's input (hexa_msgs::TimedInputs) and is checked as there
+// (position_inputs.h, PositionStage::setTrajectory).
+struct TrajectoryInput {
+  std::vector<Stamp> time_from_start;
+  std::vector<hexa_control::TrajectorySample> points;  // yaw rate etc. as the message's fields
+  bool append = false;
+  std::string frame_id = "world";
+  Stamp stamp;
+};
 struct DisturbanceInput {                            // geometry_msgs/WrenchStamped, body frame
   Eigen::Vector3d force = Eigen::Vector3d::Zero();   // N
   Eigen::Vector3d torque = Eigen::Vector3d::Zero();  // N m
@@ -169,6 +180,7 @@ struct StateRecord {
 };
 struct AttitudeSetpointRecord {  // position stage -> attitude stage (THRUST_DIRECT)
   double roll = 0.0, pitch = 0.0, yaw = 0.0, thrust = 0.0, altitude = 0.0;
+  Eigen::Vector3d euler_rate = Eigen::Vector3d::Zero();  // rad/s, feed-forward (trajectories)
   // Not in the message: the position controller's saturation flags of this step.
   bool tilt_saturated = false, acceleration_saturated = false;
 };
@@ -231,6 +243,7 @@ class VehicleLoop {
   void send(const RateSetpointInput& in);
   void send(const AttitudeSetpointInput& in);
   void send(const PositionSetpointInput& in);
+  void send(const TrajectoryInput& in);
   void send(const DisturbanceInput& in);
   void send(const RotorFaultInput& in);
   // A whole reference for the position stage (position, velocity, acceleration, yaw), held like a

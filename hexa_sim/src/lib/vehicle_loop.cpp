@@ -275,6 +275,7 @@ struct VehicleLoop::Chain {
   hexa_msgs::SetpointTiming position_timing;
   std::uint64_t position_rejected = 0;
   std::optional<hc::PositionSettings> position_pending;
+  hexa_msgs::TimedInputs<TrajectoryInput> trajectories;  // waiting for their step
 
   std::unique_ptr<hc::AttitudeStage> attitude;
   hexa_msgs::StateGuard attitude_guard;
@@ -325,6 +326,29 @@ struct VehicleLoop::Chain {
     f.rotor_speeds = s.rotor_speeds;
     f.throttle = with_throttle ? plant->throttle() : Eigen::VectorXd();
     f.on_ground = s.on_ground;
+  }
+
+  // position_nodelet.cpp applyTrajectory (position_inputs.h toCommand): refused ones counted.
+  void applyTrajectory(const TrajectoryInput& m, const hc::PositionStageInput& in) {
+    const bool ok_frame = m.frame_id.empty() || m.frame_id == "world";
+    bool ok = ok_frame && m.time_from_start.size() == m.points.size();
+    hc::TrajectoryCommand cmd;
+    cmd.start_now = m.stamp.isZero();
+    cmd.start = m.stamp.toSec();
+    cmd.append = m.append;
+    for (std::size_t i = 0; ok && i < m.points.size(); ++i) {
+      const Eigen::Vector3d& p = m.points[i].position;
+      if (p.allFinite() &&
+          (std::abs(p.x()) > limits.max_horizontal || std::abs(p.y()) > limits.max_horizontal ||
+           p.z() < limits.min_altitude || p.z() > limits.max_altitude))
+        ok = false;
+      cmd.knots.push_back({m.time_from_start[i].toSec(), m.points[i]});
+    }
+    if (!ok || !position->setTrajectory(cmd, in).empty()) {
+      ++position_rejected;
+      return;
+    }
+    if (!cmd.start_now) position_timing.received(m.stamp);
   }
 
   // The plant nodelet's admit(): applied now (stamp not ahead), queued, or refused.
@@ -491,6 +515,13 @@ void VehicleLoop::send(const PositionSetpointInput& in) {
   c.position_timing.received(in.stamp);
 }
 
+void VehicleLoop::send(const TrajectoryInput& in) {
+  Chain& c = *chain_;
+  if (config_.mode != ControlMode::kPosition)
+    throw std::invalid_argument("flat_trajectory: only mode position listens to it");
+  if (!c.trajectories.push(in.stamp, in, c.position_guard.lastStamp())) ++c.position_rejected;
+}
+
 void VehicleLoop::sendPositionReference(const hexa_control::TrajectorySample& reference) {
   Chain& c = *chain_;
   if (!c.position) throw std::invalid_argument("only mode position has a position stage");
@@ -570,12 +601,14 @@ void VehicleLoop::computeStep() {
     in.velocity = xs.velocity;
     in.yaw = xs.euler.z();
     in.orientation = xs.orientation;
+    for (const auto& due : c.trajectories.take(x.stamp)) c.applyTrajectory(due.input, in);
     const hc::PositionStageOutput out = c.position->step(in, dt, c.position_pending);
     AttitudeSetpointRecord sp{out.roll,
                               out.pitch,
                               out.yaw,
                               out.thrust,
                               out.reference.position.z(),
+                              out.euler_rate,
                               out.tilt_saturated,
                               out.acceleration_saturated};
     r.attitude_setpoint = sp;
@@ -591,6 +624,7 @@ void VehicleLoop::computeStep() {
     a.roll = sp.roll;
     a.pitch = sp.pitch;
     a.yaw = sp.yaw;
+    a.euler_rate = sp.euler_rate;
     a.direct_thrust = true;
     a.thrust = sp.thrust;
     a.altitude = sp.altitude;
