@@ -56,6 +56,7 @@ class Run:
         self.y = {}            # axis -> measured (rad/s, rad, m)
         self.cmd = {}          # axis -> command in force at that step (NaN where unknown)
         self.rotor_speeds = None
+        self.tracking_metrics = None  # position mode: hexa_bringup.tracking.metrics
         self.saturated = None  # bool per step (any axis or rotor saturated), None if not recorded
         self.v_ad = None       # (N, 3) adaptive vector, None if not recorded
         self.sources = {}      # where each command came from
@@ -453,6 +454,7 @@ def tracking_report(run, out_dir, plots):
     run.reference = track["reference"]
     run.tracking = tracking.errors(run.position, run.yaw_measured, run.reference)
     run.tracking_metrics = tracking.metrics(run.tracking)
+    run.tracking_refused = track["refused"]
     tracking.print_metrics(run.label, run.tracking_metrics, sys.stdout)
     if track["refused"]:
         sys.stdout.write("%s: %d recorded position inputs were refused by the stage\n"
@@ -497,6 +499,15 @@ def main(argv=None):
     if len(labels) != len(bags):
         p.error("--labels needs one label per bag")
     runs = [load_run(b, a.ns, l, a.whole_bag) for b, l in zip(bags, labels)]
+    # Position mode: tracking errors against the stage's reference; the step table and the
+    # attitude figure only when asked for (--figure), its commands vary continuously.
+    tracked = False
+    for run in runs:
+        for f in tracking_report(run, a.out, not a.no_plots):
+            sys.stdout.write("wrote %s\n" % f)
+        tracked = tracked or run.tracking_metrics is not None
+    if tracked and a.figure == "auto":
+        return 0
     figure, _ = figure_axes(runs[0], a.figure)
     rows = []
     for run in runs:
@@ -509,10 +520,6 @@ def main(argv=None):
         sys.stdout.write("%s: %d steps, %.3f s sim, commands from %s\n" % (
             run.label, len(run.t), run.t[-1] - run.t[0],
             ", ".join("%s: %s" % kv for kv in sorted(run.sources.items())) or "nowhere (no command recorded)"))
-    for run in runs:
-        track = tracking_report(run, a.out, not a.no_plots)
-        for f in track:
-            sys.stdout.write("wrote %s\n" % f)
     if not rows:
         sys.stdout.write("no setpoint step found\n")
     else:

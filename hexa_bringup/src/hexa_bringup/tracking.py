@@ -101,27 +101,39 @@ def errors(positions, yaws, reference):
             "cross": np.where(moving, cross, np.nan), "yaw_deg": yaw, "moving": moving}
 
 
+KEYS = ("3d", "horizontal", "vertical", "along", "cross", "yaw_deg")
+UNITS = {"3d": "m", "horizontal": "m", "vertical": "m", "along": "m", "cross": "m",
+         "yaw_deg": "deg"}
+
+
+def _rms_max(x):
+    x = np.asarray(x, float)
+    x = x[np.isfinite(x)]
+    if not x.size:
+        return math.nan, math.nan
+    return float(np.sqrt(np.mean(x * x))), float(np.max(np.abs(x)))
+
+
 def metrics(err):
-    """RMS and maximum |.| of every error signal (NaN-free samples), and the moving fraction."""
-    out = {}
-    for key in ("3d", "horizontal", "vertical", "along", "cross", "yaw_deg"):
-        x = np.asarray(err[key], float)
-        x = x[np.isfinite(x)]
-        out[key] = (float(np.sqrt(np.mean(x * x))) if x.size else math.nan,
-                    float(np.max(np.abs(x))) if x.size else math.nan)
-    out["moving_steps"] = int(np.count_nonzero(err["moving"]))
+    """{key: (rms, max) over every step}, {"moving": {key: (rms, max)} over the steps where the
+    reference moves}, and the number of those steps."""
+    moving = np.asarray(err["moving"], bool)
+    out = {k: _rms_max(err[k]) for k in KEYS}
+    out["moving"] = {k: _rms_max(np.asarray(err[k], float)[moving]) for k in KEYS}
+    out["moving_steps"] = int(np.count_nonzero(moving))
     return out
 
 
 def print_metrics(label, m, out):
-    units = {"3d": "m", "horizontal": "m", "vertical": "m", "along": "m", "cross": "m",
-             "yaw_deg": "deg"}
-    out.write("%s: tracking errors (measured - reference), %d steps with the reference moving\n"
-              % (label, m["moving_steps"]))
-    out.write("  %-12s %12s %12s\n" % ("error", "rms", "max"))
-    for key in ("3d", "horizontal", "vertical", "along", "cross", "yaw_deg"):
+    out.write("%s: tracking errors (measured - reference); 'moving': the %d steps where the "
+              "reference moves faster than %g m/s\n" % (label, m["moving_steps"], MIN_SPEED))
+    out.write("  %-12s %12s %12s %12s %12s\n" % ("error", "rms", "max", "rms moving",
+                                                  "max moving"))
+    for key in KEYS:
         rms, mx = m[key]
-        out.write("  %-12s %12.5f %12.5f %s\n" % (key, rms, mx, units[key]))
+        rms_m, max_m = m["moving"][key]
+        out.write("  %-12s %12.5f %12.5f %12.5f %12.5f %s\n" % (key, rms, mx, rms_m, max_m,
+                                                                 UNITS[key]))
 
 
 def plot(label, t, positions, reference, err, saturated, out_dir):

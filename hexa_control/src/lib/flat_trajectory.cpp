@@ -105,20 +105,22 @@ FlatTrajectory::FlatTrajectory(std::vector<FlatKnot> knots) : knots_(std::move(k
     const double h = knots_[i + 1].time - knots_[i].time;
     const double h2 = h * h, h3 = h2 * h, h4 = h3 * h;
     Eigen::Matrix<double, 10, 3> rhs;
-    rhs.row(0) = a.position.transpose();
+    // Relative to the segment's first point: no cancellation of the absolute position in the
+    // higher derivatives (the coefficients are of the size of the segment's motion).
+    rhs.row(0).setZero();
     rhs.row(1) = h * a.velocity.transpose();
     rhs.row(2) = h2 * a.acceleration.transpose();
     rhs.row(3) = h3 * a.jerk.transpose();
     rhs.row(4) = h4 * a.snap.transpose();
-    rhs.row(5) = b.position.transpose();
+    rhs.row(5) = (b.position - a.position).transpose();
     rhs.row(6) = h * b.velocity.transpose();
     rhs.row(7) = h2 * b.acceleration.transpose();
     rhs.row(8) = h3 * b.jerk.transpose();
     rhs.row(9) = h4 * b.snap.transpose();
     position_coefficients_.push_back(positionBasis() * rhs);
     Eigen::Matrix<double, 6, 1> yaw;
-    yaw << a.yaw, h * a.yaw_rate, h2 * a.yaw_acceleration,
-        a.yaw + hexa_model::wrapAngle(b.yaw - a.yaw), h * b.yaw_rate, h2 * b.yaw_acceleration;
+    yaw << 0.0, h * a.yaw_rate, h2 * a.yaw_acceleration, hexa_model::wrapAngle(b.yaw - a.yaw),
+        h * b.yaw_rate, h2 * b.yaw_acceleration;
     yaw_coefficients_.push_back(yawBasis() * yaw);
   }
 }
@@ -145,12 +147,12 @@ TrajectorySample FlatTrajectory::sample(double t) const {
   }
   const Eigen::Matrix<double, 6, 1>& y = yaw_coefficients_[i];
   TrajectorySample s;
-  s.position = d[0];
+  s.position = knots_[i].point.position + d[0];
   s.velocity = d[1];
   s.acceleration = d[2];
   s.jerk = d[3];
   s.snap = d[4];
-  s.yaw = hexa_model::wrapAngle(polyDerivative(y, 0, u));
+  s.yaw = hexa_model::wrapAngle(knots_[i].point.yaw + polyDerivative(y, 0, u));
   s.yaw_rate = polyDerivative(y, 1, u) / h;
   s.yaw_acceleration = polyDerivative(y, 2, u) / (h * h);
   return s;
@@ -205,11 +207,12 @@ void MinimumSnap::solve() {
       a(r, 8 * i + p) += sign * falling(p, k) * std::pow(u, p - k) * scale;
     }
   };
+  // Each segment relative to its first waypoint (no cancellation of absolute positions).
   for (int i = 0; i < m; ++i) {
     derivativeRow(row, i, 0, 0.0, 1.0);
-    b.row(row++) = waypoints_[i].transpose();
+    b.row(row++).setZero();
     derivativeRow(row, i, 0, 1.0, 1.0);
-    b.row(row++) = waypoints_[i + 1].transpose();
+    b.row(row++) = (waypoints_[i + 1] - waypoints_[i]).transpose();
   }
   for (int k = 1; k <= 3; ++k) {
     derivativeRow(row++, 0, k, 0.0, 1.0);
@@ -252,7 +255,7 @@ TrajectorySample MinimumSnap::sample(double t) const {
     scale *= h;
   }
   TrajectorySample s;
-  s.position = d[0];
+  s.position = waypoints_[i] + d[0];
   s.velocity = d[1];
   s.acceleration = d[2];
   s.jerk = d[3];

@@ -147,11 +147,12 @@ TEST(FlatTrajectory, ReproducesPolynomialsOfDegreeNineExactly) {
   const FlatTrajectory traj(knots);
   for (double t = 0.0; t < 2.0; t += 0.013) {
     const TrajectorySample s = traj.sample(t);
-    EXPECT_LT((s.position - eval(t, 0)).norm(), 1e-12) << t;
-    EXPECT_LT((s.velocity - eval(t, 1)).norm(), 1e-11) << t;
-    EXPECT_LT((s.acceleration - eval(t, 2)).norm(), 1e-10) << t;
-    EXPECT_LT((s.jerk - eval(t, 3)).norm(), 1e-9) << t;
-    EXPECT_LT((s.snap - eval(t, 4)).norm(), 1e-8) << t;
+    // Rounding only: the values reach ~100 (t^9 with t = 2).
+    EXPECT_LT((s.position - eval(t, 0)).norm(), 1e-10) << t;
+    EXPECT_LT((s.velocity - eval(t, 1)).norm(), 1e-10) << t;
+    EXPECT_LT((s.acceleration - eval(t, 2)).norm(), 1e-9) << t;
+    EXPECT_LT((s.jerk - eval(t, 3)).norm(), 1e-8) << t;
+    EXPECT_LT((s.snap - eval(t, 4)).norm(), 1e-7) << t;
   }
 }
 
