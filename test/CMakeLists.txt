@@ -51,6 +51,19 @@ if(CATKIN_ENABLE_TESTING)
     "test_scenario:=golden_position mode:=position airframe:=quad_x controller:=pid"
     "test_scenario:=user_input mode:=attitude user_input:=true real_time_factor:=1"
     "scenario:=paper_fig8 mode:=rate lockstep_timeout:=0.0002")
+  # Trajectory tracking (issue 11): bounds = measured + margin (test/README.md).
+  set(HEXA_TRACKING_CASES
+    "scenario:=circle airframe:=hexa_x_paper max_rms:=0.010 max_error:=0.012"
+    "scenario:=circle airframe:=hexa_plus_lecture max_rms:=0.017 max_error:=0.020"
+    "scenario:=circle airframe:=quad_x max_rms:=0.018 max_error:=0.021"
+    "scenario:=figure8 airframe:=hexa_x_paper max_rms:=0.036 max_error:=0.052"
+    "scenario:=minsnap airframe:=hexa_x_paper max_rms:=0.040 max_error:=0.075"
+    "scenario:=helix airframe:=hexa_x_paper max_rms:=0.016 max_error:=0.019 max_yaw_deg:=0.4")
+  foreach(tracking_case ${HEXA_TRACKING_CASES})
+    separate_arguments(tracking_args UNIX_COMMAND "${tracking_case}")
+    add_rostest(launch_args/trajectory_tracking.test ARGS ${tracking_args})
+  endforeach()
+
   foreach(replay_case ${HEXA_REPLAY_CASES})
     separate_arguments(replay_args UNIX_COMMAND "${replay_case}")
     add_rostest(launch_args/replay_scenario.test ARGS ${replay_args})

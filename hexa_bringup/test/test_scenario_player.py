@@ -237,6 +237,77 @@ class HeldSetpoints(RefusalAsserts, unittest.TestCase):
                            "position_setpoint generator")
 
 
+    def test_flat_trajectory_events(self):
+        sc = core.parse(events_text(
+            "{time: 1, topic: flat_trajectory, trajectory: {type: circle, center: [-1, 0, 1], "
+            "radius: 1, speed: 0.5, turns: 1, ramp_time: 1, sample_rate: 20, lead_in: 0.5, "
+            "yaw_deg: 90}}",
+            "{time: 30, topic: flat_trajectory, trajectory: {type: minimum_snap, mode: append, "
+            "waypoints: [[0, 0, 1], [2, 0, 1], [2, 2, 1]], max_speed: 1, max_acceleration: 1}}",
+            mode="position"))
+        self.assertEqual(len(sc.events), 2)  # one message each
+        c = sc.events[0].values
+        self.assertEqual((c["type"], c["append"]), ("circle", False))
+        k = c["knots"]
+        self.assertEqual(k.shape[1], 19)
+        self.assertAlmostEqual(k[0, 0], 0.5)  # lead_in shifts every point
+        self.assertAlmostEqual(k[1, 0] - k[0, 0], 0.05)
+        self.assertAlmostEqual(k[-1, 0], 0.5 + 2 * math.pi / 0.5 + 1.0)
+        self.assertLess(abs(k[0, 1]) + abs(k[0, 2]), 1e-12)  # starts at center + (r, 0)
+        self.assertAlmostEqual(k[0, 16], 90 * DEG)
+        self.assertTrue(sc.events[1].values["append"])
+        # The message: one FlatTrajectory, times as rospy.Duration, fields in order.
+        m = core.to_message("flat_trajectory", c, __import__("rospy").Time(1, 0), "base_link")
+        self.assertEqual(len(m.points), len(k))
+        self.assertEqual(m.header.frame_id, "world")
+        self.assertAlmostEqual(m.points[5].time_from_start.to_sec(), k[5, 0], places=9)
+        self.assertEqual(m.points[5].velocity.y, k[5, 5])
+        self.assertEqual(m.points[5].snap.x, k[5, 13])
+        self.assertIn("circle trajectory", core.describe_event(sc.events[0]))
+        # Refusals.
+        self.assertRefused(events_text("{time: 1, topic: flat_trajectory, trajectory: "
+                                       "{type: square}}"), "unknown trajectory type 'square'")
+        self.assertRefused(events_text("{time: 1, topic: flat_trajectory, trajectory: "
+                                       "{type: circle, center: [0, 0, 1], radius: 1, speed: 1}}"),
+                           "needs 'turns'")
+        self.assertRefused(events_text("{time: 1, topic: flat_trajectory, trajectory: "
+                                       "{type: circle, center: [0, 0, 1], radius: 1, speed: 1, "
+                                       "turns: 1, radiuss: 2}}"), "unknown key 'radiuss'")
+        self.assertRefused(events_text("{time: 1, topic: flat_trajectory, x: 1}"),
+                           "takes a 'trajectory' map")
+        self.assertRefused(events_text("{time: 1, topic: position_setpoint, trajectory: {}}"),
+                           "belongs to topic flat_trajectory")
+        self.assertRefused(events_text("{time: 1, topic: flat_trajectory, trajectory: "
+                                       "{type: minimum_snap, waypoints: [[0, 0, 1]], "
+                                       "max_speed: 1, max_acceleration: 1}}"),
+                           "at least 2")
+        self.assertRefused(events_text("{time: 1, topic: flat_trajectory, trajectory: "
+                                       "{type: figure8, center: [0, 0, 1], size: 1, "
+                                       "peak_speed: -1, turns: 1}}"), "'peak_speed' must be > 0")
+        self.assertRefused(events_text("{time: 1, topic: flat_trajectory, trajectory: "
+                                       "{type: helix, center: [0, 0, 1], radius: 1, speed: 1, "
+                                       "climb: 1, turns: 1, ramp_time: -1}}"), "ramp_time")
+        with self.assertRaises(core.ScenarioError):
+            core.parse(events_text("{time: 1, topic: flat_trajectory, trajectory: {type: circle, "
+                                   "center: [0, 0, 1], radius: 1, speed: 1, turns: 1}}"),
+                       "x.yaml").check_mode("attitude")
+
+    def test_infeasible_trajectory_is_refused_before_flight(self):
+        ok = core.parse(events_text(
+            "{time: 1, topic: flat_trajectory, trajectory: {type: figure8, center: [0, 0, 1], "
+            "size: 4, peak_speed: 3, turns: 1}}"), "x.yaml")
+        lines = []
+        ok.check_feasibility("hexa_x_paper", lines.append)
+        self.assertEqual(len(lines), 1)
+        self.assertIn("tilt", lines[0])
+        fast = core.parse(events_text(
+            "{time: 1, topic: flat_trajectory, trajectory: {type: figure8, center: [0, 0, 1], "
+            "size: 1, peak_speed: 6, turns: 1}}"), "x.yaml")
+        with self.assertRaises(core.ScenarioError) as cm:
+            fast.check_feasibility("hexa_x_paper")
+        self.assertIn("exceeds the vehicle's limits: tilt", str(cm.exception))
+
+
 class SimTimeSchedule(unittest.TestCase):
     def play(self, text, start=0.0, step=0.001):
         sc = core.parse(text)

@@ -104,6 +104,7 @@ class TrajectoryBadInput(unittest.TestCase):
         hover = (0.0, 0.0, z0)
         up = (0.0, 0.0, z0 + 0.3)
         nan, inf = float("nan"), float("inf")
+        self.assertTrue(v.wait_sim_time(v.t0 + 1.0, 120))  # a start 0.5 s ago is a valid time
         now = v.latest().header.stamp
         cases = [
             ("flat: time_from_start not increasing", pf, flat([(0.0, hover), (1.0, up), (1.0, up)])),
@@ -128,9 +129,9 @@ class TrajectoryBadInput(unittest.TestCase):
             self.assertEqual(self.rejected(), before + 1, what + ": counted once")
             with self.lock:
                 self.assertEqual(self.z_ref, z0, what + ": the reference moved")
-        with self.lock:
-            flat_warned = any("flat_trajectory refused" in w for w in self.warnings)
-        self.assertTrue(flat_warned or self.warnings, "no refusal warning on /rosout")
+        with self.lock:  # throttled (1 s): at least the first refusal is warned about
+            self.assertTrue(any("trajectory refused" in w for w in self.warnings),
+                            "no refusal warning on /rosout: %s" % self.warnings)
         # A valid trajectory is accepted (the altitude reference climbs), nothing counted.
         before = self.rejected()
         pf.publish(flat([(0.0, hover), (2.0, up)]))

@@ -63,6 +63,24 @@ class TrajectoryTracking(unittest.TestCase):
         self.assertFalse(run.saturated is not None and run.saturated.any(),
                          "the allocation saturated")
 
+        # The in-process VehicleLoop flies the same run bit for bit (the trajectory message is
+        # sampled from the state's stamp in both).
+        from hexa_bringup import scenario as core, vehicle_loop
+        import numpy as np
+        params = {"mode": "position", "airframe": rospy.get_param("~airframe"),
+                  "controller": rospy.get_param("~controller")}
+        rows, _ = vehicle_loop.fly_trace(core.load(info["file"]), params, last_step=last)
+        states = sc.read_states(bag)
+        self.assertEqual(list(states.step), list(range(int(states.step[0]), last + 1)))
+        loop = rows[states.step]
+        for name, a, b in (("position", loop[:, 1:4], states.pos),
+                           ("euler", loop[:, 4:7], states.euler)):
+            differ = np.nonzero(np.any(a != b, axis=1))[0]
+            self.assertEqual(len(differ), 0, "%s differs from the loop's from step %s (max %g)" % (
+                name, states.step[differ[0]] if len(differ) else None,
+                float(np.max(np.abs(a - b)))))
+        print("[ MEASURED ] loop vs graph: %d states bit-identical" % len(states.step))
+
 
 if __name__ == "__main__":
     rospy.init_node("test_trajectory_tracking")
