@@ -49,6 +49,7 @@ if(CATKIN_ENABLE_TESTING)
     "test_scenario:=pace mode:=attitude"
     "test_scenario:=golden_rate mode:=rate airframe:=hexa_plus_lecture"
     "test_scenario:=golden_position mode:=position airframe:=quad_x controller:=pid"
+    "scenario:=circle mode:=position"
     "test_scenario:=user_input mode:=attitude user_input:=true real_time_factor:=1"
     "scenario:=paper_fig8 mode:=rate lockstep_timeout:=0.0002")
   # Trajectory tracking (issue 11): bounds = measured + margin (test/README.md).

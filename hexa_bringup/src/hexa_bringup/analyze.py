@@ -440,6 +440,18 @@ def check_steps(path, out=sys.stdout):
     return ok
 
 
+def describe_run(run):
+    """The scenario, window and command sources of a run (one line each)."""
+    if run.scenario:
+        sys.stdout.write("%s: scenario %s (%s mode), %s\n" % (
+            run.label, run.scenario.get("scenario"), run.scenario.get("mode"),
+            "whole bag (--whole-bag)" if run.window is None else "steps %d..%s of the scenario's window" % (
+                run.window[0], "end of the bag" if run.window[1] is None else run.window[1])))
+    sys.stdout.write("%s: %d steps, %.3f s sim, commands from %s\n" % (
+        run.label, len(run.t), run.t[-1] - run.t[0],
+        ", ".join("%s: %s" % kv for kv in sorted(run.sources.items())) or "nowhere (no command recorded)"))
+
+
 def tracking_report(run, out_dir, plots):
     """Position mode: the tracking errors against the reference the position stage flew
     (hexa_bringup.tracking), printed, and the top-view and error plots. Returns the files."""
@@ -503,6 +515,7 @@ def main(argv=None):
     # attitude figure only when asked for (--figure), its commands vary continuously.
     tracked = False
     for run in runs:
+        describe_run(run)
         for f in tracking_report(run, a.out, not a.no_plots):
             sys.stdout.write("wrote %s\n" % f)
         tracked = tracked or run.tracking_metrics is not None
@@ -512,14 +525,6 @@ def main(argv=None):
     rows = []
     for run in runs:
         rows += step_table(run, figure, a.settling_band, a.ss_window, a.min_hold)[1]
-        if run.scenario:
-            sys.stdout.write("%s: scenario %s (%s mode), %s\n" % (
-                run.label, run.scenario.get("scenario"), run.scenario.get("mode"),
-                "whole bag (--whole-bag)" if run.window is None else "steps %d..%s of the scenario's window" % (
-                    run.window[0], "end of the bag" if run.window[1] is None else run.window[1])))
-        sys.stdout.write("%s: %d steps, %.3f s sim, commands from %s\n" % (
-            run.label, len(run.t), run.t[-1] - run.t[0],
-            ", ".join("%s: %s" % kv for kv in sorted(run.sources.items())) or "nowhere (no command recorded)"))
     if not rows:
         sys.stdout.write("no setpoint step found\n")
     else:
