@@ -6,8 +6,8 @@ Each bad message (hexa_msgs/FlatTrajectory on flat_trajectory, trajectory_msgs/
 MultiDOFJointTrajectory on trajectory) must raise position_status.rejected_setpoints by exactly
 one (the test waits for that status, no sleep), leave the reference in force (the altitude
 reference attitude_setpoint.altitude stays at the hover's), and be warned about on /rosout. A
-valid trajectory is then accepted (the altitude reference moves, nothing counted) and an append
-that does not start after it is refused. Cases: time_from_start not increasing, NaN, Inf, no
+valid trajectory is then accepted (the altitude reference moves, nothing counted), an append
+that does not start after it is refused, and a valid MultiDOFJointTrajectory replaces it. Cases: time_from_start not increasing, NaN, Inf, no
 point, frame other than world, a start in the past, an unknown mode (flat); array lengths that do
 not match (transforms, velocities), a NaN quaternion, not increasing, no point, another frame
 (MultiDOF).
@@ -141,6 +141,11 @@ class TrajectoryBadInput(unittest.TestCase):
         pf.publish(flat([(0.0, up), (1.0, hover)], mode=FlatTrajectory.APPEND))
         self.wait(lambda: self.status.rejected_setpoints >= before + 1, "the bad append")
         self.assertEqual(self.rejected(), before + 1)
+        # A valid MultiDOFJointTrajectory replaces it: the altitude reference comes back down.
+        before = self.rejected()
+        pm.publish(multidof([(0.0, up), (2.0, hover)], velocities=1))
+        self.wait(lambda: self.z_ref < z0 + 0.05, "the valid MultiDOF trajectory to take effect")
+        self.assertEqual(self.rejected(), before)
         print("[ MEASURED ] %d refusal cases counted one each; %d warnings on /rosout"
               % (len(cases) + 1, len(self.warnings)))
 
