@@ -322,7 +322,8 @@ void bindVehicleLoop(py::module& m) {
           [](PyLoop& l, const Eigen::MatrixXd& points, const std::vector<std::int64_t>& tfs_secs,
              const std::vector<std::int64_t>& tfs_nsecs, bool append, const std::string& frame_id,
              std::int64_t secs, std::int64_t nsecs) {
-            if (points.cols() != hexa_bringup_native::kPointColumns || tfs_secs.size() != static_cast<std::size_t>(points.rows()) ||
+            if (points.cols() != hexa_bringup_native::kPointColumns ||
+                tfs_secs.size() != static_cast<std::size_t>(points.rows()) ||
                 tfs_nsecs.size() != tfs_secs.size())
               throw std::invalid_argument("points: (N, 18) rows, one time_from_start each");
             hexa_sim::TrajectoryInput in;

@@ -68,10 +68,10 @@ class FlatTrajectory : public Trajectory {
 // and acceleration stay within the limits (scaling time by k divides speed by k, acceleration by
 // k^2: the shape does not change).
 struct MinimumSnapOptions {
-  double max_speed = 2.0;          // m/s (> 0)
-  double max_acceleration = 2.0;   // m/s^2 (> 0)
-  double min_segment_time = 0.5;   // s (> 0)
-  double yaw = 0.0;                // rad, held
+  double max_speed = 2.0;         // m/s (> 0)
+  double max_acceleration = 2.0;  // m/s^2 (> 0)
+  double min_segment_time = 0.5;  // s (> 0)
+  double yaw = 0.0;               // rad, held
 };
 
 class MinimumSnap : public Trajectory {
@@ -96,8 +96,7 @@ class MinimumSnap : public Trajectory {
 // The trajectory's samples at t = 0, dt, 2 dt, ... and at its end (t = duration, finite), as knots
 // with times from its start. Throws std::invalid_argument for dt <= 0 or an infinite duration
 // (give `until` then: the samples run to min(duration, until)).
-std::vector<FlatKnot> sampleKnots(const Trajectory& trajectory, double dt,
-                                  double until = 1e300);
+std::vector<FlatKnot> sampleKnots(const Trajectory& trajectory, double dt, double until = 1e300);
 
 // What the reference demands of the vehicle, with the thrust m |a + g e3| along the tilted axis.
 struct FeasibilityLimits {

@@ -46,12 +46,12 @@ struct PositionStageInput {
 };
 
 struct PositionStageOutput {
-  double roll = 0.0, pitch = 0.0;  // rad, clamped to the tilt limit
-  double yaw = 0.0;                // rad, wrapped to (-pi, pi]
-  double thrust = 0.0;             // N, within [thrust_min, thrust_max]
+  double roll = 0.0, pitch = 0.0;                        // rad, clamped to the tilt limit
+  double yaw = 0.0;                                      // rad, wrapped to (-pi, pi]
+  double thrust = 0.0;                                   // N, within [thrust_min, thrust_max]
   Eigen::Vector3d euler_rate = Eigen::Vector3d::Zero();  // rad/s, feed-forward (trajectories)
-  PositionReference reference;     // the reference flown at this step
-  bool valid = true;               // false: the controller returned its safe command
+  PositionReference reference;                           // the reference flown at this step
+  bool valid = true;  // false: the controller returned its safe command
   bool tilt_saturated = false;
   bool acceleration_saturated = false;  // rotation_matrix: the horizontal acceleration limit
   bool replaced_nonfinite = false;      // the output was not finite: level hover instead
@@ -61,15 +61,15 @@ struct PositionStageOutput {
 // A trajectory input (hexa_msgs/FlatTrajectory or trajectory_msgs/MultiDOFJointTrajectory once its
 // message checks passed): knots whose times are from `start`.
 struct TrajectoryCommand {
-  double start = 0.0;       // s, sim time of time_from_start 0 (the header stamp)
-  bool start_now = false;   // unstamped: time_from_start 0 is the step it is used at
-  bool append = false;      // false: replaces the reference from now; true: after the last knot
+  double start = 0.0;      // s, sim time of time_from_start 0 (the header stamp)
+  bool start_now = false;  // unstamped: time_from_start 0 is the step it is used at
+  bool append = false;     // false: replaces the reference from now; true: after the last knot
   std::vector<FlatKnot> knots;
 };
 
 // A trajectory whose first point lies more than this before the step it is used at is refused
 // ("starts in the past"); a later start within it is sampled where it has got to.
-constexpr double kTrajectoryMaxDelay = 0.05;  // s
+constexpr double kTrajectoryMaxDelay = 0.05;      // s
 constexpr double kMaxEulerRateFeedForward = 5.0;  // rad/s (attitude setpoints refuse > 10)
 
 class PositionStage {

@@ -50,7 +50,8 @@ const Eigen::Matrix<double, 6, 6>& yawBasis() {
 template <class Vec>
 double polyDerivative(const Vec& c, int k, double u) {
   double value = 0.0;
-  for (int n = static_cast<int>(c.size()) - 1; n >= k; --n) value = value * u + c(n) * falling(n, k);
+  for (int n = static_cast<int>(c.size()) - 1; n >= k; --n)
+    value = value * u + c(n) * falling(n, k);
   return value;
 }
 
@@ -175,9 +176,9 @@ MinimumSnap::MinimumSnap(const std::vector<Eigen::Vector3d>& waypoints,
     if (i > 0) {
       const double d = (waypoints[i] - waypoints[i - 1]).norm();
       require(d > 1e-6, "two consecutive waypoints are equal");
-      segment_times_.push_back(std::max({d / options.max_speed,
-                                         2.0 * std::sqrt(d / options.max_acceleration),
-                                         options.min_segment_time}));
+      segment_times_.push_back(
+          std::max({d / options.max_speed, 2.0 * std::sqrt(d / options.max_acceleration),
+                    options.min_segment_time}));
     }
   }
   solve();
@@ -188,7 +189,8 @@ MinimumSnap::MinimumSnap(const std::vector<Eigen::Vector3d>& waypoints,
     v_peak = std::max(v_peak, s.velocity.norm());
     a_peak = std::max(a_peak, s.acceleration.norm());
   }
-  const double k = std::max(v_peak / options.max_speed, std::sqrt(a_peak / options.max_acceleration));
+  const double k =
+      std::max(v_peak / options.max_speed, std::sqrt(a_peak / options.max_acceleration));
   for (double& T : segment_times_) T *= k * 1.001;  // the 0.1 %: the peak between samples
   solve();
 }
@@ -243,8 +245,8 @@ TrajectorySample MinimumSnap::sample(double t) const {
   if (t <= 0.0) return atRest(waypoints_.front(), options_.yaw);
   if (t >= duration()) return atRest(waypoints_.back(), options_.yaw);
   const auto it = std::upper_bound(knot_times_.begin(), knot_times_.end(), t);
-  const std::size_t i = std::min(static_cast<std::size_t>(it - knot_times_.begin()) - 1,
-                                 coefficients_.size() - 1);
+  const std::size_t i =
+      std::min(static_cast<std::size_t>(it - knot_times_.begin()) - 1, coefficients_.size() - 1);
   const double h = segment_times_[i];
   const double u = (t - knot_times_[i]) / h;
   Eigen::Vector3d d[5];
@@ -306,8 +308,7 @@ FeasibilityReport checkFeasibility(const std::vector<FlatKnot>& knots,
     if (norm > 0.0) {
       const Eigen::Vector3d zb = specific / norm;
       const Eigen::Vector3d jp = p.jerk - zb.dot(p.jerk) * zb;
-      r.max_body_rate =
-          std::max(r.max_body_rate, std::hypot(jp.norm() / norm, p.yaw_rate));
+      r.max_body_rate = std::max(r.max_body_rate, std::hypot(jp.norm() / norm, p.yaw_rate));
     }
     std::ostringstream os;
     if (thrust > limits.thrust_max) {

@@ -80,8 +80,7 @@ std::string PositionStage::setTrajectory(const TrajectoryCommand& command,
   for (FlatKnot& k : knots) k.time += start;
   if (knots.front().time < now - kTrajectoryMaxDelay) {
     std::ostringstream os;
-    os << "starts in the past: first point at " << knots.front().time << " s, now " << now
-       << " s";
+    os << "starts in the past: first point at " << knots.front().time << " s, now " << now << " s";
     return os.str();
   }
   if (!have_target_) {
@@ -119,8 +118,8 @@ Eigen::Vector3d eulerRateFeedForward(const std::string& controller, const Trajec
     const double yaw = ref.yaw + sign * kEps * ref.yaw_rate;
     if (controller == "rotation_matrix") {
       const RotationCommand c = RotationMatrixPositionController::fromAcceleration(
-          a, yaw, plant, limits, RotationConstruction::kLargeAngleEuler,
-          BranchSelection::kHeading, Eigen::Matrix3d::Identity());
+          a, yaw, plant, limits, RotationConstruction::kLargeAngleEuler, BranchSelection::kHeading,
+          Eigen::Matrix3d::Identity());
       return Eigen::Vector2d(c.roll, c.pitch);
     }
     return matrixAPsiInverse(yaw) * a.head<2>() / plant.gravity;  // the Euler laws' small angle

@@ -122,8 +122,8 @@ TrajectorySample CircleTrajectory::sample(double t) const {
   s.position = center_ + radius_ * radial;
   s.velocity = radius_ * rate * tangential;
   s.acceleration = radius_ * accel * tangential - radius_ * rate * rate * radial;
-  const Eigen::Vector3d c[5] = {Eigen::Vector3d::Zero(), radius_ * tangential,
-                                -radius_ * radial, -radius_ * tangential, radius_ * radial};
+  const Eigen::Vector3d c[5] = {Eigen::Vector3d::Zero(), radius_ * tangential, -radius_ * radial,
+                                -radius_ * tangential, radius_ * radial};
   const double f[5] = {phase, rate, accel, 0.0, 0.0};
   const CurveDerivatives d = chainRule(c, f);
   s.jerk = d.j;

@@ -12,6 +12,7 @@
 
 #include <geometry_msgs/PoseStamped.h>
 #include <hexa_msgs/FlatTrajectory.h>
+#include <hexa_msgs/PlantState.h>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
 #include <Eigen/Geometry>
 
@@ -65,6 +66,17 @@ inline std::string checkSetpoint(const geometry_msgs::PoseStamped& m, const Posi
   p = hexa_msgs::toEigen(m.pose.position);
   bad = checkBounds(p, b);
   return bad.empty() ? yawOf(m.pose.orientation, yaw) : bad;
+}
+
+// What the position stage reads of a state.
+inline PositionStageInput stageInput(const hexa_msgs::PlantState& x) {
+  PositionStageInput in;
+  in.time = x.header.stamp.toSec();
+  in.position = hexa_msgs::toEigen(x.position);
+  in.velocity = hexa_msgs::toEigen(x.velocity);
+  in.yaw = x.euler.z;
+  in.orientation = hexa_msgs::toEigen(x.orientation);
+  return in;
 }
 
 // The start of a trajectory message: its header stamp, or "the step it is used at" when 0.

@@ -164,21 +164,14 @@ class PositionNodelet : public nodelet::Nodelet {
   // ---------------------------------------------------------------- one step (under mutex_)
   void compute(const hexa_msgs::PlantState& x) {
     const double dt = nc::acceptState(guard_, x);
-    PositionStageInput in;
-    in.time = x.header.stamp.toSec();
-    in.position = hexa_msgs::toEigen(x.position);
-    in.velocity = hexa_msgs::toEigen(x.velocity);
-    in.yaw = x.euler.z;
-    in.orientation = hexa_msgs::toEigen(x.orientation);
+    const PositionStageInput in = nc::stageInput(x);
     namespace tp = hexa_msgs::topics;
     nc::takeDueInputs(inputs_, applied_, tp::kPositionSetpoint, x,
                       [this](const PoseMsg& sp) { applySetpoint(sp); });
-    nc::takeDueInputs(flat_inputs_, applied_, tp::kFlatTrajectory, x, [&](const FlatMsg& m) {
-      applyTrajectory(m, tp::kFlatTrajectory, in);
-    });
-    nc::takeDueInputs(multidof_, applied_, tp::kTrajectory, x, [&](const MultiDofMsg& m) {
-      applyTrajectory(m, tp::kTrajectory, in);
-    });
+    nc::takeDueInputs(flat_inputs_, applied_, tp::kFlatTrajectory, x,
+                      [&](const FlatMsg& m) { applyTrajectory(m, tp::kFlatTrajectory, in); });
+    nc::takeDueInputs(multidof_, applied_, tp::kTrajectory, x,
+                      [&](const MultiDofMsg& m) { applyTrajectory(m, tp::kTrajectory, in); });
     const std::string late = nc::lateWarning(timing_, "position_setpoint", x);
     if (!late.empty()) NODELET_WARN_THROTTLE(1.0, "%s", late.c_str());
     const PositionStageOutput out = stage_->step(in, dt, settings_.pending());

@@ -235,8 +235,8 @@ TEST(MinimumSnap, OneSegmentIsTheSepticSmoothstep) {
   const double T = ms.duration();
   for (double t = 0.0; t <= T; t += T / 50) {
     const double u = t / T;
-    const double s = 35 * std::pow(u, 4) - 84 * std::pow(u, 5) + 70 * std::pow(u, 6) -
-                     20 * std::pow(u, 7);
+    const double s =
+        35 * std::pow(u, 4) - 84 * std::pow(u, 5) + 70 * std::pow(u, 6) - 20 * std::pow(u, 7);
     EXPECT_LT((ms.sample(t).position - (a + s * (b - a))).norm(), 1e-9) << t;
   }
   // Peak speed at the middle: 35/16 * 5 m / T, scaled to the limit.
@@ -244,7 +244,7 @@ TEST(MinimumSnap, OneSegmentIsTheSepticSmoothstep) {
 }
 
 TEST(MinimumSnap, ThroughWaypointsC6AtRestAndWithinLimits) {
-  const std::vector<Eigen::Vector3d> w = {{0, 0, 1}, {4, 0, 2}, {6, 3, 2},
+  const std::vector<Eigen::Vector3d> w = {{0, 0, 1},   {4, 0, 2},  {6, 3, 2},
                                           {3, 6, 1.5}, {-2, 4, 1}, {0, 0, 1}};
   MinimumSnapOptions o;
   o.max_speed = 4.0;
@@ -343,8 +343,9 @@ TEST(PositionStageTrajectory, ReplaceStartingLaterTransfersFromTheReferenceInFor
   std::vector<FlatKnot> k(1);
   k[0].point.position = Eigen::Vector3d(0, 0, 1);
   EXPECT_EQ(stage.setTrajectory(command(k, 3.0), stateAt(1.001)), "");
-  EXPECT_LT((stage.step(stateAt(1.001), 0.001, none).reference.position -
-             Eigen::Vector3d(2, 0, 1)).norm(), 1e-12);
+  EXPECT_LT((stage.step(stateAt(1.001), 0.001, none).reference.position - Eigen::Vector3d(2, 0, 1))
+                .norm(),
+            1e-12);
   const double mid = stage.step(stateAt(2.0005), 0.001, none).reference.position.x();
   EXPECT_NEAR(mid, 1.0, 1e-9);  // the Hermite transfer is symmetric
   EXPECT_EQ(stage.step(stateAt(3.5), 0.001, none).reference.position, k[0].point.position);
