@@ -231,7 +231,7 @@ void MinimumSnap::solve() {
   coefficients_.clear();
   knot_times_.assign(1, 0.0);
   for (int i = 0; i < m; ++i) {
-    coefficients_.push_back(x.block<8, 3>(8 * i, 0));
+    coefficients_.push_back(x.block<8, 3>(8 * static_cast<Eigen::Index>(i), 0));
     knot_times_.push_back(knot_times_.back() + segment_times_[i]);
   }
 }
