@@ -119,7 +119,7 @@ class CircleIsTheFormula(unittest.TestCase):
             self.assertEqual(e.values["z"], center[2])
 
     def test_shipped_circle_scenario(self):
-        path = os.path.join(HERE, "..", "scenarios", "circle.yaml")
+        path = os.path.join(HERE, "streamed_circle.yaml")  # the streamed (position_setpoint) circle
         import yaml
         with open(path) as f:
             text = f.read()
@@ -157,7 +157,7 @@ class StreamedCircleIsTheFormula(unittest.TestCase):
         # the same schedule with every circle point from the pre-binding formula.
         import copy
         import yaml
-        path = os.path.join(HERE, "..", "scenarios", "circle.yaml")
+        path = os.path.join(HERE, "streamed_circle.yaml")  # the streamed (position_setpoint) circle
         with open(path) as f:
             text = f.read()
         index, raw = [(i, e) for i, e in enumerate(yaml.safe_load(text)["events"]) if "circle" in e][0]
