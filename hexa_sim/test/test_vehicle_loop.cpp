@@ -163,3 +163,43 @@ TEST(VehicleLoop, StartsWithTheInitialAttitudeAndRates) {
   setParameter(c, "pitch", "1.6");
   EXPECT_THROW(VehicleLoop{c}, std::invalid_argument);
 }
+
+TEST(VehicleLoop, ATrajectoryIsSampledAtEveryStepAndBadOnesAreCounted) {
+  VehicleLoop loop(paper(ControlMode::kPosition));
+  loop.runTo(499);
+  auto trajectory = [](double dz, Stamp stamp) {
+    TrajectoryInput in;
+    in.stamp = stamp;
+    for (int i = 0; i <= 2; ++i) {
+      in.time_from_start.push_back(Stamp{i, 0});
+      hexa_control::TrajectorySample p;
+      p.position = Eigen::Vector3d(0.0, 0.0, 1.0 + dz * i / 2.0);
+      in.points.push_back(p);
+    }
+    return in;
+  };
+  // Used from step 500 (its stamp): the altitude reference follows the interpolation.
+  loop.send(trajectory(0.4, playerStampFromSec(0.5)));
+  loop.runTo(500);
+  EXPECT_NEAR(loop.last().attitude_setpoint->altitude, 1.0, 1e-12);
+  loop.runTo(1500);  // 1 s after the start: the middle point
+  EXPECT_NEAR(loop.last().attitude_setpoint->altitude, 1.2, 1e-9);
+  loop.runTo(3000);  // after the end: the last point, held
+  EXPECT_NEAR(loop.last().attitude_setpoint->altitude, 1.4, 1e-12);
+  EXPECT_EQ(loop.last().position_status->rejected_setpoints, 0u);
+  // Refused, each counted once, the reference held: another frame, mismatched lengths, NaN, a
+  // start in the past, time_from_start not increasing.
+  std::vector<TrajectoryInput> bad(5, trajectory(-0.4, Stamp{}));
+  bad[0].frame_id = "map";
+  bad[1].time_from_start.pop_back();
+  bad[2].points[1].jerk.x() = std::nan("");
+  bad[3].stamp = playerStampFromSec(1.0);
+  bad[4].time_from_start[2] = Stamp{1, 0};
+  std::uint64_t step = 3000;
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    loop.send(bad[i]);
+    loop.runTo(++step);
+    EXPECT_EQ(loop.last().position_status->rejected_setpoints, i + 1) << i;
+    EXPECT_NEAR(loop.last().attitude_setpoint->altitude, 1.4, 1e-12) << i;
+  }
+}
