@@ -72,6 +72,7 @@ catkin_install_python(PROGRAMS
   scripts/campaign
   scripts/replay
   scripts/scenario_player
+  scripts/trajectory
   scripts/status
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -109,6 +110,7 @@ if(CATKIN_ENABLE_TESTING)
   hexa_add_pyunit(test/test_analyze.py)
   # The C++ metrics and circle through the binding = the former Python definitions.
   hexa_add_pyunit(test/test_metrics.py)
+  hexa_add_pyunit(test/test_tracking.py)
   # Campaign runner (helper "campaign"): validation, expansion, a LocalCluster run, resume.
   hexa_add_pyunit(test/test_campaign.py)
   add_rostest(test/test_record_bench.test)
