@@ -48,6 +48,7 @@ struct RateSettings {
 struct PositionSettings {
   std::string controller = "cascade";   // cascade, traditional or rotation_matrix
   std::string trajectory = "setpoint";  // setpoint or circle
+  bool rate_feedforward = true;         // Euler-rate feed-forward of trajectory inputs
   double bumpless_time = 0.05;
   CascadeGains cascade;
   TraditionalPidGains traditional;

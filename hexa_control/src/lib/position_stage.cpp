@@ -233,7 +233,8 @@ PositionStageOutput PositionStage::step(const PositionStageInput& in, double dt,
   out.valid = c.valid;
   out.tilt_saturated = c.tilt_saturated;
   out.acceleration_saturated = c.acceleration_saturated;
-  if (flat_ && !c.tilt_saturated && (target_.jerk.squaredNorm() > 0.0 || target_.yaw_rate != 0.0))
+  if (flat_ && active_.rate_feedforward && !c.tilt_saturated &&
+      (target_.jerk.squaredNorm() > 0.0 || target_.yaw_rate != 0.0))
     out.euler_rate = eulerRateFeedForward(active_.controller, target_, plant_, active_.limits);
   return out;
 }

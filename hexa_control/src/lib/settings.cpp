@@ -172,6 +172,7 @@ std::vector<SettingField<PositionSettings>> positionFields() {
       "trajectory", [](const S& s) { return s.trajectory; },
       [](S& s, const SettingValue& v) { s.trajectory = std::get<std::string>(v); },
       {"setpoint", "circle"}));
+  f.push_back(flag<S>("rate_feedforward", [](S& s) -> bool& { return s.rate_feedforward; }));
   f.push_back(custom<S>(
       "saturation",
       [](const S& s) {
