@@ -115,8 +115,10 @@ struct FeasibilityReport {
   double max_body_rate = 0.0;     // rad/s, |omega| of the flat reference (from the jerk)
   std::string reason;             // the first limit exceeded, with the time
 };
-// Checks every knot (dense knots: sampleKnots at the plant's rate or 100 Hz). Body rates from
-// flatness: omega_xy = (m / f) z_b x (j - (z_b . j) z_b) ... reported, not limited.
+// Checks every knot (give dense knots, e.g. sampleKnots at 50-100 Hz): thrust within
+// [thrust_min, thrust_max], tilt of the thrust axis z_b = (a + g e3) / |a + g e3| within tilt_max.
+// The body rate is reported, not limited: |omega| = hypot(|j - (z_b . j) z_b| / |a + g e3|,
+// yaw rate) (differential flatness, the tilt rate plus the yaw rate).
 FeasibilityReport checkFeasibility(const std::vector<FlatKnot>& knots,
                                    const FeasibilityLimits& limits);
 
