@@ -14,3 +14,6 @@ float64 thrust                           # N, thrust demand in force
 uint64 rejected_setpoints                # cumulative count of refused setpoints (NaN/Inf/absurd)
 uint64 stale_states                      # cumulative count of inputs not used: stale, repeated, out-of-order or jumping states, and streamed setpoints dropped by the step pairing
 uint64 late_setpoints                    # cumulative count of setpoints first used at a step after their (non-zero) stamp
+float64 hover_mass                       # kg, the hover-thrust estimator's effective mass m_eff (the model mass until it has learnt; hexa_control README "Hover-thrust estimator")
+bool hover_thrust_active                 # this step's thrust feed-forward used hover_mass (hover_thrust_estimator on and this stage's thrust loop in force)
+uint64 hover_thrust_refused              # cumulative count of the estimator's samples refused by its innovation gate or non-finite

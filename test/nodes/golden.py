@@ -10,6 +10,7 @@ What is not compared, and why:
 - plant_status: it reports wall-clock pacing and republish counts, which depend on the machine;
 - ControllerStatus.stale_states: it counts republished states, i.e. lockstep timeouts, which
   depend on the machine's load (the states themselves are compared);
+- the ControllerStatus fields added since the bags were recorded (NEWER_STATUS_FIELDS);
 - the order of messages across topics (delivery order between topics is not part of the
   contract; within a topic, messages are compared per step).
 A republished message (the same step sent again with identical bytes) counts once.
@@ -27,13 +28,26 @@ NEWER_TOPICS = ("inputs_applied", "scenario_info", "position_setpoint")
 STEP_PERIOD = 1e-3  # s, the plant's 1 kHz
 
 
+# Fields appended to ControllerStatus since the golden bags were recorded (issue 13, the
+# hover-thrust estimator: float64, bool, uint64 = 17 bytes at the end of the message). A run's
+# status is compared without them; the bags' own messages (read with the definition they were
+# recorded with) do not have them.
+NEWER_STATUS_FIELDS = ("hover_mass", "hover_thrust_active", "hover_thrust_refused")
+_NEWER_STATUS_BYTES = 8 + 1 + 8
+
+
 def _payload(msg):
-    """Serialized bytes of msg with the machine-dependent fields zeroed."""
+    """Serialized bytes of msg with the machine-dependent fields zeroed (and the newer status
+    fields left out)."""
+    newer = 0
     if msg._type == "hexa_msgs/ControllerStatus":
         msg.stale_states = 0
+        if hasattr(msg, NEWER_STATUS_FIELDS[0]):
+            newer = _NEWER_STATUS_BYTES
     buf = io.BytesIO()
     msg.serialize(buf)
-    return buf.getvalue()
+    data = buf.getvalue()
+    return data[:len(data) - newer]
 
 
 def _base(topic):

@@ -27,7 +27,8 @@ TEST_DIR = os.path.dirname(HERE)
 PINNED = {"strategy": "sequential_desaturation", "motor_control": "open_loop",
           "rate/K_p_roll": 37.5, "rate/K_p_pitch": 37.5, "rate/K_p_yaw": 25.0,
           "rate/rotor_dynamics": False, "rate/pid_K_p_roll": 11.145, "rate/pid_K_p_pitch": 10.954,
-          "rate/pid_K_p_yaw": 14.5575}
+          "rate/pid_K_p_yaw": 14.5575, "rate/hover_thrust_estimator": False,
+          "attitude/hover_thrust_estimator": False, "position/hover_thrust_estimator": False}
 CASES = {
     "attitude": (dict(PINNED, airframe="hexa_x_paper", controller="di", mode="attitude"),
                  "pace.yaml", 2600),
@@ -37,6 +38,9 @@ CASES = {
              "golden_rate.yaml", 1900),
 }
 NOT_COMPARED = {"header.seq", "stale_states"}
+# ControllerStatus fields added since the bags were recorded (issue 13: the hover-thrust
+# estimator); the loop's messages are compared without them (nodes/golden.py likewise).
+NEWER_FIELDS = {"hover_mass", "hover_thrust_active", "hover_thrust_refused"}
 EVENT_TOPICS = ("disturbance", "rotor_fault")
 # The entry stage's setpoint topic in each mode is the player's (events, not per step).
 ENTRY_TOPIC = {"rate": "rate_setpoint", "attitude": "attitude_setpoint",
@@ -138,7 +142,7 @@ def compare(case):
             if step >= len(run.steps) or topic not in run.steps[step]:
                 problems.append("%s step %d: not produced by the loop" % (topic, step))
                 continue
-            mine = run.steps[step][topic]
+            mine = {k: v for k, v in run.steps[step][topic].items() if k not in NEWER_FIELDS}
             for theirs in golden[topic][step]:
                 compared += 1
                 if set(theirs) != set(mine):

@@ -54,6 +54,9 @@ py::dict status(const hexa_sim::ControllerStatusRecord& s, std::uint64_t step, c
   d["thrust"] = s.thrust;
   d["rejected_setpoints"] = s.rejected_setpoints;
   d["late_setpoints"] = s.late_setpoints;
+  d["hover_mass"] = s.hover_mass;
+  d["hover_thrust_active"] = s.hover_thrust_active;
+  d["hover_thrust_refused"] = s.hover_thrust_refused;
   return d;
 }
 

@@ -5,6 +5,8 @@
 //                                                       vertical velocity: no kick at steps)
 //     a_cmd clipped to [-max_descent_acceleration, max_climb_acceleration]
 //     thrust = m (g + a_cmd) / max(cos(phi) cos(theta), min_tilt_cosine)
+//     (m: the feed-forward mass, the model's unless setFeedForwardMass gave the hover-thrust
+//     estimator's m_eff, hover_thrust_estimator.h)
 //     thrust clipped to [thrust_min, thrust_max]
 // The paper gives no altitude gains or structure beyond "PID"; the mass/gravity feed-forward and
 // the derivative on measurement are ours (README.md).
@@ -22,6 +24,9 @@ namespace hexa_control {
 struct AltitudeModel {
   double mass = 0.0;     // kg (> 0)
   double gravity = 0.0;  // m/s^2, magnitude (> 0)
+  // s, the airframe's motor time constant T_m (>= 0), for the hover-thrust estimator's motor-lag
+  // model (thrust_loop.h); altitudeModelFromVehicle sets it, 0 = thrust without lag.
+  double motor_time_constant = 0.0;
 };
 
 struct AltitudeGains {
@@ -46,6 +51,9 @@ struct AltitudeInput {
   double roll = 0.0;               // rad, phi (tilt compensation)
   double pitch = 0.0;              // rad, theta
   bool state_stale = false;        // no integration this step
+  // Read by the hover-thrust estimator of the thrust loop only (not by the PID):
+  double vertical_acceleration = 0.0;  // m/s^2, world z, total (PlantState.acceleration.z)
+  bool on_ground = false;              // PlantState.on_ground
 };
 
 struct AltitudeOutput {
@@ -69,6 +77,10 @@ class AltitudePid {
   // start from a known thrust, e.g. hover, or on a switch from direct thrust).
   void initializeFromThrust(double thrust, double roll, double pitch);
   double integral() const { return integral_; }  // m s, integral(e_z)
+  // kg (finite, > 0; throws otherwise): the mass of the feed-forward from the next update() on
+  // (the hover-thrust estimate). The integral is kept.
+  void setFeedForwardMass(double mass);
+  double feedForwardMass() const { return mass_; }
 
  private:
   double clampIntegral(double integral) const;
@@ -77,6 +89,7 @@ class AltitudePid {
 
   AltitudeModel model_;
   AltitudeGains gains_;
+  double mass_ = 0.0;  // kg, feed-forward mass (model_.mass until set)
   double integral_ = 0.0;
 };
 

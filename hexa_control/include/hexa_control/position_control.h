@@ -67,6 +67,9 @@ struct PositionMeasurement {
 struct PositionPlantConstants {
   double mass = 0.0;     // kg, > 0
   double gravity = 0.0;  // m/s^2, > 0
+  // s, the airframe's motor time constant T_m (>= 0): the PositionStage's hover-thrust
+  // estimator models the motor lag with it (0 = thrust without lag). The laws do not use it.
+  double motor_time_constant = 0.0;
 };
 
 // Saturation of section 2 (3). `mode` selects sat or sat_gd for every vector limit. Infinite
@@ -137,6 +140,7 @@ struct CascadeGains {
 };
 
 // Validates (throws std::invalid_argument naming the field): mass, gravity > 0 and finite,
+// motor_time_constant finite and >= 0,
 // gains finite and >= 0, limits positive (or +inf), 0 <= f_min < f_max finite, tilt in (0, pi/2).
 void validate(const PositionPlantConstants& c);
 void validate(const PositionLimits& l);
@@ -182,6 +186,9 @@ class TraditionalPositionPid {
                          const PositionLimits& limits);
   void setGains(const TraditionalPidGains& gains);
   void setLimits(const PositionLimits& limits);
+  // The mass of f_d = m (g + a_z) from the next update() on (the hover-thrust estimate); validated.
+  void setMass(double mass);
+  double mass() const { return plant_.mass; }
   const TraditionalPidGains& gains() const { return gains_; }
   const PositionLimits& limits() const { return limits_; }
   void reset() {}
@@ -200,6 +207,8 @@ class CascadePositionController {
                             const PositionLimits& limits);
   void setGains(const CascadeGains& gains);
   void setLimits(const PositionLimits& limits);
+  void setMass(double mass);  // as TraditionalPositionPid::setMass
+  double mass() const { return plant_.mass; }
   const CascadeGains& gains() const { return cascade_.gains(); }
   const PositionLimits& limits() const { return limits_; }
   void reset();
@@ -232,6 +241,8 @@ class RotationMatrixPositionController {
       BranchSelection selection = BranchSelection::kHeading);
   void setGains(const CascadeGains& gains);
   void setLimits(const PositionLimits& limits);
+  void setMass(double mass);  // as TraditionalPositionPid::setMass (f_d = m r3^T (a_d + g e3))
+  double mass() const { return plant_.mass; }
   void setConstruction(RotationConstruction c) { construction_ = c; }
   void setBranchSelection(BranchSelection s) { selection_ = s; }
   const CascadeGains& gains() const { return cascade_.gains(); }

@@ -19,6 +19,11 @@
 //      +-kMaxEulerRateFeedForward and zero on a tilt-saturated step;
 //   4. clamps roll/pitch to the tilt limit and the thrust to [thrust_min, thrust_max], and
 //      replaces a non-finite output by level hover at the state's yaw.
+// Hover-thrust estimator (hover_thrust_estimator.h): updated at the start of every step with the
+// state's vertical acceleration, tilt and ground contact and the thrust the stage output at the
+// previous step; with `hover_thrust_estimator` on, every law's thrust m (g + a_z) uses its m_eff
+// (the bumpless fade covers switching it). The velocity integral then only trims what the
+// estimate does not explain.
 #pragma once
 
 #include <optional>
@@ -30,6 +35,7 @@
 
 #include "hexa_control/bumpless_fade.h"
 #include "hexa_control/flat_trajectory.h"
+#include "hexa_control/hover_thrust_estimator.h"
 #include "hexa_control/position_control.h"
 #include "hexa_control/settings.h"
 #include "hexa_control/trajectory.h"
@@ -43,6 +49,9 @@ struct PositionStageInput {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();               // m/s, world
   double yaw = 0.0;                                                 // rad, ZYX
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body -> world
+  // For the hover-thrust estimator (the laws do not read them):
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();  // m/s^2, world, total (0 at hover)
+  bool on_ground = false;
 };
 
 struct PositionStageOutput {
@@ -56,6 +65,7 @@ struct PositionStageOutput {
   bool acceleration_saturated = false;  // rotation_matrix: the horizontal acceleration limit
   bool replaced_nonfinite = false;      // the output was not finite: level hover instead
   std::string settings_error;           // the handed-over settings were not applied
+  HoverThrustStatus hover_thrust;       // the estimator whose m_eff the laws' thrust used
 };
 
 // A trajectory input (hexa_msgs/FlatTrajectory or trajectory_msgs/MultiDOFJointTrajectory once its
@@ -108,13 +118,17 @@ class PositionStage {
     bool valid = true;
     bool tilt_saturated = false;
     bool acceleration_saturated = false;
+    bool thrust_saturated = false;
   };
+  // mass: of the laws' thrust (kg).
   static Command run(Laws& laws, const PositionSettings& s, const PositionReference& ref,
-                     const PositionMeasurement& meas, const Eigen::Matrix3d& attitude, double dt);
+                     const PositionMeasurement& meas, const Eigen::Matrix3d& attitude, double dt,
+                     double mass);
   void apply(const PositionSettings& s);
 
   PositionPlantConstants plant_;
   Laws laws_;
+  HoverThrustEstimator hover_;
   PositionSettings active_;
   bool trajectory_change_ = false;
   BumplessFade<3> fade_;

@@ -18,6 +18,7 @@
 #include "hexa_control/altitude_pid.h"
 #include "hexa_control/attitude_di.h"
 #include "hexa_control/euler_pid.h"
+#include "hexa_control/hover_thrust_estimator.h"
 #include "hexa_control/position_control.h"
 #include "hexa_control/rate_di.h"
 #include "hexa_control/rate_indi.h"
@@ -32,6 +33,7 @@ struct AttitudeSettings {
   EulerPidAttitudeGains pid;
   AltitudeGains altitude;  // thrust_max and max_dt are set by the stage (airframe, ~max_dt)
   double thrust_max_fraction = 1.0;  // of n c_T w_max^2
+  HoverThrustGains hover_thrust;     // the altitude loop's feed-forward mass (max_dt: altitude's)
 };
 
 // Rate stage (hexa_control/Rate): inner loop and, in rate mode, the altitude loop.
@@ -43,6 +45,7 @@ struct RateSettings {
   RateIndiGains indi;
   AltitudeGains altitude;
   double thrust_max_fraction = 1.0;
+  HoverThrustGains hover_thrust;
   bool reset_adaptation = false;  // one-shot button, consumed by the step that applies it
   // Hand the mixer the drag-torque demand that, with the rotors' acceleration reaction torque,
   // gives the controller's yaw torque (rotor_dynamics.h); false: the controller's demand as is
@@ -70,6 +73,7 @@ struct PositionSettings {
   double circle_radius = 2.0;        // m
   double circle_speed = 1.0;         // m/s
   double circle_ramp_time = 2.0;     // s
+  HoverThrustGains hover_thrust;     // the position laws' thrust m (g + a_z): m_eff
 };
 
 using SettingValue = std::variant<double, bool, std::string>;

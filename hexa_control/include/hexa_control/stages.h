@@ -9,7 +9,9 @@
 //   2. runs the active controller and the thrust loop;
 //   3. adds the output jump of a settings change to the fade (old stage evaluated once more);
 //   4. clamps (attitude: rate limits; both: 0 <= thrust <= n c_T w_max^2) and replaces a
-//      non-finite output by the safe one (zero rates/torque, hover thrust).
+//      non-finite output by the safe one (zero rates/torque, hover thrust);
+//   5. hands the thrust it outputs to the thrust loop's hover-thrust estimator (the next step's
+//      measurement is explained by it), clipped when the PID or a clamp limited it.
 //
 // Pure C++17 + Eigen: no ROS here.
 #pragma once
@@ -56,6 +58,7 @@ struct StageOutput {
                                                 // attitude stage: body rates (rad/s) + thrust
   LawOutput law;                                // the active controller's own output
   std::optional<AltitudeOutput> altitude;       // when the altitude loop gave the thrust
+  HoverThrustStatus hover_thrust;               // the thrust loop's hover-thrust estimator
   bool replaced_nonfinite = false;              // y was not finite: the safe output instead
   std::string settings_error;                   // the handed-over settings were not applied
 };

@@ -6,6 +6,7 @@
 #include <hexa_model/vehicle_params.h>
 
 #include "hexa_control/altitude_pid.h"
+#include "hexa_control/position_control.h"
 #include "hexa_control/rate_di.h"
 
 namespace hexa_control {
@@ -30,7 +31,12 @@ inline AltitudeModel altitudeModelFromVehicle(const hexa_model::VehicleParams& p
   AltitudeModel m;
   m.mass = p.mass;
   m.gravity = p.gravity;
+  m.motor_time_constant = p.motor.time_constant;
   return m;
+}
+
+inline PositionPlantConstants positionPlantFromVehicle(const hexa_model::VehicleParams& p) {
+  return PositionPlantConstants{p.mass, p.gravity, p.motor.time_constant};
 }
 
 // N, total thrust with every rotor at motor.speed_max (upper bound for AltitudeGains::thrust_max).

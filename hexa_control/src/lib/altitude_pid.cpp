@@ -18,8 +18,16 @@ bool finitePositive(double x) { return std::isfinite(x) && x > 0.0; }
 AltitudePid::AltitudePid(const AltitudeModel& model, const AltitudeGains& gains) {
   require(finitePositive(model.mass), "mass must be finite and > 0");
   require(finitePositive(model.gravity), "gravity must be finite and > 0");
+  require(finiteNonNegative(model.motor_time_constant),
+          "motor_time_constant must be finite and >= 0");
   model_ = model;
+  mass_ = model.mass;
   setGains(gains);
+}
+
+void AltitudePid::setFeedForwardMass(double mass) {
+  require(finitePositive(mass), "feed-forward mass must be finite and > 0");
+  mass_ = mass;
 }
 
 void AltitudePid::setGains(const AltitudeGains& g) {
@@ -56,7 +64,7 @@ AltitudeOutput AltitudePid::evaluate(const AltitudeInput& in, double integral) c
   const double a = gains_.kp * out.error + gains_.ki * integral - gains_.kd * in.vertical_velocity;
   out.acceleration = std::clamp(a, -gains_.max_descent_acceleration, gains_.max_climb_acceleration);
   const double thrust =
-      model_.mass * (model_.gravity + out.acceleration) / tiltCosine(in.roll, in.pitch);
+      mass_ * (model_.gravity + out.acceleration) / tiltCosine(in.roll, in.pitch);
   out.thrust = std::clamp(thrust, gains_.thrust_min, gains_.thrust_max);
   out.saturated = out.acceleration != a || out.thrust != thrust;
   return out;
@@ -76,7 +84,7 @@ AltitudeOutput AltitudePid::update(const AltitudeInput& in, double dt) {
     const double a_raw =
         gains_.kp * before.error + gains_.ki * integral_ - gains_.kd * in.vertical_velocity;
     const double thrust_raw =
-        model_.mass * (model_.gravity + before.acceleration) / tiltCosine(in.roll, in.pitch);
+        mass_ * (model_.gravity + before.acceleration) / tiltCosine(in.roll, in.pitch);
     const bool clipped_high =
         a_raw > gains_.max_climb_acceleration || thrust_raw > gains_.thrust_max;
     const bool clipped_low =
@@ -91,7 +99,7 @@ void AltitudePid::initializeFromThrust(double thrust, double roll, double pitch)
   require(std::isfinite(thrust) && std::isfinite(roll) && std::isfinite(pitch),
           "inputs must be finite");
   if (gains_.ki <= 0.0) return;
-  const double a = thrust * tiltCosine(roll, pitch) / model_.mass - model_.gravity;
+  const double a = thrust * tiltCosine(roll, pitch) / mass_ - model_.gravity;
   integral_ = clampIntegral(a / gains_.ki);
 }
 

@@ -72,6 +72,8 @@ void eulerFromAcceleration(const Eigen::Vector3d& accel, double meas_yaw, double
 void validate(const PositionPlantConstants& c) {
   require(std::isfinite(c.mass) && c.mass > 0.0, "mass must be finite and > 0");
   require(std::isfinite(c.gravity) && c.gravity > 0.0, "gravity must be finite and > 0");
+  require(std::isfinite(c.motor_time_constant) && c.motor_time_constant >= 0.0,
+          "motor_time_constant must be finite and >= 0");
 }
 
 void validate(const PositionLimits& l) {
@@ -192,6 +194,18 @@ void TraditionalPositionPid::setGains(const TraditionalPidGains& gains) {
   validate(gains);
   gains_ = gains;
 }
+
+namespace {
+PositionPlantConstants withMass(PositionPlantConstants p, double mass) {
+  p.mass = mass;
+  validate(p);
+  return p;
+}
+}  // namespace
+
+void TraditionalPositionPid::setMass(double mass) { plant_ = withMass(plant_, mass); }
+void CascadePositionController::setMass(double mass) { plant_ = withMass(plant_, mass); }
+void RotationMatrixPositionController::setMass(double mass) { plant_ = withMass(plant_, mass); }
 
 void TraditionalPositionPid::setLimits(const PositionLimits& limits) {
   validate(limits);

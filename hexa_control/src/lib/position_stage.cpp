@@ -33,7 +33,8 @@ PositionStage::PositionStage(const PositionPlantConstants& plant, double max_tot
           TraditionalPositionPid(plant, derivedDefaults(plant, max_total_thrust).traditional,
                                  derivedDefaults(plant, max_total_thrust).limits),
           RotationMatrixPositionController(plant, derivedDefaults(plant, max_total_thrust).cascade,
-                                           derivedDefaults(plant, max_total_thrust).limits)} {
+                                           derivedDefaults(plant, max_total_thrust).limits)},
+      hover_(HoverThrustModel{plant.mass, plant.gravity, plant.motor_time_constant}) {
   apply(initial);
 }
 
@@ -47,6 +48,7 @@ void PositionStage::apply(const PositionSettings& s) {
   laws_.traditional.setLimits(s.limits);
   laws_.rotation.setGains(s.cascade);
   laws_.rotation.setLimits(s.limits);
+  hover_.setGains(s.hover_thrust);
   if (s.controller != active_.controller) {
     if (s.controller == "cascade") laws_.cascade.reset();
     if (s.controller == "rotation_matrix") laws_.rotation.reset();
@@ -136,8 +138,12 @@ Eigen::Vector3d eulerRateFeedForward(const std::string& controller, const Trajec
 PositionStage::Command PositionStage::run(Laws& laws, const PositionSettings& s,
                                           const PositionReference& ref,
                                           const PositionMeasurement& meas,
-                                          const Eigen::Matrix3d& attitude, double dt) {
+                                          const Eigen::Matrix3d& attitude, double dt,
+                                          double mass) {
   Command out;
+  laws.cascade.setMass(mass);
+  laws.traditional.setMass(mass);
+  laws.rotation.setMass(mass);
   if (s.controller == "rotation_matrix") {
     const RotationCommand c = laws.rotation.update(ref, meas, dt, attitude);
     out.y << c.roll, c.pitch, c.thrust;
@@ -145,6 +151,7 @@ PositionStage::Command PositionStage::run(Laws& laws, const PositionSettings& s,
     out.valid = c.valid;
     out.tilt_saturated = c.tilt_saturated;
     out.acceleration_saturated = c.acceleration_saturated;
+    out.thrust_saturated = c.thrust_saturated;
   } else {
     const EulerAttitudeCommand c = s.controller == "traditional"
                                        ? laws.traditional.update(ref, meas, dt)
@@ -153,6 +160,7 @@ PositionStage::Command PositionStage::run(Laws& laws, const PositionSettings& s,
     out.yaw = c.yaw;
     out.valid = c.valid;
     out.tilt_saturated = c.tilt_saturated;
+    out.thrust_saturated = c.thrust_saturated;
   }
   return out;
 }
@@ -211,13 +219,27 @@ PositionStageOutput PositionStage::step(const PositionStageInput& in, double dt,
   const Eigen::Matrix3d attitude = in.orientation.normalized().toRotationMatrix();
   const PositionReference ref = target_.reference();
 
-  const Command c = run(laws_, active_, ref, meas, attitude, dt);
+  // The thrust of the previous step has reached this state through the motor lag.
+  HoverThrustInput hover_in;
+  hover_in.vertical_acceleration = in.acceleration.z();
+  hover_in.tilt_cosine = attitude(2, 2);
+  hover_in.on_ground = in.on_ground;
+  const HoverThrustGate gate = hover_.update(hover_in, dt);
+  const auto mass = [this](const PositionSettings& s) {
+    return s.hover_thrust.enabled ? hover_.mass() : plant_.mass;
+  };
+
+  const Command c = run(laws_, active_, ref, meas, attitude, dt, mass(active_));
   if (previous_laws)
-    fade_.addJump(run(*previous_laws, previous_settings, ref, meas, attitude, dt).y - c.y);
+    fade_.addJump(run(*previous_laws, previous_settings, ref, meas, attitude, dt,
+                      mass(previous_settings))
+                      .y -
+                  c.y);
   Eigen::Vector3d y = c.y + fade_.take(dt, active_.bumpless_time);
   // The fade never exceeds the tilt limit.
   y(0) = std::clamp(y(0), -active_.limits.tilt, active_.limits.tilt);
   y(1) = std::clamp(y(1), -active_.limits.tilt, active_.limits.tilt);
+  const double unclamped_thrust = y(2);
   y(2) = std::clamp(y(2), active_.limits.thrust_min, active_.limits.thrust_max);
   double yaw = c.yaw;
   if (!y.allFinite() || !std::isfinite(yaw)) {  // cannot happen with finite inputs
@@ -225,6 +247,8 @@ PositionStageOutput PositionStage::step(const PositionStageInput& in, double dt,
     y << 0.0, 0.0, plant_.mass * plant_.gravity;
     yaw = in.yaw;
   }
+  hover_.setCommand(y(2), out.replaced_nonfinite || c.thrust_saturated || y(2) != unclamped_thrust);
+  out.hover_thrust = hover_.status(gate, true);
   out.roll = y(0);
   out.pitch = y(1);
   out.thrust = y(2);

@@ -54,6 +54,17 @@ SettingField<S> custom(const char* name, Get get, Set set,
 
 constexpr const char* kAxes[] = {"roll", "pitch", "yaw"};
 
+// The hover-thrust estimator's live settings (every stage, same cfg names).
+template <class S>
+void addHoverThrustFields(std::vector<SettingField<S>>& f) {
+  f.push_back(
+      flag<S>("hover_thrust_estimator", [](S& s) -> bool& { return s.hover_thrust.enabled; }));
+  f.push_back(number<S>("hover_thrust_time_constant",
+                        [](S& s) -> double& { return s.hover_thrust.time_constant; }));
+  f.push_back(
+      number<S>("hover_thrust_noise", [](S& s) -> double& { return s.hover_thrust.noise; }));
+}
+
 // Fields of the altitude loop, shared by the attitude and rate stages (same cfg names).
 template <class S>
 void addAltitudeFields(std::vector<SettingField<S>>& f) {
@@ -71,6 +82,7 @@ void addAltitudeFields(std::vector<SettingField<S>>& f) {
   f.push_back(number<S>("thrust_min", [](S& s) -> double& { return s.altitude.thrust_min; }));
   f.push_back(
       number<S>("thrust_max_fraction", [](S& s) -> double& { return s.thrust_max_fraction; }));
+  addHoverThrustFields(f);
 }
 
 template <class S>
@@ -256,6 +268,7 @@ std::vector<SettingField<PositionSettings>> positionFields() {
   f.push_back(number<S>("circle_radius", [](S& s) -> double& { return s.circle_radius; }));
   f.push_back(number<S>("circle_speed", [](S& s) -> double& { return s.circle_speed; }));
   f.push_back(number<S>("circle_ramp_time", [](S& s) -> double& { return s.circle_ramp_time; }));
+  addHoverThrustFields(f);
   return f;
 }
 

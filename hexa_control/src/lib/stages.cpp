@@ -38,6 +38,14 @@ std::optional<Laws> takeOver(std::optional<Settings>& pending, Laws& laws, Setti
   return previous;
 }
 
+// The thrust a stage outputs was limited: by the altitude PID (acceleration or thrust limits),
+// by the stage's clamp, or replaced by the safe output.
+template <class Output>
+bool thrustClipped(const Output& out, double unclamped) {
+  return out.replaced_nonfinite || out.y(3) != unclamped ||
+         (out.altitude && out.altitude->saturated);
+}
+
 }  // namespace
 
 // ------------------------------------------------------------------------------- rate stage
@@ -61,6 +69,7 @@ void RateStage::apply(const RateSettings& s) {
     if (s.reset_adaptation) resetRateAdaptation(*c);
   }
   laws_.thrust.setGains(s.altitude);
+  laws_.thrust.setHoverThrustGains(s.hover_thrust);
   laws_.controllers.select(s.controller);
   laws_.rotor_dynamics = s.rotor_dynamics;
   active_ = s;
@@ -77,6 +86,7 @@ RateStageOutput RateStage::run(Laws& laws, const RateStageInput& in, double dt) 
   const bool restart = laws.controllers.takeRestart();
   out.law = laws.controllers.active().update(ri, restart ? kReactivationDt : dt);
   out.y << out.law.torque, thrustOf(laws.thrust, in.thrust, dt, out.altitude);
+  out.hover_thrust = laws.thrust.hoverThrust();
   out.yaw.mixer_torque = out.y(2);
   if (laws.rotor_dynamics) {
     out.yaw = yaw_reaction_.mixerTorque(out.y(2), in.rotor_speeds, dt);
@@ -94,12 +104,14 @@ RateStageOutput RateStage::step(const RateStageInput& in, double dt,
   out.settings_error = error;
   if (previous) fade_.addJump(run(*previous, in, dt).y - out.y);
   out.y += fade_.take(dt, active_.bumpless_time);
+  const double unclamped = out.y(3);
   out.y(3) = std::clamp(out.y(3), 0.0, max_total_thrust_);
   if (!out.y.allFinite()) {  // cannot happen with finite inputs; never hand it on
     out.replaced_nonfinite = true;
     for (const auto& c : laws_.controllers.all()) c->reset();
     out.y << 0.0, 0.0, 0.0, hover_thrust_;
   }
+  laws_.thrust.commanded(out.y(3), thrustClipped(out, unclamped));
   return out;
 }
 
@@ -117,6 +129,7 @@ AttitudeStage::AttitudeStage(const AltitudeModel& altitude_model, double max_tot
 void AttitudeStage::apply(const AttitudeSettings& s) {
   for (const auto& c : laws_.controllers.all()) configureAttitudeController(*c, s);
   laws_.thrust.setGains(s.altitude);
+  laws_.thrust.setHoverThrustGains(s.hover_thrust);
   laws_.controllers.select(s.controller);
   active_ = s;
 }
@@ -130,6 +143,7 @@ AttitudeStageOutput AttitudeStage::run(Laws& laws, const AttitudeStageInput& in,
   // The attitude laws are static: nothing to restart on a switch (they do not use dt).
   out.law = laws.controllers.active().update(ai, dt);
   out.y << out.law.rate_cmd, thrustOf(laws.thrust, in.thrust, dt, out.altitude);
+  out.hover_thrust = laws.thrust.hoverThrust();
   return out;
 }
 
@@ -145,11 +159,13 @@ AttitudeStageOutput AttitudeStage::step(const AttitudeStageInput& in, double dt,
   // One set of rate limits serves both laws (settings.cpp writes both).
   const Eigen::Vector3d& limit = active_.di.rate_limit;
   for (int i = 0; i < 3; ++i) out.y(i) = std::clamp(out.y(i), -limit(i), limit(i));
+  const double unclamped = out.y(3);
   out.y(3) = std::clamp(out.y(3), 0.0, max_total_thrust_);
   if (!out.y.allFinite()) {  // cannot happen with finite inputs; never hand it on
     out.replaced_nonfinite = true;
     out.y << 0.0, 0.0, 0.0, hover_thrust_;
   }
+  laws_.thrust.commanded(out.y(3), thrustClipped(out, unclamped));
   return out;
 }
 

@@ -228,7 +228,8 @@ inline std::string lateWarning(SetpointTiming& timing, const char* topic,
 }
 
 // The thrust source of a setpoint (thrust_mode, direct thrust, altitude command) with the
-// state's altitude, vertical velocity and tilt, for the library stages.
+// state's altitude, vertical velocity, tilt, vertical acceleration and ground contact, for the
+// library stages (the last two feed the hover-thrust estimator).
 inline ThrustInput thrustInput(std::uint8_t thrust_mode, double thrust, double altitude,
                                const hexa_msgs::PlantState& x) {
   ThrustInput in;
@@ -240,6 +241,8 @@ inline ThrustInput thrustInput(std::uint8_t thrust_mode, double thrust, double a
   in.altitude.vertical_velocity = x.velocity.z;
   in.altitude.roll = x.euler.x;
   in.altitude.pitch = x.euler.y;
+  in.altitude.vertical_acceleration = x.acceleration.z;
+  in.altitude.on_ground = x.on_ground;
   return in;
 }
 

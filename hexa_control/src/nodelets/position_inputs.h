@@ -76,6 +76,8 @@ inline PositionStageInput stageInput(const hexa_msgs::PlantState& x) {
   in.velocity = hexa_msgs::toEigen(x.velocity);
   in.yaw = x.euler.z;
   in.orientation = hexa_msgs::toEigen(x.orientation);
+  in.acceleration = hexa_msgs::toEigen(x.acceleration);
+  in.on_ground = x.on_ground;
   return in;
 }
 

@@ -48,6 +48,7 @@ class PositionNodelet : public nodelet::Nodelet {
       vehicle_ = hexa_model::loadVehicleParam(pnh);
       plant_.mass = vehicle_.mass;
       plant_.gravity = vehicle_.gravity;
+      plant_.motor_time_constant = vehicle_.motor.time_constant;
       max_total_thrust_ = maxTotalThrust(vehicle_);
       limits_ = nc::readSetpointLimits(pnh, max_total_thrust_);
       pnh.param("max_horizontal_setpoint", bounds_.max_horizontal, 1000.0);
@@ -212,6 +213,9 @@ class PositionNodelet : public nodelet::Nodelet {
     status->altitude_error = z_ref - x.position.z;
     status->thrust = out.thrust;
     status->rejected_setpoints = rejected_setpoints_;
+    status->hover_mass = out.hover_thrust.mass;
+    status->hover_thrust_active = out.hover_thrust.active;
+    status->hover_thrust_refused = out.hover_thrust.refused;
     status->stale_states = guard_.notUsed();
     status->late_setpoints = timing_.late();
     status_pub_.publish(status);

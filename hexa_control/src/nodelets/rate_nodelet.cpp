@@ -258,6 +258,9 @@ class RateNodelet : public nodelet::Nodelet {
     status->altitude_error = out.altitude ? out.altitude->error : 0.0;
     status->thrust = y(3);
     status->rejected_setpoints = rejected_setpoints_;
+    status->hover_mass = out.hover_thrust.mass;
+    status->hover_thrust_active = out.hover_thrust.active;
+    status->hover_thrust_refused = out.hover_thrust.refused;
     // Not used: stale, repeated, jumping or forged states, and streamed setpoints the pairing
     // dropped (a re-sent answer to a republish, an out-of-order or far-ahead step).
     status->stale_states = guard_.notUsed() + pairing_.droppedA() + pairing_.droppedB();

@@ -170,6 +170,14 @@ struct ControllerStatusRecord {
   double thrust = 0.0;
   std::uint64_t rejected_setpoints = 0;
   std::uint64_t late_setpoints = 0;  // (stale_states is always 0: nothing is republished)
+  double hover_mass = 0.0;           // kg, the hover-thrust estimate
+  bool hover_thrust_active = false;
+  std::uint64_t hover_thrust_refused = 0;
+  void setHoverThrust(const hexa_control::HoverThrustStatus& h) {
+    hover_mass = h.mass;
+    hover_thrust_active = h.active;
+    hover_thrust_refused = h.refused;
+  }
 };
 struct StateRecord {
   Eigen::Vector3d position, velocity, velocity_body, acceleration, euler, angular_velocity;

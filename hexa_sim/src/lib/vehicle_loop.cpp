@@ -113,6 +113,8 @@ hc::ThrustInput thrustInput(bool direct, double thrust, double altitude, const S
   in.altitude.vertical_velocity = x.velocity.z();
   in.altitude.roll = x.euler.x();
   in.altitude.pitch = x.euler.y();
+  in.altitude.vertical_acceleration = x.acceleration.z();
+  in.altitude.on_ground = x.on_ground;
   return in;
 }
 
@@ -405,7 +407,7 @@ VehicleLoop::VehicleLoop(const LoopConfig& config) : config_(config), chain_(new
     return z;
   };
   if (config.mode == ControlMode::kPosition) {
-    const hc::PositionPlantConstants plant_constants{v.mass, v.gravity};
+    const hc::PositionPlantConstants plant_constants = hc::positionPlantFromVehicle(v);
     c.position = std::make_unique<hc::PositionStage>(
         plant_constants, c.max_total_thrust,
         hc::withDerivedLimits(config.position, plant_constants, c.max_total_thrust));
@@ -602,6 +604,8 @@ void VehicleLoop::computeStep() {
     in.velocity = xs.velocity;
     in.yaw = xs.euler.z();
     in.orientation = xs.orientation;
+    in.acceleration = xs.acceleration;
+    in.on_ground = xs.on_ground;
     for (const auto& due : c.trajectories.take(x.stamp)) c.applyTrajectory(due.input, in);
     const hc::PositionStageOutput out = c.position->step(in, dt, c.position_pending);
     AttitudeSetpointRecord sp{out.roll,
@@ -618,6 +622,7 @@ void VehicleLoop::computeStep() {
     st.stage = "position";
     st.altitude_error = sp.altitude - xs.position.z();
     st.thrust = out.thrust;
+    st.setHoverThrust(out.hover_thrust);
     st.rejected_setpoints = c.position_rejected;
     st.late_setpoints = c.position_timing.late();
     r.position_status = st;
@@ -680,6 +685,7 @@ void VehicleLoop::computeStep() {
     st.rate_error = y.head<3>() - xs.angular_velocity;
     st.altitude_error = out.altitude ? out.altitude->error : 0.0;
     st.thrust = y(3);
+    st.setHoverThrust(out.hover_thrust);
     st.rejected_setpoints = c.attitude_rejected;
     st.late_setpoints = c.attitude_timing.late();
     r.attitude_status = st;
@@ -732,6 +738,7 @@ void VehicleLoop::computeStep() {
     st.adaptation_frozen = out.law.adaptation_frozen;
     st.altitude_error = out.altitude ? out.altitude->error : 0.0;
     st.thrust = out.y(3);
+    st.setHoverThrust(out.hover_thrust);
     st.rejected_setpoints = c.rate_rejected;
     st.late_setpoints = c.rate_timing.late();
   }
