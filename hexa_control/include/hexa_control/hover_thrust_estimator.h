@@ -52,7 +52,7 @@ struct HoverThrustGains {
   double mass_ratio_min = 0.5;         // m_eff / m_model bounds
   double mass_ratio_max = 2.0;
   double initial_sigma = 0.25;         // 1-sigma of k_m at a (re)start, fraction of 1/m_model
-  double warmup_time_constants = 5.0;  // T_m of known thrust history before the first update
+  double warmup_time_constants = 3.0;  // T_m of known thrust history before the first update
   double recovery_time = 0.5;          // s of refused innovations before re-inflating P
   double max_dt = kDefaultMaxDt;       // s
 };

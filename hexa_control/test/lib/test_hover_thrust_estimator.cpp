@@ -152,15 +152,15 @@ TEST(HoverThrustEstimator, NoUpdateOnTheGroundClippedTiltedStaleOrUnusableDt) {
   Vertical v{kMass * 1.3};
   v.thrust = kMass * kG;
   HoverThrustEstimator e(kModel);
-  // Warm-up: no update before 5 T_m = 0.1 s of thrust history.
+  // Warm-up: no update before 3 T_m = 0.06 s of thrust history.
   EXPECT_EQ(e.update(measured(v), kDt), HoverThrustGate::kNoThrustHistory);
-  for (int k = 0; k < 90; ++k) {
+  for (int k = 0; k < 55; ++k) {
     e.setCommand(kMass * kG, false);
     EXPECT_EQ(e.update(measured(v), kDt), HoverThrustGate::kNoThrustHistory) << k;
   }
   HoverThrustInput ground = measured(v);
   ground.on_ground = true;
-  for (int k = 0; k < 20; ++k) EXPECT_EQ(e.update(ground, kDt), HoverThrustGate::kOnGround);
+  for (int k = 0; k < 10; ++k) EXPECT_EQ(e.update(ground, kDt), HoverThrustGate::kOnGround);
   HoverThrustInput in = measured(v);
   in.state_stale = true;
   EXPECT_EQ(e.update(in, kDt), HoverThrustGate::kStale);
