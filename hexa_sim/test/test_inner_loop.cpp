@@ -67,6 +67,10 @@ TEST(RotorDynamics, RemovesTheYawLimitCycleOfAFastMotorLoop) {
   c.motor_gains.reference_model = false;
   for (const bool term : {false, true}) {
     c.rate_stage.rotor_dynamics = term;
+    // The premise is shown with the model-mass feed-forward: the hover-thrust estimator (on by
+    // default since issue 13) reads the thrust the limit cycle loses as mass and keeps the
+    // vehicle in the air (measured: no ground contact, the limit cycle still there, below).
+    c.rate_stage.hover_thrust.enabled = term;
     const Flight f = flyYawStep(c, 0.5, 2.0);
     const double hover = f.yawSignChanges(1, 500);
     const double after = f.yawSignChanges(500, 2000);
@@ -82,6 +86,12 @@ TEST(RotorDynamics, RemovesTheYawLimitCycleOfAFastMotorLoop) {
       // The detector itself: it must see the limit cycle that is there without the term.
       EXPECT_GT(hover, 0.9) << "without the term the loop must limit-cycle (the test's premise)";
       EXPECT_TRUE(f.touchedGround());
+      c.rate_stage.hover_thrust.enabled = true;
+      const Flight held = flyYawStep(c, 0.5, 2.0);
+      std::printf("rotor_dynamics 0, hover-thrust estimator on: %.1f %% sign changes, ground %d\n",
+                  100.0 * held.yawSignChanges(1, 500), held.touchedGround());
+      EXPECT_GT(held.yawSignChanges(1, 500), 0.9);
+      EXPECT_FALSE(held.touchedGround());
     }
   }
 }

@@ -27,6 +27,9 @@ struct AltitudeModel {
   // s, the airframe's motor time constant T_m (>= 0), for the hover-thrust estimator's motor-lag
   // model (thrust_loop.h); altitudeModelFromVehicle sets it, 0 = thrust without lag.
   double motor_time_constant = 0.0;
+  // N/(m/s), the airframe's vertical linear drag k_W (>= 0), for the estimator's measurement
+  // model; altitudeModelFromVehicle sets it, 0 = none.
+  double vertical_drag = 0.0;
 };
 
 struct AltitudeGains {

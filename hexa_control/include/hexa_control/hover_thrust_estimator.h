@@ -5,8 +5,10 @@
 // the commanded thrust); the formulation below is ours (README.md "Hover-thrust estimator").
 //
 // Measurement model, at state k (world ENU, z up):
-//     a_z + g = k_m T_f cos(phi) cos(theta) + v,     k_m = 1 / m_eff,
-// a_z the measured total vertical acceleration (PlantState.acceleration.z), T_f the thrust the
+//     a_z + g = k_m (T_f cos(phi) cos(theta) - d_z v_z) + v,     k_m = 1 / m_eff,
+// a_z the measured total vertical acceleration (PlantState.acceleration.z), v_z the vertical
+// velocity and d_z the airframe's vertical linear drag (k_W of the vehicle file: without it the
+// drag of a 2 m/s climb reads as 1 % more mass on hexa_x_paper), T_f the thrust the
 // loop commanded passed through the airframe's first-order motor lag T_m
 //     T_f(k) = a T_f(k-1) + (1 - a) T_cmd(k-1),   a = exp(-dt / T_m)
 // (so the motor delay does not look like a mass change), v the measurement noise (sigma `noise`).
@@ -38,6 +40,7 @@ struct HoverThrustModel {
   double mass = 0.0;                 // kg, the controllers' model (vehicle file), > 0
   double gravity = 0.0;              // m/s^2, > 0
   double motor_time_constant = 0.0;  // s, T_m of the airframe (>= 0; 0 = no lag)
+  double vertical_drag = 0.0;        // N/(m/s), d_z = k_W of the airframe (>= 0; 0 = none)
 };
 
 struct HoverThrustGains {
@@ -60,6 +63,7 @@ struct HoverThrustGains {
 struct HoverThrustInput {
   double vertical_acceleration = 0.0;  // m/s^2, world z, total (0 at hover)
   double tilt_cosine = 1.0;            // cos(phi) cos(theta) = R(2, 2), body z . world z
+  double vertical_velocity = 0.0;      // m/s, world z (the drag term)
   bool on_ground = false;
   bool state_stale = false;
 };

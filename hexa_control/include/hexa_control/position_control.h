@@ -70,6 +70,7 @@ struct PositionPlantConstants {
   // s, the airframe's motor time constant T_m (>= 0): the PositionStage's hover-thrust
   // estimator models the motor lag with it (0 = thrust without lag). The laws do not use it.
   double motor_time_constant = 0.0;
+  double vertical_drag = 0.0;  // N/(m/s), k_W (>= 0), for the same estimator; 0 = none
 };
 
 // Saturation of section 2 (3). `mode` selects sat or sat_gd for every vector limit. Infinite

@@ -32,11 +32,12 @@ inline AltitudeModel altitudeModelFromVehicle(const hexa_model::VehicleParams& p
   m.mass = p.mass;
   m.gravity = p.gravity;
   m.motor_time_constant = p.motor.time_constant;
+  m.vertical_drag = p.linear_drag(2);
   return m;
 }
 
 inline PositionPlantConstants positionPlantFromVehicle(const hexa_model::VehicleParams& p) {
-  return PositionPlantConstants{p.mass, p.gravity, p.motor.time_constant};
+  return PositionPlantConstants{p.mass, p.gravity, p.motor.time_constant, p.linear_drag(2)};
 }
 
 // N, total thrust with every rotor at motor.speed_max (upper bound for AltitudeGains::thrust_max).

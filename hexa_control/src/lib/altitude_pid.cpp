@@ -20,6 +20,7 @@ AltitudePid::AltitudePid(const AltitudeModel& model, const AltitudeGains& gains)
   require(finitePositive(model.gravity), "gravity must be finite and > 0");
   require(finiteNonNegative(model.motor_time_constant),
           "motor_time_constant must be finite and >= 0");
+  require(finiteNonNegative(model.vertical_drag), "vertical_drag must be finite and >= 0");
   model_ = model;
   mass_ = model.mass;
   setGains(gains);

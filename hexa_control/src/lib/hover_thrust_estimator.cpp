@@ -24,6 +24,7 @@ HoverThrustEstimator::HoverThrustEstimator(const HoverThrustModel& model,
   require(finitePositive(model.gravity), "gravity must be finite and > 0");
   require(finiteNonNegative(model.motor_time_constant),
           "motor_time_constant must be finite and >= 0");
+  require(finiteNonNegative(model.vertical_drag), "vertical_drag must be finite and >= 0");
   model_ = model;
   setGains(gains);
   reset();
@@ -85,7 +86,8 @@ void HoverThrustEstimator::setCommand(double thrust, bool clipped) {
 }
 
 HoverThrustGate HoverThrustEstimator::update(const HoverThrustInput& in, double dt) {
-  if (!std::isfinite(in.vertical_acceleration) || !std::isfinite(in.tilt_cosine)) {
+  if (!std::isfinite(in.vertical_acceleration) || !std::isfinite(in.tilt_cosine) ||
+      !std::isfinite(in.vertical_velocity)) {
     ++nonfinite_;
     return HoverThrustGate::kNonFinite;
   }
@@ -122,7 +124,7 @@ HoverThrustGate HoverThrustEstimator::update(const HoverThrustInput& in, double 
   if (command_clipped_ || filtered_ < kMinThrustFraction * hover) return HoverThrustGate::kClipped;
   if (in.tilt_cosine < gains_.min_tilt_cosine) return HoverThrustGate::kTilt;
 
-  const double h = filtered_ * in.tilt_cosine;  // N
+  const double h = filtered_ * in.tilt_cosine - model_.vertical_drag * in.vertical_velocity;  // N
   const double innovation = in.vertical_acceleration + model_.gravity - k_ * h;
   const double s = h * h * p_ + r;
   if (innovation * innovation > gains_.innovation_gate * gains_.innovation_gate * s) {

@@ -74,6 +74,8 @@ void validate(const PositionPlantConstants& c) {
   require(std::isfinite(c.gravity) && c.gravity > 0.0, "gravity must be finite and > 0");
   require(std::isfinite(c.motor_time_constant) && c.motor_time_constant >= 0.0,
           "motor_time_constant must be finite and >= 0");
+  require(std::isfinite(c.vertical_drag) && c.vertical_drag >= 0.0,
+          "vertical_drag must be finite and >= 0");
 }
 
 void validate(const PositionLimits& l) {

@@ -34,7 +34,8 @@ PositionStage::PositionStage(const PositionPlantConstants& plant, double max_tot
                                  derivedDefaults(plant, max_total_thrust).limits),
           RotationMatrixPositionController(plant, derivedDefaults(plant, max_total_thrust).cascade,
                                            derivedDefaults(plant, max_total_thrust).limits)},
-      hover_(HoverThrustModel{plant.mass, plant.gravity, plant.motor_time_constant}) {
+      hover_(HoverThrustModel{plant.mass, plant.gravity, plant.motor_time_constant,
+                              plant.vertical_drag}) {
   apply(initial);
 }
 
@@ -223,6 +224,7 @@ PositionStageOutput PositionStage::step(const PositionStageInput& in, double dt,
   HoverThrustInput hover_in;
   hover_in.vertical_acceleration = in.acceleration.z();
   hover_in.tilt_cosine = attitude(2, 2);
+  hover_in.vertical_velocity = in.velocity.z();
   hover_in.on_ground = in.on_ground;
   const HoverThrustGate gate = hover_.update(hover_in, dt);
   const auto mass = [this](const PositionSettings& s) {

@@ -6,7 +6,7 @@ namespace hexa_control {
 
 namespace {
 HoverThrustModel hoverModel(const AltitudeModel& m) {
-  return HoverThrustModel{m.mass, m.gravity, m.motor_time_constant};
+  return HoverThrustModel{m.mass, m.gravity, m.motor_time_constant, m.vertical_drag};
 }
 }  // namespace
 
@@ -22,6 +22,7 @@ double ThrustLoop::update(ThrustSource source, double direct_thrust, const Altit
   HoverThrustInput h;
   h.vertical_acceleration = in.vertical_acceleration;
   h.tilt_cosine = std::cos(in.roll) * std::cos(in.pitch);
+  h.vertical_velocity = in.vertical_velocity;
   h.on_ground = in.on_ground;
   h.state_stale = in.state_stale;
   gate_ = hover_.update(h, dt);

@@ -49,6 +49,7 @@ class PositionNodelet : public nodelet::Nodelet {
       plant_.mass = vehicle_.mass;
       plant_.gravity = vehicle_.gravity;
       plant_.motor_time_constant = vehicle_.motor.time_constant;
+      plant_.vertical_drag = vehicle_.linear_drag(2);
       max_total_thrust_ = maxTotalThrust(vehicle_);
       limits_ = nc::readSetpointLimits(pnh, max_total_thrust_);
       pnh.param("max_horizontal_setpoint", bounds_.max_horizontal, 1000.0);

@@ -29,7 +29,11 @@ struct Vertical {
   double thrust = 0.0;      // N, delivered
   double force = 0.0;       // N, external vertical force
   double tilt_cosine = 1.0;
-  double acceleration() const { return (efficiency * thrust * tilt_cosine + force) / mass - kG; }
+  double drag = 0.0;  // N/(m/s), vertical
+  double vz = 0.0;    // m/s, held (a climb at constant speed)
+  double acceleration() const {
+    return (efficiency * thrust * tilt_cosine + force - drag * vz) / mass - kG;
+  }
   // Thrust after one step with `command` held (exact first-order step).
   void step(double command, double dt) {
     const double a = tm > 0.0 ? std::exp(-dt / tm) : 0.0;
@@ -41,6 +45,7 @@ HoverThrustInput measured(const Vertical& v) {
   HoverThrustInput in;
   in.vertical_acceleration = v.acceleration();
   in.tilt_cosine = v.tilt_cosine;
+  in.vertical_velocity = v.vz;
   return in;
 }
 
@@ -124,6 +129,23 @@ TEST(HoverThrustEstimator, MotorLagModelKeepsTheEstimateThroughThrustSteps) {
   }
   EXPECT_LT(worst_with, 1e-9);
   EXPECT_GT(worst_without, 0.01);
+}
+
+TEST(HoverThrustEstimator, VerticalDragIsNotReadAsMass) {
+  // A 2 m/s climb against hexa_x_paper's k_W = 0.35 N/(m/s): with the drag in the model the
+  // estimate stays at the mass; without it the 0.7 N read as 1.2 % more mass.
+  for (double model_drag : {0.35, 0.0}) {
+    Vertical v{kMass};
+    v.drag = 0.35;
+    v.vz = 2.0;
+    HoverThrustEstimator e(HoverThrustModel{kMass, kG, kTm, model_drag});
+    v.thrust = kMass * kG;
+    fly(e, v, 5000, hoverCommand(e));
+    if (model_drag > 0.0)
+      EXPECT_NEAR(e.mass() / kMass, 1.0, 1e-6);
+    else
+      EXPECT_NEAR(e.mass() / kMass, 1.0 + 0.7 / (kMass * kG), 2e-3);
+  }
 }
 
 TEST(HoverThrustEstimator, SteadyStateTimeConstantAndSamplingRate) {
@@ -245,14 +267,17 @@ TEST(HoverThrustEstimator, NonFiniteInputNeverReachesTheEstimate) {
     in = measured(v);
     in.tilt_cosine = bad;
     EXPECT_EQ(e.update(in, kDt), HoverThrustGate::kNonFinite);
+    in = measured(v);
+    in.vertical_velocity = bad;
+    EXPECT_EQ(e.update(in, kDt), HoverThrustGate::kNonFinite);
   }
-  EXPECT_EQ(e.nonfiniteInputs(), 6u);
+  EXPECT_EQ(e.nonfiniteInputs(), 9u);
   e.setCommand(nan, false);  // a bad command: counted, the thrust history restarts
-  EXPECT_EQ(e.nonfiniteInputs(), 7u);
+  EXPECT_EQ(e.nonfiniteInputs(), 10u);
   EXPECT_EQ(e.update(measured(v), kDt), HoverThrustGate::kNoThrustHistory);
   EXPECT_DOUBLE_EQ(e.mass(), m0);
   EXPECT_TRUE(std::isfinite(e.mass()) && std::isfinite(e.variance()));
-  EXPECT_EQ(e.status(HoverThrustGate::kNonFinite, true).refused, 7u);
+  EXPECT_EQ(e.status(HoverThrustGate::kNonFinite, true).refused, 10u);
 }
 
 TEST(HoverThrustEstimator, ResetAndGainChanges) {
@@ -277,6 +302,7 @@ TEST(HoverThrustEstimator, ValidatesModelAndGains) {
   EXPECT_THROW(HoverThrustEstimator(HoverThrustModel{0.0, kG, kTm}), std::invalid_argument);
   EXPECT_THROW(HoverThrustEstimator(HoverThrustModel{kMass, -1.0, kTm}), std::invalid_argument);
   EXPECT_THROW(HoverThrustEstimator(HoverThrustModel{kMass, kG, -0.01}), std::invalid_argument);
+  EXPECT_THROW(HoverThrustEstimator(HoverThrustModel{kMass, kG, kTm, -0.1}), std::invalid_argument);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   HoverThrustEstimator e(kModel);
   auto bad = [&](auto change) {
