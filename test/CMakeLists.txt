@@ -52,15 +52,16 @@ if(CATKIN_ENABLE_TESTING)
   # messages during the run, and a run whose
   # plant republished states (lockstep timeouts). With the default closed-loop motors (issue 10)
   # every scenario of hexa_bringup flies on the paper airframe under DI without touching the
-  # ground; max_sag is nodes/test_inner_loop_scenarios.py's bound for it (measured + 20 % + 1 mm).
+  # ground; max_sag is nodes/test_inner_loop_scenarios.py's bound for it (measured + 20 % + 1 mm;
+  # re-measured with the hover-thrust estimator of issue 13).
   set(HEXA_REPLAY_CASES
     "test_scenario:=hover_timed mode:=attitude max_sag:=0.001"
-    "scenario:=paper_fig9 mode:=rate max_sag:=0.1137"
-    "scenario:=rotor_failure mode:=attitude max_sag:=0.0125"
+    "scenario:=paper_fig9 mode:=rate max_sag:=0.1108"
+    "scenario:=rotor_failure mode:=attitude max_sag:=0.0094"
     "scenario:=disturbance mode:=attitude max_sag:=0.001"
-    "scenario:=circle mode:=position max_sag:=0.001"
-    "scenario:=waypoints mode:=position max_sag:=0.0114"
-    "scenario:=paper_fig10 mode:=attitude max_sag:=0.0034"
+    "scenario:=circle mode:=position max_sag:=0.0012"
+    "scenario:=waypoints mode:=position max_sag:=0.0137"
+    "scenario:=paper_fig10 mode:=attitude max_sag:=0.0021"
     "test_scenario:=pace mode:=attitude"
     "test_scenario:=golden_rate mode:=rate airframe:=hexa_plus_lecture"
     "test_scenario:=golden_position mode:=position airframe:=quad_x controller:=pid"

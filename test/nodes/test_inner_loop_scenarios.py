@@ -38,17 +38,21 @@ YAW_WINDOW = 0.9
 
 # Measured sag (m, start altitude - lowest altitude) per airframe and controller, one per
 # SCENARIOS entry (Fig. 9 rolls the vehicle to 60 deg by its end: the altitude loop loses ~0.1 m);
-# the bound is MARGIN x this + 1 mm.
+# the bound is MARGIN x this + 1 mm. Re-measured for issue 13 (the hover-thrust estimator on by
+# default): every sag is smaller except waypoints (hexa_x_paper 0.0087 / 0.0067 / 0.0100 ->
+# 0.0106 / 0.0083 / 0.0108 m, hexa_plus_lecture di / indi +0.5 / +0.4 mm, quad_x di +0.2 mm)
+# and circle (0 -> 0.2-0.4 mm): the estimator does not model the vertical share of the
+# horizontal drag while tilted, so a fast tilted leg moves the estimate slightly.
 SAG = {
-    ("hexa_x_paper", "di"): [0.0000, 0.0000, 0.0939, 0.0020, 0.0096, 0.0000, 0.0000, 0.0087],
-    ("hexa_x_paper", "pid"): [0.0000, 0.0000, 0.1128, 0.0021, 0.0096, 0.0000, 0.0000, 0.0067],
-    ("hexa_x_paper", "indi"): [0.0000, 0.0000, 0.0927, 0.0016, 0.0097, 0.0000, 0.0000, 0.0100],
-    ("hexa_plus_lecture", "di"): [0.0000, 0.0000, 0.0938, 0.0018, 0.0062, 0.0004, 0.0000, 0.0119],
-    ("hexa_plus_lecture", "pid"): [0.0000, 0.0001, 0.1191, 0.0058, 0.0064, 0.0004, 0.0000, 0.0125],
-    ("hexa_plus_lecture", "indi"): [0.0000, 0.0000, 0.0928, 0.0018, 0.0062, 0.0004, 0.0000, 0.0119],
-    ("quad_x", "di"): [0.0000, 0.0001, 0.0952, 0.0026, 0.0234, 0.0005, 0.0000, 0.0121],
-    ("quad_x", "pid"): [0.0000, 0.0001, 0.1192, 0.0145, 0.0117, 0.0005, 0.0000, 0.0142],
-    ("quad_x", "indi"): [0.0000, 0.0000, 0.0941, 0.0026, 0.0191, 0.0006, 0.0000, 0.0122],
+    ("hexa_x_paper", "di"): [0.0000, 0.0000, 0.0915, 0.0009, 0.0070, 0.0000, 0.0002, 0.0106],
+    ("hexa_x_paper", "pid"): [0.0000, 0.0000, 0.1103, 0.0009, 0.0070, 0.0000, 0.0004, 0.0083],
+    ("hexa_x_paper", "indi"): [0.0000, 0.0000, 0.0904, 0.0008, 0.0071, 0.0000, 0.0002, 0.0108],
+    ("hexa_plus_lecture", "di"): [0.0000, 0.0000, 0.0899, 0.0010, 0.0044, 0.0002, 0.0002, 0.0124],
+    ("hexa_plus_lecture", "pid"): [0.0000, 0.0000, 0.1083, 0.0040, 0.0043, 0.0002, 0.0004, 0.0125],
+    ("hexa_plus_lecture", "indi"): [0.0000, 0.0000, 0.0889, 0.0011, 0.0044, 0.0002, 0.0002, 0.0123],
+    ("quad_x", "di"): [0.0000, 0.0000, 0.0906, 0.0015, 0.0175, 0.0003, 0.0002, 0.0123],
+    ("quad_x", "pid"): [0.0000, 0.0000, 0.1087, 0.0090, 0.0081, 0.0003, 0.0004, 0.0132],
+    ("quad_x", "indi"): [0.0000, 0.0000, 0.0896, 0.0016, 0.0132, 0.0003, 0.0002, 0.0120],
 }
 # Paper airframe, per controller: measured step metrics (s, %); bound = MARGIN x measured.
 # Issue targets: Figs 8/9 P rise <= 0.06 s and overshoot <= 10 %; Fig. 9 R within 5 % from 0.1 s
@@ -59,9 +63,9 @@ METRICS = {
         "paper_fig10 roll settle": 0.3400,
         "paper_fig8 P overshoot": 0.6709,
         "paper_fig8 P rise": 0.0581,
-        "paper_fig9 P overshoot": 0.6234,
+        "paper_fig9 P overshoot": 0.6235,
         "paper_fig9 P rise": 0.0580,
-        "paper_fig9 R deviation from 0.1 s": 2.7006,
+        "paper_fig9 R deviation from 0.1 s": 2.7012,
         "paper_fig9 R settle": 0.1120,
     },
     "pid": {
@@ -69,9 +73,9 @@ METRICS = {
         "paper_fig10 roll settle": 0.3270,
         "paper_fig8 P overshoot": 5.1974,
         "paper_fig8 P rise": 0.0536,
-        "paper_fig9 P overshoot": 5.1938,
+        "paper_fig9 P overshoot": 5.1939,
         "paper_fig9 P rise": 0.0536,
-        "paper_fig9 R deviation from 0.1 s": 1.1851,
+        "paper_fig9 R deviation from 0.1 s": 1.1850,
         "paper_fig9 R settle": 0.0910,
     },
     "indi": {
@@ -79,9 +83,9 @@ METRICS = {
         "paper_fig10 roll settle": 0.3380,
         "paper_fig8 P overshoot": 4.6467,
         "paper_fig8 P rise": 0.0600,
-        "paper_fig9 P overshoot": 4.6614,
+        "paper_fig9 P overshoot": 4.6615,
         "paper_fig9 P rise": 0.0600,
-        "paper_fig9 R deviation from 0.1 s": 2.5715,
+        "paper_fig9 R deviation from 0.1 s": 2.5739,
         "paper_fig9 R settle": 0.1110,
     },
 }
