@@ -3,12 +3,14 @@
 // the innovation gate and its recovery, clamping, non-finite input, reset, validation; and the
 // thrust loop using the estimate (feed-forward, off = model mass).
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 
 #include <gtest/gtest.h>
 
 #include "hexa_control/hover_thrust_estimator.h"
+#include "hexa_control/stages.h"
 #include "hexa_control/thrust_loop.h"
 
 using namespace hexa_control;
@@ -366,4 +368,51 @@ TEST(ThrustLoop, DirectThrustIsNotActiveButStillEstimates) {
   }
   EXPECT_FALSE(loop.hoverThrust().active);
   EXPECT_NEAR(loop.hoverThrust().mass, kMass * 0.7, 1e-3 * kMass);
+}
+
+TEST(AttitudeStage, SwitchingTheEstimatorLiveIsBumpless) {
+  // A vertical plant 30 % heavier than the model, flown by the attitude stage's altitude loop
+  // (level, altitude command = measured altitude integrated here). After 2 s the estimator is
+  // switched off, after 4 s on again: at each switch the thrust is continuous (the stage's
+  // bumpless fade, bumpless_time 0.05 s) and then moves to the new law's thrust.
+  const AltitudeModel model{kMass, kG, kTm};
+  AttitudeSettings s;
+  s.altitude.thrust_max = 4.0 * kMass * kG;
+  AttitudeStage stage(model, 4.0 * kMass * kG, s);
+  Vertical v{kMass * 1.3};
+  v.thrust = kMass * kG;
+  double z = 1.0, vz = 0.0, last = kMass * kG;
+  double worst_jump = 0.0, z_off = 0.0;
+  for (int k = 0; k < 6000; ++k) {
+    std::optional<AttitudeSettings> pending;
+    if (k == 2000 || k == 4000) {
+      s.hover_thrust.enabled = k == 4000;
+      pending = s;
+    }
+    AttitudeStageInput in;
+    in.thrust.altitude.altitude_cmd = 1.0;
+    in.thrust.altitude.altitude = z;
+    in.thrust.altitude.vertical_velocity = vz;
+    in.thrust.altitude.vertical_acceleration = v.acceleration();
+    const AttitudeStageOutput out = stage.step(in, kDt, pending);
+    EXPECT_TRUE(out.settings_error.empty());
+    const double thrust = out.y(3);
+    if (k == 2000 || k == 4000) worst_jump = std::max(worst_jump, std::abs(thrust - last));
+    if (k == 3999) z_off = z;
+    EXPECT_EQ(out.hover_thrust.active, k < 2000 || k >= 4000) << k;
+    // The plant: thrust lag, then the point mass (semi-implicit Euler is enough here).
+    const double a = v.acceleration();
+    vz += a * kDt;
+    z += vz * kDt;
+    v.step(thrust, kDt);
+    last = thrust;
+  }
+  // Continuous at the switch: no more than one step's ordinary change (the loop is settled).
+  EXPECT_LT(worst_jump, 0.05);  // measured 0.002 N
+  // Off: the model-mass feed-forward, trimmed by the bounded integral only (0.3 m/s^2): the
+  // vehicle sinks towards 1 - (0.3 g - 0.3) / K_p = 0.34 m. On again: back to the command.
+  std::printf("jump at the switches %.4f N, z %.3f m after 2 s off, %.4f m 2 s after on\n",
+              worst_jump, z_off, z);
+  EXPECT_LT(z_off, 0.6);
+  EXPECT_NEAR(z, 1.0, 0.02);
 }
