@@ -11,7 +11,8 @@ Asserted per run: no ground contact, every state finite, the sag before the 4 m 
 the last second, the campaign's final_altitude_error) within their bounds: the worst value
 measured over the grid for that airframe and start (MEASURED) + 20 % + 2 mm. The premise is
 checked too: with the estimator off, the mass x1.3 plant ends more than the campaign's 0.25 m
-low (measured 0.68 m).
+low (measured 0.68 m). Position mode likewise: the position stage's own estimator holds a hover
+(hover.yaml) on the corner plants, from both starts (0.264 m low without it).
 No ROS master is needed.
 """
 import itertools
@@ -49,6 +50,15 @@ MEASURED = {
     ("quad_x", "hover"): (0.0983, 0.0521),
     ("quad_x", "off_trim"): (0.1376, 0.0506),
 }
+
+# Position mode (the position stage's estimator; hover.yaml for 6 s), worst over the 8 corner
+# plants x CONTROLLERS x both starts (m): (max |z - z_0|, final |z - z_0|). Without the estimator:
+# 0.62 m and 0.264 m on every airframe (the velocity integral, bounded at 2 m/s^2, cannot trim a
+# 30 % mass error: 2.9 m/s^2).
+POSITION_PLANTS = list(itertools.product((0.7, 1.3), (0.7, 1.3), (0.5, 1.5)))
+MEASURED_POSITION = {"hexa_x_paper": (0.0618, 0.0062), "hexa_plus_lecture": (0.0497, 0.0050),
+                     "quad_x": (0.0467, 0.0055)}
+POSITION_DURATION = 6.0  # s
 
 
 def config_dir():
@@ -97,6 +107,24 @@ def fly(directory, airframe, controller, plant, start, extra=None):
     return altitude_metrics(np.array(rows), events)
 
 
+def fly_position_hover(directory, airframe, controller, plant, start, extra=None):
+    """(max |z - z_0|, final |z - z_0| over the last second, steps on the ground, all finite)."""
+    sc = scenario.load(os.path.join(rospkg.RosPack().get_path("hexa_bringup"), "scenarios",
+                                    "hover.yaml"))
+    sc.duration = POSITION_DURATION
+    params = {"airframe": airframe, "controller": controller, "mode": "position",
+              "plant_airframe": plant_file(directory, airframe, *plant)}
+    params.update(STARTS[start])
+    params.update(extra or {})
+    rows, _ = vehicle_loop.fly_trace(sc, params, config_directory=config_dir())
+    rows = np.array(rows)
+    col = vehicle_loop.trace_columns()
+    t, z = rows[:, col["time"]], rows[:, col["z"]]
+    last = t >= t[-1] - 1.0 + 1e-9
+    return (float(np.max(np.abs(z - z[0]))), float(np.mean(np.abs(z[last] - z[0]))),
+            int(rows[:, col["on_ground"]].sum()), bool(rows[:, col["finite"]].all()))
+
+
 class HoverThrust(unittest.TestCase):
     def test_fig10_altitude_on_mismatched_plants(self):
         problems, worst = [], {}
@@ -124,6 +152,30 @@ class HoverThrust(unittest.TestCase):
                 key[0], key[1], worst[key][0], worst[key][1]))
         self.assertFalse(problems, "\n  ".join([""] + problems))
 
+    def test_position_mode_hover_on_mismatched_plants(self):
+        problems = []
+        with tempfile.TemporaryDirectory(prefix="hexa_hover_") as d:
+            for airframe in AIRFRAMES:
+                dev_bound = MARGIN * MEASURED_POSITION[airframe][0] + FLOOR
+                final_bound = MARGIN * MEASURED_POSITION[airframe][1] + FLOOR
+                worst = [0.0, 0.0]
+                for controller, plant, start in itertools.product(CONTROLLERS, POSITION_PLANTS,
+                                                                  STARTS):
+                    dev, final, ground, finite = fly_position_hover(d, airframe, controller,
+                                                                    plant, start)
+                    worst = [max(worst[0], dev), max(worst[1], final)]
+                    where = "position %s %s %s plant %s" % (airframe, start, controller, plant)
+                    if ground or not finite:
+                        problems.append("%s: ground %d, finite %s" % (where, ground, finite))
+                    if not dev <= dev_bound:
+                        problems.append("%s: |z - z0| %.4f m > %.4f m" % (where, dev, dev_bound))
+                    if not final <= final_bound:
+                        problems.append("%s: final |z - z0| %.4f m > %.4f m" % (
+                            where, final, final_bound))
+                print("hover thrust position %-18s worst |z - z0| %.4f m, final %.4f m" % (
+                    airframe, worst[0], worst[1]))
+        self.assertFalse(problems, "\n  ".join([""] + problems))
+
     def test_premise_without_the_estimator(self):
         off = {"attitude/hover_thrust_estimator": "false", "rate/hover_thrust_estimator": "false"}
         with tempfile.TemporaryDirectory(prefix="hexa_hover_") as d:
@@ -132,6 +184,13 @@ class HoverThrust(unittest.TestCase):
             sag, final))
         self.assertGreater(final, 0.25)
         self.assertGreater(sag, 0.25)
+        with tempfile.TemporaryDirectory(prefix="hexa_hover_") as d:
+            dev, final, _, _ = fly_position_hover(
+                d, "hexa_x_paper", "di", (1.3, 1.0, 1.0), "hover",
+                {"position/hover_thrust_estimator": "false"})
+        print("hover thrust estimator off, position mode, mass x1.3: |z - z0| %.4f m, final "
+              "%.4f m" % (dev, final))
+        self.assertGreater(final, 0.2)  # measured 0.255 m (with the estimator: 0.006 m)
 
 
 if __name__ == "__main__":
