@@ -50,9 +50,9 @@ struct HoverThrustGains {
   double time_constant = 0.5;  // s, steady-state time constant of the estimate (> 0)
   double noise = 0.5;          // m/s^2, 1-sigma measurement noise of a_z per sample (> 0)
   // Fixed design constants (README.md), validated but not exposed in the cfg files.
-  double innovation_gate = 3.0;        // standard deviations of the innovation
-  double min_tilt_cosine = 0.8;        // no update beyond ~37 deg of tilt
-  double mass_ratio_min = 0.5;         // m_eff / m_model bounds
+  double innovation_gate = 3.0;  // standard deviations of the innovation
+  double min_tilt_cosine = 0.8;  // no update beyond ~37 deg of tilt
+  double mass_ratio_min = 0.5;   // m_eff / m_model bounds
   double mass_ratio_max = 2.0;
   double initial_sigma = 0.25;         // 1-sigma of k_m at a (re)start, fraction of 1/m_model
   double warmup_time_constants = 3.0;  // T_m of known thrust history before the first update

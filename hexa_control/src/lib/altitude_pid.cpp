@@ -64,8 +64,7 @@ AltitudeOutput AltitudePid::evaluate(const AltitudeInput& in, double integral) c
   out.error = in.altitude_cmd - in.altitude;
   const double a = gains_.kp * out.error + gains_.ki * integral - gains_.kd * in.vertical_velocity;
   out.acceleration = std::clamp(a, -gains_.max_descent_acceleration, gains_.max_climb_acceleration);
-  const double thrust =
-      mass_ * (model_.gravity + out.acceleration) / tiltCosine(in.roll, in.pitch);
+  const double thrust = mass_ * (model_.gravity + out.acceleration) / tiltCosine(in.roll, in.pitch);
   out.thrust = std::clamp(thrust, gains_.thrust_min, gains_.thrust_max);
   out.saturated = out.acceleration != a || out.thrust != thrust;
   return out;

@@ -139,8 +139,7 @@ Eigen::Vector3d eulerRateFeedForward(const std::string& controller, const Trajec
 PositionStage::Command PositionStage::run(Laws& laws, const PositionSettings& s,
                                           const PositionReference& ref,
                                           const PositionMeasurement& meas,
-                                          const Eigen::Matrix3d& attitude, double dt,
-                                          double mass) {
+                                          const Eigen::Matrix3d& attitude, double dt, double mass) {
   Command out;
   laws.cascade.setMass(mass);
   laws.traditional.setMass(mass);
@@ -233,10 +232,9 @@ PositionStageOutput PositionStage::step(const PositionStageInput& in, double dt,
 
   const Command c = run(laws_, active_, ref, meas, attitude, dt, mass(active_));
   if (previous_laws)
-    fade_.addJump(run(*previous_laws, previous_settings, ref, meas, attitude, dt,
-                      mass(previous_settings))
-                      .y -
-                  c.y);
+    fade_.addJump(
+        run(*previous_laws, previous_settings, ref, meas, attitude, dt, mass(previous_settings)).y -
+        c.y);
   Eigen::Vector3d y = c.y + fade_.take(dt, active_.bumpless_time);
   // The fade never exceeds the tilt limit.
   y(0) = std::clamp(y(0), -active_.limits.tilt, active_.limits.tilt);

@@ -47,8 +47,8 @@ void ThrustLoop::setGains(const AltitudeGains& gains) {
   altitude_.setGains(gains);
   // initializeFromThrust at zero tilt presets K_i * integral = thrust / m - g.
   if (old_ki > 0.0 && gains.ki > 0.0)
-    altitude_.initializeFromThrust(
-        altitude_.feedForwardMass() * (model_.gravity + ki_integral), 0.0, 0.0);
+    altitude_.initializeFromThrust(altitude_.feedForwardMass() * (model_.gravity + ki_integral),
+                                   0.0, 0.0);
 }
 
 void ThrustLoop::setHoverThrustGains(const HoverThrustGains& gains) {

@@ -68,7 +68,9 @@ HoverThrustGate fly(HoverThrustEstimator& e, Vertical& v, int steps, Command com
 // Hover command of a loop that uses the estimate: m_eff g / tilt, plus a ripple so that the
 // thrust moves (a constant command would hide a wrong lag model).
 auto hoverCommand(const HoverThrustEstimator& e, double ripple = 0.0) {
-  return [&e, ripple](int k) { return e.feedForwardMass() * kG * (1.0 + ripple * std::sin(k * 0.02)); };
+  return [&e, ripple](int k) {
+    return e.feedForwardMass() * kG * (1.0 + ripple * std::sin(k * 0.02));
+  };
 }
 
 // A converged estimator flying `true_mass`, its thrust settled.
