@@ -102,6 +102,7 @@ void applyAttitude(const Settings& kv, const hexa_model::VehicleParams& vehicle,
   s.di = o.attitude_di;
   s.pid = o.attitude_pid;
   s.altitude = o.altitude;
+  s.hover_thrust = o.hover_thrust;
   for (const auto& [key, v] : kv) {
     if (key == "max_dt")
       o.max_dt = toDouble("attitude " + key, v);  // the loop gives every stage one ~max_dt
@@ -112,6 +113,7 @@ void applyAttitude(const Settings& kv, const hexa_model::VehicleParams& vehicle,
   o.attitude_di = s.di;
   o.attitude_pid = s.pid;
   o.altitude = s.altitude;
+  o.hover_thrust = s.hover_thrust;
   o.altitude.thrust_max = s.thrust_max_fraction * hexa_control::maxTotalThrust(vehicle);
 }
 
@@ -178,6 +180,9 @@ void printConfig(const LoopOptions& o, const Scenario& sc, const std::string& ve
       o.altitude.kp, o.altitude.ki, o.altitude.kd, o.altitude.integral_limit,
       o.altitude.max_climb_acceleration, o.altitude.max_descent_acceleration,
       o.altitude.min_tilt_cosine, o.altitude.thrust_min, o.altitude.thrust_max);
+  std::printf("# hover-thrust estimator: %s, time constant %g s, noise %g m/s^2\n",
+              o.hover_thrust.enabled ? "on" : "off", o.hover_thrust.time_constant,
+              o.hover_thrust.noise);
 }
 
 }  // namespace

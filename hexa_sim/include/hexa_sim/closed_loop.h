@@ -66,6 +66,7 @@ struct LoopOptions {
   EulerPidAttitudeGains attitude_pid;
   RatePidGains rate_pid;
   AltitudeGains altitude;         // thrust_max and max_dt are set by the stages (airframe, max_dt)
+  HoverThrustGains hover_thrust;  // the altitude loop's feed-forward mass (both stages)
   double max_dt = kDefaultMaxDt;  // s, the stages' ~max_dt
   bool plant_drag = true;
   bool rotor_acceleration_torque = true;
@@ -155,10 +156,12 @@ inline LoopConfig loopConfig(const hexa_model::VehicleParams& vehicle, const Sce
   c.attitude.di = o.attitude_di;
   c.attitude.pid = o.attitude_pid;
   c.attitude.altitude = o.altitude;
+  c.attitude.hover_thrust = o.hover_thrust;
   c.rate_stage.di = o.rate_di;
   if (o.controller == ControllerKind::kDiNoAdaptation) c.rate_stage.di.adaptive_enabled = false;
   c.rate_stage.pid = o.rate_pid;
   c.rate_stage.altitude = o.altitude;
+  c.rate_stage.hover_thrust = o.hover_thrust;
   return c;
 }
 
