@@ -97,6 +97,8 @@ class HoverThrustEstimator {
                                 const HoverThrustGains& gains = HoverThrustGains());
   // Keeps the estimate and its covariance. Throws on invalid gains (the old ones stay).
   void setGains(const HoverThrustGains& gains);
+  // Throws std::invalid_argument naming the field, as setGains would (for a settings check).
+  static void validate(const HoverThrustGains& gains);
   const HoverThrustGains& gains() const { return gains_; }
   const HoverThrustModel& model() const { return model_; }
 

@@ -53,6 +53,11 @@ void HoverThrustEstimator::setGains(const HoverThrustGains& g) {
   }
 }
 
+void HoverThrustEstimator::validate(const HoverThrustGains& gains) {
+  const HoverThrustEstimator scratch(HoverThrustModel{1.0, 1.0, 0.0, 0.0}, gains);  // throws
+  (void)scratch;
+}
+
 double HoverThrustEstimator::initialVariance() const {
   const double sigma = gains_.initial_sigma / model_.mass;
   return sigma * sigma;

@@ -102,6 +102,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
       throw std::invalid_argument("bumpless_time must be finite");
     makeAttitudeControllerSet(s);  // each law checks its gains
     AltitudePid(altitudeModelFromVehicle(vehicle_), s.altitude);
+    HoverThrustEstimator::validate(s.hover_thrust);
   }
 
   // ---------------------------------------------------------------- inputs

@@ -101,6 +101,7 @@ class PositionNodelet : public nodelet::Nodelet {
     hexa_control::validate(s.limits);
     hexa_control::validate(s.cascade);
     hexa_control::validate(s.traditional);
+    HoverThrustEstimator::validate(s.hover_thrust);
     CircleTrajectory(Eigen::Vector3d::Zero(), s.circle_radius, s.circle_speed, 0.0,
                      s.circle_ramp_time, 0.0);
   }

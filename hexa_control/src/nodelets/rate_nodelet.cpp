@@ -126,6 +126,7 @@ class RateNodelet : public nodelet::Nodelet {
       throw std::invalid_argument("bumpless_time must be finite");
     makeRateControllerSet(rateModelFromVehicle(vehicle_), s);  // each law checks its gains
     AltitudePid(altitudeModelFromVehicle(vehicle_), s.altitude);
+    HoverThrustEstimator::validate(s.hover_thrust);
   }
 
   // ---------------------------------------------------------------- inputs

@@ -324,6 +324,10 @@ TEST(HoverThrustEstimator, ValidatesModelAndGains) {
   bad([](HoverThrustGains& g) { g.recovery_time = 0.0; });
   bad([](HoverThrustGains& g) { g.max_dt = 0.0; });
   EXPECT_TRUE(e.enabled());  // the refused gains left the old ones
+  HoverThrustGains g;
+  EXPECT_NO_THROW(HoverThrustEstimator::validate(g));
+  g.noise = 0.0;
+  EXPECT_THROW(HoverThrustEstimator::validate(g), std::invalid_argument);
 }
 
 TEST(ThrustLoop, FeedForwardUsesTheEstimatedMassAndTheModelMassWhenOff) {
