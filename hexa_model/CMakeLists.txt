@@ -25,16 +25,21 @@ catkin_package(
 include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
-# Pure library: standard library + Eigen (+ yaml-cpp for the airframe file reader). No ROS.
+# Pure library: standard library + Eigen (+ yaml-cpp for the airframe and environment file readers). No ROS.
 add_library(${PROJECT_NAME}
+  src/lib/environment.cpp
+  src/lib/environment_io.cpp
   src/lib/lockstep_scheduler.cpp
   src/lib/motor_model.cpp
   src/lib/multirotor_plant.cpp
   src/lib/plant_inputs.cpp
+  src/lib/random_source.cpp
   src/lib/rotation.cpp
+  src/lib/sensor_model.cpp
   src/lib/timed_input_queue.cpp
   src/lib/vehicle_params.cpp
   src/lib/vehicle_params_io.cpp
+  src/lib/wind.cpp
 )
 target_link_libraries(${PROJECT_NAME} PRIVATE yaml-cpp)
 
@@ -63,7 +68,7 @@ if(CATKIN_ENABLE_TESTING)
   # The airframe files belong to hexa_description (found by package, devel or install space).
   find_package(hexa_description REQUIRED)
   foreach(test_name test_lockstep_scheduler test_plant test_plant_inputs test_rotation_motor
-      test_timed_input_queue test_vehicle_params)
+      test_timed_input_queue test_vehicle_params test_environment)
     catkin_add_gtest(${test_name} test/${test_name}.cpp)
     target_link_libraries(${test_name} ${PROJECT_NAME} gtest_main)
     target_compile_definitions(${test_name} PRIVATE HEXA_CONFIG_DIR="${hexa_description_CONFIG_DIR}")

@@ -38,6 +38,12 @@ class MotorModel {
   // [omega_b, omega_b + C_R]. Throws std::invalid_argument on wrong size or non-finite entries.
   void setSpeedTarget(const Eigen::VectorXd& speeds);
 
+  // Supply voltage as a fraction of the nominal one (a draining battery, environment.h): the
+  // steady-state speed of a throttle scales with it, omega_ss = f (C_R sigma + omega_b). Takes
+  // effect at once on the command in force. 1 (the default) is the nominal model, bit for bit.
+  void setSupply(double fraction);
+  double supply() const { return supply_; }
+
   // Throttle in force (after clamping) and the steady-state speeds it leads to (rad/s).
   const Eigen::VectorXd& throttle() const { return throttle_; }
   const Eigen::VectorXd& targetSpeeds() const { return target_; }
@@ -66,6 +72,7 @@ class MotorModel {
   Eigen::VectorXd speeds_;
   Eigen::VectorXd throttle_;
   Eigen::VectorXd target_;
+  double supply_ = 1.0;
 };
 
 }  // namespace hexa_model

@@ -21,7 +21,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "hexa_model/environment.h"
 #include "hexa_model/motor_model.h"
+#include "hexa_model/wind.h"
 #include "hexa_model/vehicle_params.h"
 
 namespace hexa_model {
@@ -53,6 +55,10 @@ struct PlantOptions {
   // Aerodynamic drag (linear_drag K_lin, angular_drag T_drag of VehicleParams). Off only for
   // analytic tests (torque-free rotation).
   bool drag = true;
+  // Wind (environment.h): the drag acts on the airspeed v_b - R^T w; needs `drag`.
+  WindParams wind;
+  // A draining battery (environment.h): the motors' supply falls as 1 - drain_rate t.
+  BatteryParams battery;
 };
 
 // Total rotor gyroscopic torque on the body, -omega x h with h = I_r sum spin_i w_i e_z (body),
@@ -117,6 +123,9 @@ class MultirotorPlant {
 
   const VehicleParams& params() const { return params_; }
   const PlantOptions& options() const { return options_; }
+  // The wind of the last step (m/s, world ENU; the mean before the first) and the supply fraction.
+  const Eigen::Vector3d& wind() const { return wind_; }
+  double supply() const { return motors_.supply(); }
 
  private:
   struct RigidBody;  // (p, v, q, omega) and their derivatives, fixed size
@@ -136,6 +145,8 @@ class MultirotorPlant {
   double reset_time_ = 0.0;
   std::uint64_t reset_step_ = 0;
   Eigen::VectorXd efficiency_;
+  DrydenWind wind_model_;
+  Eigen::Vector3d wind_ = Eigen::Vector3d::Zero();  // world, held over a step
   Eigen::Vector3d force_ext_body_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d torque_ext_body_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d inertia_inv_;

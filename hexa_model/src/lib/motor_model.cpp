@@ -38,6 +38,7 @@ void MotorModel::setThrottle(const Eigen::VectorXd& throttle) {
   checkInput(throttle, "throttle");
   throttle_ = throttle.cwiseMax(0.0).cwiseMin(1.0);
   target_ = ((params_.gain * throttle_).array() + params_.bias).cwiseMax(0.0).matrix();
+  if (supply_ != 1.0) target_ *= supply_;
   if (ideal_) speeds_ = target_;
 }
 
@@ -49,6 +50,17 @@ void MotorModel::setSpeedTarget(const Eigen::VectorXd& speeds) {
   target_ = speeds.cwiseMax(lo).cwiseMin(hi).cwiseMax(0.0);
   throttle_ =
       ((target_.array() - params_.bias) / params_.gain).cwiseMax(0.0).cwiseMin(1.0).matrix();
+  // The bypass commands a throttle for the nominal supply; a lower one gives less.
+  if (supply_ != 1.0)
+    target_ = supply_ * ((params_.gain * throttle_).array() + params_.bias).cwiseMax(0.0).matrix();
+  if (ideal_) speeds_ = target_;
+}
+
+void MotorModel::setSupply(double fraction) {
+  if (!std::isfinite(fraction) || fraction < 0.0)
+    throw std::invalid_argument("MotorModel: supply fraction must be finite and >= 0");
+  supply_ = fraction;
+  target_ = supply_ * ((params_.gain * throttle_).array() + params_.bias).cwiseMax(0.0).matrix();
   if (ideal_) speeds_ = target_;
 }
 

@@ -1,5 +1,6 @@
 #include "hexa_model/multirotor_plant.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -101,10 +102,22 @@ void requireFinite(bool ok, const std::string& what) {
 MultirotorPlant::MultirotorPlant(const VehicleParams& params, const PlantOptions& options)
     : params_(params),
       options_(options),
-      motors_((params.validate(), params.motor), params.numRotors(), options.ideal_motors) {
+      motors_((params.validate(), params.motor), params.numRotors(), options.ideal_motors),
+      wind_model_(options.wind),
+      wind_(options.wind.mean) {
   if (!(options_.dt > 0.0) || !std::isfinite(options_.dt)) {
     throw std::invalid_argument("MultirotorPlant: dt must be a positive number of seconds");
   }
+  EnvironmentParams environment;
+  environment.wind = options_.wind;
+  environment.battery = options_.battery;
+  try {
+    environment.validate(1.0 / options_.dt);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("MultirotorPlant: environment ") + e.what());
+  }
+  if (options_.wind.active() && !options_.drag)
+    throw std::invalid_argument("MultirotorPlant: wind acts through the drag: it needs drag on");
   const int n = params_.numRotors();
   efficiency_ = Eigen::VectorXd::Ones(n);
   inertia_inv_ = params_.inertia.inverse();
@@ -203,7 +216,12 @@ MultirotorPlant::RigidBody MultirotorPlant::derivative(const RigidBody& x,
 
   const RotorWrench rotors = rotorWrenchNow(speeds);
   Eigen::Vector3d force_body = Eigen::Vector3d(0.0, 0.0, rotors.thrust) + force_ext_body_;
-  if (options_.drag) force_body -= params_.linear_drag.cwiseProduct(v_body);
+  if (options_.drag) {
+    // Drag on the airspeed: the wind (world, held over the step) in body axes.
+    const Eigen::Vector3d airspeed =
+        options_.wind.active() ? Eigen::Vector3d(v_body - R.transpose() * wind_) : v_body;
+    force_body -= params_.linear_drag.cwiseProduct(airspeed);
+  }
 
   RigidBody d;
   d.position = x.velocity;
@@ -238,6 +256,10 @@ void MultirotorPlant::putOnGround(PlantState& s) const {
 void MultirotorPlant::step() {
   const double dt = options_.dt;
   PlantState& s = state_;
+  // The environment of this step, from the state it starts at.
+  if (options_.wind.active()) wind_ = wind_model_.update(dt, s.position.z(), s.velocity);
+  if (options_.battery.active())
+    motors_.setSupply(std::max(0.0, 1.0 - options_.battery.drain_rate * s.time));
   if (groundHolds(s)) {
     // Resting on the ground: only time and the motors move.
   } else {
