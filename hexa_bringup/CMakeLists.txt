@@ -78,7 +78,7 @@ catkin_install_python(PROGRAMS
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # The airframe files are hexa_description's (launch files find them by package).
-install(DIRECTORY campaigns launch scenarios settings DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY campaigns environments launch scenarios settings DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

@@ -28,6 +28,9 @@
   <!-- A YAML file of the stages' starting settings (their dynamic_reconfigure fields), e.g.
        `rate: {adaptive: false}`; empty = the cfg defaults. -->
   <arg name="settings" default=""/>
+  <!-- Wind, battery drain and sensor errors: a name of hexa_bringup/environments (gusty,
+       noisy_sensors, ...) or a YAML file (hexa_model/README.md "Environment"); empty = nominal. -->
+  <arg name="environment" default=""/>
   <!-- control -->
   <arg name="mode" default="attitude"/>
   <arg name="controller" default="di"/>
@@ -77,6 +80,7 @@
     <arg name="q" value="$(arg q)"/>
     <arg name="r" value="$(arg r)"/>
     <arg name="settings" value="$(arg settings)"/>
+    <arg name="environment" value="$(arg environment)"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="controller" value="$(arg controller)"/>
     <arg name="altitude" value="$(arg altitude)"/>

@@ -40,6 +40,8 @@
   <!-- A YAML file of the stages' starting settings (their dynamic_reconfigure fields), e.g.
        `rate: {adaptive: false}`; empty = the cfg defaults. -->
   <arg name="settings" default=""/>
+  <arg name="environment" default=""/>
+  <arg name="environment_file" default="$(eval '' if environment == '' else environment if str(environment).startswith('/') else find('hexa_bringup') + '/environments/' + str(environment) + '.yaml')"/>
   <arg name="altitude" default=""/>
   <arg name="tf_prefix" default=""/>
   <arg name="publish_clock" default="true"/>
@@ -166,6 +168,7 @@
       <param name="rotor_acceleration_torque" value="$(arg rotor_acceleration_torque)"/>
       <param name="apply_rotor_faults" value="$(arg apply_rotor_faults)"/>
       <param name="publish_clock" value="$(arg publish_clock)"/>
+      <param name="environment_file" value="$(arg environment_file)"/>
       <!-- In lockstep the scenario player is part of it: the plant steps as far as it clears. -->
       <param name="wait_for_clearance" value="$(arg lockstep)"/>
     </node>
@@ -190,7 +193,7 @@
          apply_rotor_faults: "$(arg apply_rotor_faults)", rate: "$(arg rate)", lockstep: "$(arg lockstep)",
          x: "$(arg x)", y: "$(arg y)", z: "$(arg z)", yaw: "$(arg yaw)", altitude: "$(arg altitude)",
          roll: "$(arg roll)", pitch: "$(arg pitch)", p: "$(arg p)", q: "$(arg q)", r: "$(arg r)",
-         settings: "$(arg settings)"}
+         settings: "$(arg settings)", environment: "$(arg environment_file)"}
       </rosparam>
       <!-- It times events by its vehicle's state stamps: /clock would only cost CPU. -->
       <remap from="/clock" to="clock_not_used"/>

@@ -62,10 +62,33 @@ class Validation(unittest.TestCase):
         self.refused(GOOD + "  fault_efficiency: 1.5\n", 9, "fault_efficiency", "out of range")
         self.refused(GOOD + "  initial_roll_deg: {uniform: [0, 95]}\n", 9, "initial_roll_deg")
 
-    def test_wind_and_noise_are_not_available_yet(self):
-        self.refused(GOOD + "  wind_speed: {values: [0, 8]}\n", 9, "wind_speed",
-                     "not available yet")
-        self.refused(GOOD + "  gyro_noise: 0.01\n", 9, "gyro_noise", "not available yet")
+    def test_environment_values_are_checked(self):
+        self.refused(GOOD + "  wind_speed: {values: [0, 40]}\n", 9, "wind_speed", "out of range")
+        self.refused(GOOD + "  gyro_noise: -0.01\n", 9, "gyro_noise", "out of range")
+        self.refused(GOOD + "  measurement_delay: 2.5\n", 9, "measurement_delay",
+                     "must be an integer")
+        self.refused(GOOD + "  estimate_rate: 2000\n", 9, "estimate_rate", "1 kHz")
+        self.refused(GOOD + "  wind_spead: 3\n", 9, "did you mean 'wind_speed'")
+
+    def test_environment_file_of_a_case(self):
+        text = GOOD + ("  wind_speed: {values: [0.0, 6.0]}\n  wind_direction_deg: 90\n"
+                       "  wind_turbulence: 0.5\n  gyro_noise: 0.01\n  measurement_delay: 2\n")
+        cases = campaign.expand(campaign.parse(text, "env.yaml"))
+        calm = [x for x in cases if x["wind_speed"] == 0.0]
+        windy = [x for x in cases if x["wind_speed"] == 6.0]
+        env = yaml.safe_load(campaign.environment_text(windy[0]))
+        self.assertAlmostEqual(env["wind"]["mean"][0], 0.0, places=12)
+        self.assertAlmostEqual(env["wind"]["mean"][1], 6.0, places=12)
+        self.assertEqual(env["wind"]["turbulence_w20"], 3.0)
+        self.assertEqual(env["sensors"], {"gyro_noise": 0.01, "delay_steps": 2,
+                                          "seed": windy[0]["environment_seed"] + 1})
+        self.assertNotIn("wind", yaml.safe_load(campaign.environment_text(calm[0])))
+        # Seeds per sample: the same for every grid point and controller of a sample.
+        for s in (0, 1):
+            self.assertEqual(len({x["environment_seed"] for x in cases if x["sample"] == s}), 1)
+        self.assertNotEqual(cases[0]["environment_seed"],
+                            [x for x in cases if x["sample"] == 1][0]["environment_seed"])
+        self.assertIsNone(campaign.environment_text(campaign.expand(campaign.parse(GOOD))[0]))
 
     def test_rotor_the_airframe_does_not_have(self):
         self.refused(GOOD + "  fault_rotor: {values: [0, 7]}\n", 9, "fault_rotor 7",

@@ -1,4 +1,5 @@
-# True state of the simulated vehicle after `step` integration steps.
+# State of the simulated vehicle after `step` integration steps: the truth, or on `state` with a
+# sensor model on (hexa_model README "Environment"), what the sensors measured of it.
 # Frames (REP-103): world = ENU (z up), body = FLU (x forward, y left, z up).
 # header.stamp is simulated time; header.frame_id is the world frame ("world").
 Header header

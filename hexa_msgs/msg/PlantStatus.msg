@@ -17,3 +17,8 @@ uint64 inputs_pending                    # disturbance / rotor_fault messages st
 bool wait_for_clearance                  # true = the plant only steps as far as the scenario player's clearance
 uint64 clearance                         # wait_for_clearance: last step the plant may publish
 bool held                                # wait_for_clearance: holding at `step` (its command used) until the clearance moves on
+# The environment (hexa_model README "Environment"): what is on, and its state now.
+string environment                       # "nominal ..." or the models on (wind, battery, sensors, seeds)
+geometry_msgs/Vector3 wind               # m/s, world ENU, the wind of the last step (mean + turbulence)
+float64 supply                           # motor supply as a fraction of nominal (battery drain), 1 = nominal
+geometry_msgs/Vector3 gyro_bias          # rad/s, body, the sensor model's gyro bias now

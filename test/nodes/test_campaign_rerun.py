@@ -4,10 +4,10 @@ bit-identical to the in-process loop that the campaign flew.
 
 For each case of test/campaigns/rerun.yaml (one per controller; mass, inertia, T_m and c_T
 mismatch, a partial rotor failure at a drawn time, an initial tilt and drawn body rates,
-controller settings), the test writes the case's files with hexa_bringup.campaign and runs the
+controller settings, turbulent wind, battery drain and every sensor error), the test writes the case's files with hexa_bringup.campaign and runs the
 very command `campaign report --case` prints -- roslaunch hexa_bringup sim.launch ARGS, plus
 record:=true and a namespace of its own -- in this rostest's master. Every field of every
-recorded state must equal the loop's bit for bit, and the campaign's trace (what its metrics
+recorded state (what the stages received) and ground truth must equal the loop's bit for bit, and the campaign's trace (what its metrics
 read) must equal the recorded states. Sim time is that of the graph (real_time_factor:=0);
 nothing waits on a wall clock except the time limit.
 """
@@ -36,7 +36,8 @@ LAUNCH_TIMEOUT = 300.0  # s wall, per case (a loaded CI machine)
 
 
 def graph_states(cmd, ns, bag_path):
-    """Runs roslaunch `cmd` to its end (shutdown_after) and returns the recorded states by step."""
+    """Runs roslaunch `cmd` to its end (shutdown_after) and returns the recorded states and ground
+    truths by step."""
     proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT)
     try:
@@ -50,9 +51,12 @@ def graph_states(cmd, ns, bag_path):
         raise AssertionError("roslaunch failed (exit %s, bag %s):\n%s" % (
             proc.returncode, "written" if os.path.exists(bag_path) else "missing",
             output.decode(errors="replace")[-3000:]))
+    out = []
     with rosbag.Bag(bag_path) as bag:
-        msgs = [m for _, m, _ in bag.read_messages(topics=["/%s/state" % ns])]
-    return {m.step: m for m in bags.first_per_step(msgs)}
+        for topic in ("state", "ground_truth"):
+            msgs = [m for _, m, _ in bag.read_messages(topics=["/%s/%s" % (ns, topic)])]
+            out.append({m.step: m for m in bags.first_per_step(msgs)})
+    return out
 
 
 class CampaignRerun(unittest.TestCase):
@@ -69,6 +73,8 @@ class CampaignRerun(unittest.TestCase):
             # The settings matter (so the graph read them): without the adaptive vector the
             # flight differs.
             self.assertFalse((traces["di"] == traces["di_noadapt"]).all())
+            # The sensor model was on: what the stages received differs from the truth.
+            self.assertTrue(self.sensors_seen)
         finally:
             shutil.rmtree(work, ignore_errors=True)
 
@@ -78,12 +84,14 @@ class CampaignRerun(unittest.TestCase):
         cmd = (["roslaunch", "hexa_bringup", "sim.launch"] + args +
                ["ns:=%s" % ns, "record:=true", "bag:=%s" % bag_path, "status:=false"])
         rospy.loginfo("case %s (%s): %s", case["id"], case["controller"], " ".join(cmd))
-        states = graph_states(cmd, ns, bag_path)
+        states, truths = graph_states(cmd, ns, bag_path)
 
         # The loop as the campaign configures it, on the files the graph read.
         sc = scenario.load(os.path.join(directory, "scenario.yaml"))
+        environment = os.path.join(directory, "environment.yaml")
+        self.assertTrue(os.path.exists(environment), "the case has no environment file")
         params = campaign.loop_parameters(case, os.path.join(directory, "plant.yaml"),
-                                          airframe.resolve(case["airframe"]))
+                                          airframe.resolve(case["airframe"]), environment)
         run = vehicle_loop.fly(sc, params)
         trace, _ = vehicle_loop.fly_trace(sc, params)
         columns = vehicle_loop.trace_columns()
@@ -95,15 +103,21 @@ class CampaignRerun(unittest.TestCase):
                 if step < len(run.steps) - 1:
                     problems.append("state %d not recorded" % step)
                 continue
-            theirs = flatten(states[step])
-            for key in NOT_COMPARED:
-                theirs.pop(key, None)
-            mine = record["state"]
             compared += 1
-            bad = [k for k in sorted(theirs) if k not in mine or not same(theirs[k], mine[k])]
-            if bad:
-                problems.append("state %d: %s (graph %r, loop %r)" % (
-                    step, ", ".join(bad[:4]), theirs[bad[0]], mine.get(bad[0])))
+            # What the stages received (the sensor model's measurement) and the plant's truth.
+            for topic, recorded in (("state", states), ("ground_truth", truths)):
+                if step not in recorded:
+                    problems.append("%s %d not recorded" % (topic, step))
+                    continue
+                theirs = flatten(recorded[step])
+                for key in NOT_COMPARED:
+                    theirs.pop(key, None)
+                mine = record[topic]
+                bad = [k for k in sorted(theirs) if k not in mine or not same(theirs[k], mine[k])]
+                if bad:
+                    problems.append("%s %d: %s (graph %r, loop %r)" % (
+                        topic, step, ", ".join(bad[:4]), theirs[bad[0]], mine.get(bad[0])))
+            mine = record["ground_truth"]  # the metrics judge the vehicle, not its sensors
             for name, field in TRACE.items():
                 if field is None:
                     continue
@@ -111,6 +125,9 @@ class CampaignRerun(unittest.TestCase):
                 expected = float(mine[field])
                 if not same(float(value), expected):
                     problems.append("trace %d %s: %r, state %r" % (step, name, value, expected))
+        self.sensors_seen = any(
+            record["state"]["angular_velocity.x"] != record["ground_truth"]["angular_velocity.x"]
+            for record in run.steps[1:])
         rospy.loginfo("case %s: %d states compared, %d differences", case["id"], compared,
                       len(problems))
         self.assertGreater(compared, 1900)

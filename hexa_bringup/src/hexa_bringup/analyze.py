@@ -62,6 +62,8 @@ class Run:
         self.sources = {}      # where each command came from
         self.scenario = None   # the recording's scenario_info (dict), if it has one
         self.window = None     # (first, last) step analysed when cut to the scenario's window
+        self.environment = None  # what the plant's environment was (plant_status), if recorded
+        self.ground_truth = False  # the response is ground_truth (a sensor model was on)
 
 
 def _stamp(msg, bag_time):
@@ -108,20 +110,33 @@ def load_run(path, ns=None, label=None, whole_bag=False):
     run = Run(label or os.path.splitext(os.path.basename(path))[0])
     with rosbag.Bag(path) as bag:
         _, topics = bags.topic_map(bag, ns, "analyze")
-        want = {topics[b]: b for b in ("state", "rate_status", "attitude_status", "allocation_status",
-                                       "rate_setpoint", "attitude_setpoint", "scenario_info",
-                                       "inputs_applied") if b in topics}
+        want = {topics[b]: b for b in ("state", "ground_truth", "rate_status", "attitude_status",
+                                       "allocation_status", "rate_setpoint", "attitude_setpoint",
+                                       "scenario_info", "inputs_applied", "plant_status")
+                if b in topics}
         data = {b: [] for b in want.values()}
         for topic, msg, bt in bag.read_messages(topics=list(want)):
             data[want[topic]].append((msg, bt))
     run.scenario = yaml.safe_load(data["scenario_info"][-1][0].data) if data.get("scenario_info") else None
     run.window = None if whole_bag else scenario_window(run.scenario)
 
-    # State: first message of each step (the plant republishes a state while unanswered).
-    rows = bags.first_per_step([msg for msg, _ in data["state"]])
-    if run.window is not None:
-        lo, hi = run.window
-        rows = [m for m in rows if m.step >= lo and (hi is None or m.step <= hi)]
+    statuses = [msg for msg, _ in data.get("plant_status", [])]
+    run.environment = getattr(statuses[-1], "environment", None) if statuses else None
+
+    def steps_of(name):
+        """First message of each step (the plant republishes a state while unanswered)."""
+        out = bags.first_per_step([msg for msg, _ in data.get(name, [])])
+        if run.window is not None:
+            lo, hi = run.window
+            out = [m for m in out if m.step >= lo and (hi is None or m.step <= hi)]
+        return out
+    # With a sensor model the stages received `state` (a measurement): the commands are
+    # reconstructed from it, the response is the plant's truth (ground_truth).
+    measured = steps_of("state")
+    rows = steps_of("ground_truth") if data.get("ground_truth") else measured
+    run.ground_truth = rows is not measured
+    if run.ground_truth and [m.step for m in rows] != [m.step for m in measured]:
+        raise SystemExit("analyze: %s: state and ground_truth do not hold the same steps" % path)
     if len(rows) < 2:
         raise SystemExit("analyze: %s has fewer than 2 states" % path)
     run.t = np.array([m.header.stamp.to_sec() for m in rows])
@@ -178,8 +193,9 @@ def load_run(path, ns=None, label=None, whole_bag=False):
     if data.get("attitude_status"):
         err = _ffill(per_step("attitude_status", lambda m: [m.attitude_error.x, m.attitude_error.y,
                                                             m.attitude_error.z, m.altitude_error], 4))
-        ac = np.column_stack([euler[:, 0] + err[:, 0], euler[:, 1] + err[:, 1],
-                              wrap(euler[:, 2] + err[:, 2]), z + err[:, 3]])
+        seen = np.array([[m.euler.x, m.euler.y, m.euler.z, m.position.z] for m in measured])
+        ac = np.column_stack([seen[:, 0] + err[:, 0], seen[:, 1] + err[:, 1],
+                              wrap(seen[:, 2] + err[:, 2]), seen[:, 3] + err[:, 3]])
         run.sources["attitude"] = "attitude_status (measured + error)"
     elif data.get("attitude_setpoint"):
         sp = sorted(((_stamp(m, bt), [m.roll, m.pitch, m.yaw,
@@ -447,6 +463,10 @@ def describe_run(run):
             run.label, run.scenario.get("scenario"), run.scenario.get("mode"),
             "whole bag (--whole-bag)" if run.window is None else "steps %d..%s of the scenario's window" % (
                 run.window[0], "end of the bag" if run.window[1] is None else run.window[1])))
+    if run.environment:
+        sys.stdout.write("%s: environment: %s%s\n" % (
+            run.label, run.environment, "; the response below is ground_truth, the commands "
+            "come from what the stages measured (state)" if run.ground_truth else ""))
     sys.stdout.write("%s: %d steps, %.3f s sim, commands from %s\n" % (
         run.label, len(run.t), run.t[-1] - run.t[0],
         ", ".join("%s: %s" % kv for kv in sorted(run.sources.items())) or "nowhere (no command recorded)"))

@@ -72,16 +72,32 @@ PARAMETERS = {
     "initial_p_deg_s": ("num", -720.0, 720.0, 0.0, "deg/s, plant's initial body rate p"),
     "initial_q_deg_s": ("num", -720.0, 720.0, 0.0, "deg/s, plant's initial body rate q"),
     "initial_r_deg_s": ("num", -720.0, 720.0, 0.0, "deg/s, plant's initial body rate r"),
+    # The environment (hexa_model README "Environment"), written into the case's environment
+    # file; its seeds are drawn per sample (environment_seed), the same for every grid point
+    # and controller of a sample.
+    "wind_speed": ("num", 0.0, 30.0, 0.0, "m/s, mean horizontal wind"),
+    "wind_direction_deg": ("num", -360.0, 360.0, 0.0,
+                           "deg, where the wind blows to, from world +x towards +y"),
+    "wind_turbulence": ("num", 0.0, 3.0, 0.0,
+                        "Dryden W20 / wind_speed (1: the low-altitude model's turbulence for a "
+                        "20 ft wind equal to the mean)"),
+    "gyro_noise": ("num", 0.0, 1.0, 0.0, "rad/s, 1 sigma per sample"),
+    "gyro_bias": ("num", 0.0, 1.0, 0.0, "rad/s, 1 sigma of the constant bias per axis"),
+    "gyro_bias_walk": ("num", 0.0, 1.0, 0.0, "rad/s/sqrt(s), bias random walk"),
+    "attitude_noise": ("num", 0.0, 0.5, 0.0, "rad, 1 sigma per axis"),
+    "position_noise": ("num", 0.0, 10.0, 0.0, "m, 1 sigma per axis"),
+    "velocity_noise": ("num", 0.0, 10.0, 0.0, "m/s, 1 sigma per axis"),
+    "acceleration_noise": ("num", 0.0, 50.0, 0.0, "m/s^2, 1 sigma per axis"),
+    "measurement_delay": ("int", 0, 1000, 0, "plant steps"),
+    "estimate_rate": ("num", 0.0, 1000.0, 0.0, "Hz, 0 = every plant step (1 kHz)"),
+    "battery_drain_rate": ("num", 0.0, 0.1, 0.0, "1/s, supply voltage lost per second"),
 }
-# Issue 13 item 1 (sensor and wind models) does not exist yet: refused with a clear reason.
-NOT_AVAILABLE = {
-    "wind_speed": "wind", "wind_direction_deg": "wind", "wind_turbulence": "wind",
-    "turbulence": "wind", "gust": "wind",
-    "gyro_noise": "sensor noise", "gyro_bias": "sensor noise", "gyro_bias_walk": "sensor noise",
-    "attitude_noise": "sensor noise", "position_noise": "sensor noise",
-    "measurement_delay": "sensor model", "estimate_rate": "sensor model",
-    "thrust_loss_rate": "battery model",
-}
+# The environment keys of a case and where they go in its environment file.
+ENVIRONMENT_SENSORS = {"gyro_noise": "gyro_noise", "gyro_bias": "gyro_bias",
+                       "gyro_bias_walk": "gyro_bias_walk", "attitude_noise": "attitude_noise",
+                       "position_noise": "position_noise", "velocity_noise": "velocity_noise",
+                       "acceleration_noise": "acceleration_noise",
+                       "measurement_delay": "delay_steps", "estimate_rate": "estimate_rate"}
 DISTRIBUTIONS = ("values", "linspace", "uniform", "normal", "choice")
 
 # Success criteria (bounds on the case's metrics): key -> (default, unit). null disables one.
@@ -437,9 +453,6 @@ def parse(text, origin="<campaign>", scenario_dir=None):
         chk.fail(root.lines["parameters"], "'parameters' must be a map")
     for name, value in params.items():
         line = params.lines[name]
-        if name in NOT_AVAILABLE:
-            chk.fail(line, "'%s' is not available yet: the %s model of issue 13 item 1 does not "
-                     "exist in the simulation" % (name, NOT_AVAILABLE[name]))
         if name not in PARAMETERS:
             chk.unknown(line, name, PARAMETERS, "parameter")
         how, spec = _parse_spec(chk, name, value, line)
@@ -555,6 +568,9 @@ def expand(c):
         for s in range(c.samples):
             rng = np.random.default_rng([c.seed, gi, s])
             drawn[gi, s] = {n: _draw(rng, kind, args, n) for n, (kind, args) in c.draws}
+    # The wind's and the sensors' seeds: per sample, common to every grid point and controller.
+    environment_seed = [int(np.random.default_rng([c.seed, s, 13]).integers(2 ** 31))
+                        for s in range(c.samples)]
     file_hash = {}
     cases = []
     for sname, spath, sc, _ in c.scenarios:
@@ -573,7 +589,8 @@ def expand(c):
                                 "controller": cname, "base_controller": base,
                                 "settings": json.dumps(settings, sort_keys=True),
                                 "duration": c.duration if sc.duration is None else None,
-                                "seed": c.seed, "grid_point": gi, "sample": s}
+                                "seed": c.seed, "grid_point": gi, "sample": s,
+                                "environment_seed": environment_seed[s]}
                             inputs.update(values)
                             for path in (spath, apath):
                                 if path not in file_hash:
@@ -641,6 +658,28 @@ def scenario_text(case):
     return yaml.safe_dump(raw, default_flow_style=None, sort_keys=False)
 
 
+def environment_text(case):
+    """The case's environment file (hexa_model README "Environment"), or None when the case has
+    no wind, battery drain or sensor error."""
+    env = {}
+    if case["wind_speed"] > 0.0:
+        a = math.radians(case["wind_direction_deg"])
+        speed = case["wind_speed"]
+        env["wind"] = {"mean": [speed * math.cos(a), speed * math.sin(a), 0.0],
+                       "turbulence_w20": case["wind_turbulence"] * speed,
+                       "seed": case["environment_seed"]}
+    if case["battery_drain_rate"] > 0.0:
+        env["battery"] = {"drain_rate": case["battery_drain_rate"]}
+    sensors = {key: case[name] for name, key in ENVIRONMENT_SENSORS.items() if case[name] > 0}
+    if sensors:
+        sensors["seed"] = case["environment_seed"] + 1
+        env["sensors"] = sensors
+    if not env:
+        return None
+    return ("# Environment of campaign case %s (hexa_bringup campaign).\n" % case["id"]
+            + yaml.safe_dump(env, default_flow_style=None, sort_keys=True))
+
+
 def settings_of(case):
     return json.loads(case["settings"])
 
@@ -654,10 +693,12 @@ def initial_state(case):
             "r": math.radians(case["initial_r_deg_s"])}
 
 
-def loop_parameters(case, plant_file, airframe_file):
+def loop_parameters(case, plant_file, airframe_file, environment_file=None):
     """hexa_bringup.vehicle_loop parameters (sim.launch names) of the case."""
     params = {"airframe": airframe_file, "plant_airframe": plant_file, "mode": case["mode"],
               "controller": case["base_controller"]}
+    if environment_file:
+        params["environment"] = environment_file
     params.update(initial_state(case))
     for stage, fields in sorted(settings_of(case).items()):
         for field, value in sorted(fields.items()):
@@ -679,6 +720,12 @@ def write_case_files(case, directory):
             "mode:=%s" % case["mode"], "controller:=%s" % case["base_controller"],
             "scenario:=%s" % os.path.abspath(scen)]
     args += ["%s:=%s" % (k, _repr(v)) for k, v in sorted(initial_state(case).items())]
+    environment = environment_text(case)
+    if environment is not None:
+        path = os.path.join(directory, "environment.yaml")
+        with open(path, "w") as f:
+            f.write(environment)
+        args.append("environment:=%s" % os.path.abspath(path))
     settings = settings_of(case)
     if settings:
         path = os.path.join(directory, "settings.yaml")
@@ -694,7 +741,8 @@ def make_job(case):
     with open(case["airframe_file"]) as f:
         nominal = f.read()
     return {"case": case, "airframe_yaml": nominal,
-            "plant_yaml": plant_airframe_text(case, nominal), "scenario_yaml": scenario_text(case)}
+            "plant_yaml": plant_airframe_text(case, nominal), "scenario_yaml": scenario_text(case),
+            "environment_yaml": environment_text(case)}
 
 
 # ------------------------------------------------------------------------------------ metrics
@@ -823,7 +871,9 @@ def run_job(job):
     try:
         with tempfile.TemporaryDirectory(prefix="hexa_case_") as d:
             files = {}
-            for name in ("airframe", "plant"):
+            for name in ("airframe", "plant", "environment"):
+                if job.get(name + "_yaml") is None:
+                    continue
                 files[name] = os.path.join(d, name + ".yaml")
                 with open(files[name], "w") as f:
                     f.write(job[name + "_yaml"])
@@ -831,7 +881,8 @@ def run_job(job):
             # (C loader: the pure-Python one costs more than a tenth of a short case)
             loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
             sc.check_rotors(len(yaml.load(job["plant_yaml"], Loader=loader)["rotors"]))
-            params = loop_parameters(case, files["plant"], files["airframe"])
+            params = loop_parameters(case, files["plant"], files["airframe"],
+                                     files.get("environment"))
             trace, events = vehicle_loop.fly_trace(sc, params, config_directory=d)
         row.update(evaluate(trace, vehicle_loop.trace_columns(), events, case["mode"],
                             job["success"]))

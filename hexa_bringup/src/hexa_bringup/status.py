@@ -13,6 +13,26 @@ def _deg(rad):
     return math.degrees(rad)
 
 
+def environment_parts(plant):
+    """What the plant's environment is doing now (PlantStatus.environment etc., added later: a
+    bag of an older run lacks them): nothing for a nominal run."""
+    described = getattr(plant, "environment", "") if plant is not None else ""
+    if not described or described.startswith("nominal"):
+        return []
+    parts = []
+    w = plant.wind
+    speed = math.sqrt(w.x * w.x + w.y * w.y + w.z * w.z)
+    if "wind" in described:
+        parts.append("wind %.1f m/s (%.1f %.1f %.1f)" % (speed, w.x, w.y, w.z))
+    if "battery" in described:
+        parts.append("supply %.1f %%" % (100.0 * plant.supply))
+    if "sensors" in described:
+        b = plant.gyro_bias
+        parts.append("sensors on (state = measurement; gyro bias %.2f %.2f %.2f deg/s)" % (
+            _deg(b.x), _deg(b.y), _deg(b.z)))
+    return parts
+
+
 class StatusLine(object):
     def __init__(self, label):
         self.label = label
@@ -49,6 +69,7 @@ class StatusLine(object):
         parts.append("rpy %.1f %.1f %.1f deg" % (_deg(e.x), _deg(e.y), _deg(e.z)))
         if state.on_ground:
             parts.append("ON GROUND")
+        parts.extend(environment_parts(plant))
         if alloc is not None:
             parts.append("thrust %.1f/%.1f N" % (alloc.achieved_thrust, alloc.demanded_thrust))
             sat = [AXES[i] for i, s in enumerate(alloc.axis_saturated) if s and i < len(AXES)]

@@ -93,6 +93,15 @@ class Run(object):
         self.events = events
 
 
+def environment_path(name):
+    """sim.launch's `environment`: a name of hexa_bringup/environments or a file path ("" = none)."""
+    import os
+    if not name or os.path.isabs(name):
+        return name
+    import rospkg
+    return os.path.join(rospkg.RosPack().get_path("hexa_bringup"), "environments", name + ".yaml")
+
+
 def make_loop(parameters, config_directory=None):
     """A _native.VehicleLoop from sim.launch argument names -> values (text or numbers)."""
     from hexa_bringup import _native
@@ -100,6 +109,8 @@ def make_loop(parameters, config_directory=None):
     for name, value in parameters.items():
         if isinstance(value, bool):
             value = "true" if value else "false"
+        if name == "environment":
+            value = environment_path(str(value))
         pairs.append((name, str(value)))
     return _native.VehicleLoop(pairs, config_directory or config_dir())
 

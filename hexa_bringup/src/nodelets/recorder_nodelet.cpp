@@ -73,7 +73,7 @@ ros::Time bagTime(const M& msg) {
 }
 
 const std::vector<std::string> kDefaultTopics = {
-    hexa_msgs::topics::kState, hexa_msgs::topics::kRateSetpoint,
+    hexa_msgs::topics::kState, hexa_msgs::topics::kGroundTruth, hexa_msgs::topics::kRateSetpoint,
     hexa_msgs::topics::kAttitudeSetpoint, hexa_msgs::topics::kTorqueThrust,
     hexa_msgs::topics::kRotorSpeedCmd, hexa_msgs::topics::kMotorCmd,
     hexa_msgs::topics::kAllocationStatus, hexa_msgs::topics::kRateStatus,
@@ -171,7 +171,8 @@ class Recorder : public nodelet::Nodelet {
 
   void subscribe(std::size_t i, const std::string& base, const ros::TransportHints& hints) {
     namespace t = hexa_msgs::topics;
-    if (base == t::kState) return subscribeAs<hexa_msgs::PlantState>(i, hints);
+    if (base == t::kState || base == t::kGroundTruth)
+      return subscribeAs<hexa_msgs::PlantState>(i, hints);
     if (base == t::kRateSetpoint) return subscribeAs<hexa_msgs::RateSetpoint>(i, hints);
     if (base == t::kAttitudeSetpoint) return subscribeAs<hexa_msgs::AttitudeSetpoint>(i, hints);
     if (base == t::kTorqueThrust) return subscribeAs<hexa_msgs::TorqueThrust>(i, hints);

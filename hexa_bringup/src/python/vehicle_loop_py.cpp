@@ -61,9 +61,8 @@ py::dict status(const hexa_sim::ControllerStatusRecord& s, std::uint64_t step, c
 py::dict toDict(const hexa_sim::StepRecord& r, const std::string& body_frame) {
   py::dict topics;
   const std::string world = "world";
-  {
+  auto stateDict = [&](const hexa_sim::StateRecord& x) {
     py::dict d;
-    const hexa_sim::StateRecord& x = r.state;
     header(d, r.stamp, world);
     d["step"] = r.step;
     put(d, "position", x.position);
@@ -79,8 +78,10 @@ py::dict toDict(const hexa_sim::StepRecord& r, const std::string& body_frame) {
     put(d, "rotor_speeds", x.rotor_speeds);
     put(d, "throttle", x.throttle);
     d["on_ground"] = x.on_ground;
-    topics["state"] = d;
-  }
+    return d;
+  };
+  topics["state"] = stateDict(r.state);
+  if (r.ground_truth) topics["ground_truth"] = stateDict(*r.ground_truth);
   if (r.attitude_setpoint) {
     const hexa_sim::AttitudeSetpointRecord& a = *r.attitude_setpoint;
     py::dict d;
@@ -164,8 +165,9 @@ const std::vector<std::string> kTraceColumns{
     "time", "x", "y", "z",         "roll",           "pitch",           "yaw",
     "p",    "q", "r", "on_ground", "axis_saturated", "rotor_saturated", "finite"};
 
+// The truth (ground_truth with a sensor model): the metrics judge the vehicle, not its sensors.
 void appendTraceRow(std::vector<double>& out, const hexa_sim::StepRecord& r) {
-  const hexa_sim::StateRecord& x = r.state;
+  const hexa_sim::StateRecord& x = r.ground_truth ? *r.ground_truth : r.state;
   bool axis_saturated = false, rotor_saturated = false;
   for (bool b : r.allocation.axis_saturated) axis_saturated = axis_saturated || b;
   for (bool b : r.allocation.rotor_saturated) rotor_saturated = rotor_saturated || b;

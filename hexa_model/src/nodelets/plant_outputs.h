@@ -20,26 +20,26 @@
 #include "hexa_model/lockstep_scheduler.h"
 #include "hexa_model/multirotor_plant.h"
 #include "hexa_model/plant_inputs.h"
+#include "hexa_model/sensor_model.h"
 #include "plant_setup.h"
 
 namespace hexa_model {
 
-inline hexa_msgs::PlantState::Ptr toStateMsg(const MultirotorPlant& plant, bool with_throttle,
+inline hexa_msgs::PlantState::Ptr toStateMsg(const StateMeasurement& s,
                                              const std::string& world_frame) {
-  const PlantState& s = plant.state();
   auto msg = boost::make_shared<hexa_msgs::PlantState>();
   msg->header.stamp = ros::Time(s.time);
   msg->header.frame_id = world_frame;
   msg->step = s.step;
   msg->position = hexa_msgs::toPointMsg(s.position);
   msg->velocity = hexa_msgs::toVector3Msg(s.velocity);
-  msg->velocity_body = hexa_msgs::toVector3Msg(s.velocityBody());
-  msg->acceleration = hexa_msgs::toVector3Msg(plant.accelerationWorld());
+  msg->velocity_body = hexa_msgs::toVector3Msg(s.velocity_body);
+  msg->acceleration = hexa_msgs::toVector3Msg(s.acceleration);
   msg->orientation = hexa_msgs::toQuaternionMsg(s.orientation);
-  msg->euler = hexa_msgs::toVector3Msg(s.eulerZYX());
+  msg->euler = hexa_msgs::toVector3Msg(s.euler);
   msg->angular_velocity = hexa_msgs::toVector3Msg(s.angular_velocity);
   msg->rotor_speeds = hexa_msgs::toStdVector(s.rotor_speeds);
-  if (with_throttle) msg->throttle = hexa_msgs::toStdVector(plant.throttle());
+  msg->throttle = hexa_msgs::toStdVector(s.throttle);
   msg->on_ground = s.on_ground;
   return msg;
 }
@@ -51,6 +51,8 @@ class PlantPublisher {
   void advertise(ros::NodeHandle& nh, const PlantSetup& setup) {
     setup_ = setup;
     state_pub_ = nh.advertise<hexa_msgs::PlantState>(hexa_msgs::topics::kState, 100);
+    if (setup.environment.sensors.active())
+      truth_pub_ = nh.advertise<hexa_msgs::PlantState>(hexa_msgs::topics::kGroundTruth, 100);
     odom_pub_ = nh.advertise<nav_msgs::Odometry>(hexa_msgs::topics::kOdom, 10);
     status_pub_ = nh.advertise<hexa_msgs::PlantStatus>(hexa_msgs::topics::kPlantStatus, 10);
     // /clock is the process-wide ROS time source, on a handle without this nodelet's
@@ -68,15 +70,23 @@ class PlantPublisher {
     status_last_wall_ = ros::WallTime::now();
   }
 
-  // False (nothing published) when the state is not finite.
-  bool publish(const MultirotorPlant& plant) {
-    const PlantState& s = plant.state();
-    if (!s.position.allFinite() || !s.velocity.allFinite() || !s.angular_velocity.allFinite())
-      return false;
-    const bool with_throttle = setup_.motor_input == MotorInput::kThrottle;
-    const hexa_msgs::PlantState::Ptr msg = toStateMsg(plant, with_throttle, setup_.world_frame);
+  // `state`: what the controllers receive (`truth` itself without a sensor model); with one,
+  // the truth goes to ground_truth. odom and tf show the truth (where the vehicle is). False
+  // (nothing published) when either is not finite.
+  bool publish(const StateMeasurement& state, const StateMeasurement& truth) {
+    for (const StateMeasurement* m : {&state, &truth}) {
+      if (!m->position.allFinite() || !m->velocity.allFinite() ||
+          !m->angular_velocity.allFinite() || !m->orientation.coeffs().allFinite())
+        return false;
+    }
+    const hexa_msgs::PlantState::Ptr msg = toStateMsg(state, setup_.world_frame);
     last_state_ = msg;
     state_pub_.publish(msg);
+    const hexa_msgs::PlantState::Ptr truth_msg =
+        &state == &truth ? msg : toStateMsg(truth, setup_.world_frame);
+    if (truth_pub_) truth_pub_.publish(truth_msg);
+    const PlantState s{truth.time, truth.step, truth.position, truth.velocity, truth.orientation,
+                       truth.angular_velocity, Eigen::VectorXd(), truth.on_ground};
     if (setup_.publish_clock) {
       auto clock = boost::make_shared<rosgraph_msgs::Clock>();
       clock->clock = msg->header.stamp;
@@ -87,11 +97,11 @@ class PlantPublisher {
     odom->header.stamp = msg->header.stamp;
     odom->header.frame_id = setup_.world_frame;
     odom->child_frame_id = setup_.body_frame;
-    odom->pose.pose.position = msg->position;
-    odom->pose.pose.orientation = msg->orientation;
+    odom->pose.pose.position = truth_msg->position;
+    odom->pose.pose.orientation = truth_msg->orientation;
     // nav_msgs/Odometry: twist in the child (body) frame.
-    odom->twist.twist.linear = msg->velocity_body;
-    odom->twist.twist.angular = msg->angular_velocity;
+    odom->twist.twist.linear = truth_msg->velocity_body;
+    odom->twist.twist.angular = truth_msg->angular_velocity;
     odom_pub_.publish(odom);
     geometry_msgs::TransformStamped tf;
     tf.header = odom->header;
@@ -99,7 +109,7 @@ class PlantPublisher {
     tf.transform.translation.x = s.position.x();
     tf.transform.translation.y = s.position.y();
     tf.transform.translation.z = s.position.z();
-    tf.transform.rotation = msg->orientation;
+    tf.transform.rotation = truth_msg->orientation;
     tf_broadcaster_->sendTransform(tf);
     return true;
   }
@@ -120,9 +130,10 @@ class PlantPublisher {
 
   // plant_status: the refusals in `counters` and the loop's own counters, with the real-time
   // factor measured since the last one.
-  void publishStatus(const hexa_msgs::PlantStatus& counters, const PlantState& state,
-                     const LockstepScheduler& loop, const CommandTally& commands,
-                     std::size_t inputs_pending) {
+  void publishStatus(const hexa_msgs::PlantStatus& counters, const MultirotorPlant& plant,
+                     const SensorModel* sensors, const LockstepScheduler& loop,
+                     const CommandTally& commands, std::size_t inputs_pending) {
+    const PlantState& state = plant.state();
     const ros::WallTime now = ros::WallTime::now();
     const double wall = (now - status_last_wall_).toSec();
     auto msg = boost::make_shared<hexa_msgs::PlantStatus>(counters);
@@ -142,6 +153,10 @@ class PlantPublisher {
     msg->inputs_pending = inputs_pending;
     msg->clearance = loop.clearance();
     msg->held = loop.held();
+    msg->environment = setup_.environment.describe();
+    msg->wind = hexa_msgs::toVector3Msg(plant.wind());
+    msg->supply = plant.supply();
+    if (sensors) msg->gyro_bias = hexa_msgs::toVector3Msg(sensors->gyroBias());
     status_last_sim_ = state.time;
     status_last_wall_ = now;
     status_pub_.publish(msg);
@@ -149,7 +164,7 @@ class PlantPublisher {
 
  private:
   PlantSetup setup_;
-  ros::Publisher state_pub_, odom_pub_, clock_pub_, hold_pub_, status_pub_;
+  ros::Publisher state_pub_, truth_pub_, odom_pub_, clock_pub_, hold_pub_, status_pub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
   hexa_msgs::PlantState::ConstPtr last_state_;
   double status_last_sim_ = 0.0;

@@ -14,6 +14,7 @@
 #include <hexa_msgs/conversions.h>
 #include <hexa_msgs/topics.h>
 
+#include "hexa_model/environment_io.h"
 #include "hexa_model/lockstep_scheduler.h"
 #include "hexa_model/multirotor_plant.h"
 #include "hexa_model/plant_inputs.h"
@@ -38,6 +39,8 @@ struct PlantSetup {
   std::string body_frame;  // with ~tf_prefix
   DisturbanceRules disturbance;
   const char* command_topic = "motor_cmd";  // for messages
+  std::string environment_file;             // "" = nominal
+  EnvironmentParams environment;            // wind and battery also in options
 };
 
 // On a bad parameter, hands the reason to `fatal` (which logs it) and throws.
@@ -97,6 +100,19 @@ inline PlantSetup readPlantSetup(const ros::NodeHandle& pnh,
   pnh.param("ground_contact", s.options.ground_contact, true);
   pnh.param("rotor_acceleration_torque", s.options.rotor_acceleration_torque, true);
   pnh.param("drag", s.options.drag, true);
+  // Wind, battery and sensors (environment_io.h); the file is the one reader of all three.
+  pnh.param<std::string>("environment_file", s.environment_file, "");
+  if (!s.environment_file.empty()) {
+    try {
+      s.environment = loadEnvironment(s.environment_file, s.rate);
+    } catch (const std::exception& e) {
+      fail(e.what(), std::string("hexa_model/Plant: ") + e.what());
+    }
+    require(!s.environment.wind.active() || s.options.drag,
+            "the environment's wind acts through the drag: it needs ~drag true");
+    s.options.wind = s.environment.wind;
+    s.options.battery = s.environment.battery;
+  }
 
   std::vector<double> position{0.0, 0.0, 0.0};
   pnh.param("initial_position", position, position);
@@ -151,7 +167,8 @@ inline std::string describe(const PlantSetup& s) {
       s.loop.wait_for_clearance ? " (steps as far as the scenario player's clearance)" : "",
       s.motor_input == MotorInput::kThrottle ? "throttle (motor_cmd)"
                                              : "rotor speed (rotor_speed_cmd)",
-      s.options.ideal_motors ? ", ideal motors" : "");
+      s.options.ideal_motors ? ", ideal motors" : "") +
+         "; environment: " + s.environment.describe();
 }
 
 }  // namespace hexa_model

@@ -35,6 +35,7 @@
 #include <hexa_allocation/motor_controller.h>
 #include <hexa_control/settings.h>
 #include <hexa_control/trajectory.h>
+#include <hexa_model/environment.h>
 #include <hexa_model/multirotor_plant.h>
 #include <hexa_model/plant_inputs.h>
 #include <hexa_model/vehicle_params.h>
@@ -76,6 +77,10 @@ struct LoopConfig {
   bool apply_rotor_faults = true;
   bool drag = true;                                 // plant ~drag
   bool ground_contact = true;                       // plant ~ground_contact
+  // Wind, battery and sensors: sim.launch `environment` (a file, read by hexa_model's
+  // environment_io.h as the plant nodelet reads it); empty = nominal.
+  std::string environment_file;
+  hexa_model::EnvironmentParams environment;
   double rate = 1000.0;                             // Hz, plant step rate
   Eigen::Vector3d initial_position{0.0, 0.0, 1.0};  // x, y, z (m)
   double initial_yaw = 0.0;                         // rad, yaw
@@ -98,8 +103,8 @@ LoopConfig makeConfig(const std::string& vehicle_file, const std::string& plant_
 // Sets one parameter from text. Names: sim.launch's arguments (airframe, plant_airframe -- names
 // or paths, resolved in `config_dir` --, mode, controller, altitude, use_allocation_feedback,
 // strategy, motor_input, motor_control, ideal_motors, rotor_acceleration_torque,
-// apply_rotor_faults, rate, x, y, z, yaw, roll, pitch, p, q, r, tf_prefix), plant/<name> (drag,
-// ground_contact), the stages' dynamic_reconfigure fields as attitude/<cfg name>, rate/<cfg
+// apply_rotor_faults, rate, x, y, z, yaw, roll, pitch, p, q, r, tf_prefix, environment -- a file
+// path, read at once with the rate in force --), plant/<name> (drag, ground_contact), the stages' dynamic_reconfigure fields as attitude/<cfg name>, rate/<cfg
 // name>, position/<cfg name>,
 // allocation/yaw_margin, motor_controller/<kp|ki|kd|derivative_filter|feedforward> and max_dt.
 // Throws std::invalid_argument naming the parameter for an unknown name or a bad value.
@@ -202,7 +207,8 @@ struct StepRecord {
   std::uint64_t step = 0;
   double time = 0.0;  // s, the plant's sim time of state k
   Stamp stamp;        // of state k, carried by every answer
-  StateRecord state;
+  StateRecord state;  // what the stages received (the sensor model's measurement, if on)
+  std::optional<StateRecord> ground_truth;  // with a sensor model: the plant's truth
   std::optional<AttitudeSetpointRecord> attitude_setpoint;  // position mode
   std::optional<ControllerStatusRecord> position_status;    // position mode
   std::optional<RateSetpointRecord> rate_setpoint;          // attitude and position modes
@@ -276,6 +282,8 @@ class VehicleLoop {
 
   const LoopConfig& config() const { return config_; }
   const hexa_model::MultirotorPlant& plant() const;
+  // The sensor model's gyro bias now (zero without one).
+  Eigen::Vector3d gyroBias() const;
 
  private:
   struct Chain;  // the stages and their lockstep state

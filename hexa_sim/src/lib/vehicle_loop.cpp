@@ -10,7 +10,9 @@
 #include <hexa_control/stages.h>
 #include <hexa_control/trajectory.h>
 #include <hexa_control/vehicle_model.h>
+#include <hexa_model/environment_io.h>
 #include <hexa_model/rotation.h>
+#include <hexa_model/sensor_model.h>
 #include <hexa_model/timed_input_queue.h>
 #include <hexa_model/vehicle_params_io.h>
 
@@ -216,6 +218,9 @@ void setParameter(LoopConfig& c, const std::string& name, const std::string& v,
     c.tf_prefix = v;
   } else if (name == "max_dt") {
     c.max_dt = parseFiniteDouble(name, v);
+  } else if (name == "environment") {
+    c.environment_file = v;
+    c.environment = v.empty() ? hm::EnvironmentParams() : hm::loadEnvironment(v, c.rate);
   } else if (name == "plant/drag") {
     c.drag = parseBool(name, v);
   } else if (name == "plant/ground_contact") {
@@ -264,6 +269,8 @@ struct VehicleLoop::Chain {
   hm::CommandRange command_range{};
   hm::DisturbanceRules disturbance_rules;
   State state;         // the last one published
+  std::optional<StateRecord> ground_truth;  // with a sensor model: the truth of `state`
+  std::unique_ptr<hm::SensorModel> sensors;
   bool with_throttle;  // motor_input throttle: the state carries the throttle in force
 
   // Stages: lockstep state as in the nodelets.
@@ -312,21 +319,26 @@ struct VehicleLoop::Chain {
 
   RefusedInputs refused;
 
+  static void fill(StateRecord& f, const hm::StateMeasurement& m) {
+    f.position = m.position;
+    f.velocity = m.velocity;
+    f.velocity_body = m.velocity_body;
+    f.acceleration = m.acceleration;
+    f.orientation = m.orientation;
+    f.euler = m.euler;
+    f.angular_velocity = m.angular_velocity;
+    f.rotor_speeds = m.rotor_speeds;
+    f.throttle = m.throttle;
+    f.on_ground = m.on_ground;
+  }
+
+  // plant_outputs.h publish(): the measurement on state, the truth on ground_truth.
   void publishState() {
-    const hm::PlantState& s = plant->state();
-    state.step = s.step;
-    state.stamp = stampFromSec(s.time);
-    StateRecord& f = state.fields;
-    f.position = s.position;
-    f.velocity = s.velocity;
-    f.velocity_body = s.velocityBody();
-    f.acceleration = plant->accelerationWorld();  // with the commands in force now
-    f.orientation = s.orientation;
-    f.euler = s.eulerZYX();
-    f.angular_velocity = s.angular_velocity;
-    f.rotor_speeds = s.rotor_speeds;
-    f.throttle = with_throttle ? plant->throttle() : Eigen::VectorXd();
-    f.on_ground = s.on_ground;
+    const hm::StateMeasurement truth = hm::trueMeasurement(*plant, with_throttle);
+    state.step = truth.step;
+    state.stamp = stampFromSec(truth.time);
+    fill(state.fields, sensors ? sensors->measure(truth) : truth);
+    if (sensors) fill(ground_truth.emplace(), truth);
   }
 
   // position_nodelet.cpp applyTrajectory (position_inputs.h toCommand): refused ones counted.
@@ -375,6 +387,13 @@ VehicleLoop::VehicleLoop(const LoopConfig& config) : config_(config), chain_(new
   po.ground_contact = config.ground_contact;
   po.rotor_acceleration_torque = config.rotor_acceleration_torque;
   po.drag = config.drag;
+  config.environment.validate(config.rate);  // e.g. an estimate rate above a changed rate
+  if (config.environment.wind.active() && !config.drag)
+    throw std::invalid_argument("the environment's wind acts through the drag: it needs drag");
+  po.wind = config.environment.wind;
+  po.battery = config.environment.battery;
+  if (config.environment.sensors.active())
+    c.sensors = std::make_unique<hm::SensorModel>(config.environment.sensors, po.dt);
   const hm::VehicleParams& pv = config.plant_vehicle;
   c.plant = std::make_unique<hm::MultirotorPlant>(pv, po);
   hm::PlantState initial;
@@ -447,6 +466,9 @@ std::uint64_t VehicleLoop::step() const { return chain_->state.step; }
 double VehicleLoop::time() const { return chain_->plant->state().time; }
 const hexa_model::MultirotorPlant& VehicleLoop::plant() const { return *chain_->plant; }
 const RefusedInputs& VehicleLoop::refused() const { return chain_->refused; }
+Eigen::Vector3d VehicleLoop::gyroBias() const {
+  return chain_->sensors ? chain_->sensors->gyroBias() : Eigen::Vector3d::Zero();
+}
 
 void VehicleLoop::runTo(std::uint64_t step) {
   if (!computed_) computeStep();
@@ -590,6 +612,7 @@ void VehicleLoop::computeStep() {
   r.time = c.plant->state().time;
   r.stamp = x.stamp;
   r.state = xs;
+  r.ground_truth = c.ground_truth;
 
   // Position stage (position_nodelet.cpp compute): attitude_setpoint k.
   std::optional<AttitudeSetpointInput> streamed_attitude;
