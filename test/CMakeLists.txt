@@ -65,7 +65,8 @@ if(CATKIN_ENABLE_TESTING)
     "test_scenario:=golden_rate mode:=rate airframe:=hexa_plus_lecture"
     "test_scenario:=golden_position mode:=position airframe:=quad_x controller:=pid"
     "test_scenario:=user_input mode:=attitude user_input:=true real_time_factor:=1"
-    "scenario:=paper_fig8 mode:=rate lockstep_timeout:=0.0002 max_sag:=0.001")
+    "scenario:=paper_fig8 mode:=rate lockstep_timeout:=0.0002 max_sag:=0.001"
+    "scenario:=waypoints mode:=position environment:=outdoor")
   # Trajectory tracking (issue 11): bounds = measured + margin (test/README.md).
   set(HEXA_TRACKING_CASES
     "scenario:=circle airframe:=hexa_x_paper max_rms:=0.010 max_error:=0.012"

@@ -125,13 +125,13 @@ class Series:
     pass
 
 
-def read_states(bag_path, ns="/hexa"):
-    """state of `ns` from a bag: arrays t, step, pos (N,3), vel, euler (N,3), omega (N,3),
-    rotor_speeds (N,n), on_ground (N,); republished states (same step) appear once."""
+def read_states(bag_path, ns="/hexa", topic="state"):
+    """state (or ground_truth) of `ns` from a bag: arrays t, step, pos (N,3), vel, euler (N,3),
+    omega (N,3), rotor_speeds (N,n), on_ground (N,); republished states (same step) appear once."""
     import rosbag
     from hexa_bringup import bags
     with rosbag.Bag(bag_path) as bag:
-        rows = bags.first_per_step(m for _, m, _ in bag.read_messages(topics=[ns + "/state"]))
+        rows = bags.first_per_step(m for _, m, _ in bag.read_messages(topics=[ns + "/" + topic]))
     s = Series()
     s.step = np.array([m.step for m in rows], dtype=np.int64)
     s.t = np.array([m.header.stamp.to_sec() for m in rows])

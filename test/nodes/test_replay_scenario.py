@@ -84,6 +84,10 @@ class ReplayScenario(unittest.TestCase):
         self.assertEqual(int(s.step[0]), info["start"]["step"])
         self.assertEqual(int(s.step[-1]), last, "the bag runs past the scenario")
         self.assertTrue((s.step[1:] - s.step[:-1] == 1).all(), "recorded state stream has gaps")
+        environment = rospy.get_param("~environment", "")
+        if environment:
+            self.check_environment(bag, s, info)
+            s = sc.read_states(bag, topic="ground_truth")  # the vehicle, not what it measured
         # Closed-loop motors (the default) fly every scenario: no ground contact, and the sag
         # below the start altitude within the in-process loop's measured bound (issue 10).
         self.assertFalse(s.on_ground.any(), "%d states on the ground" % int(s.on_ground.sum()))
@@ -104,6 +108,25 @@ class ReplayScenario(unittest.TestCase):
         rc, out = sc.run([sys.executable, sc.bringup_script("analyze"), bag, "--no-plots"], timeout=300)
         self.assertEqual(rc, 0, out[-2000:])
         self.assertIn("steps %d..%d of the scenario's window" % (info["start"]["step"], last), out)
+        if environment:
+            self.assertIn("environment: wind", out)
+            self.assertIn("the response below is ground_truth", out)
+
+    def check_environment(self, bag, measured, info):
+        """With an environment: the bag says what was on (plant_status, scenario_info) and holds
+        the truth next to what the stages measured, one per step."""
+        import rosbag
+        truth = sc.read_states(bag, topic="ground_truth")
+        self.assertEqual(list(truth.step), list(measured.step), "ground_truth steps != state steps")
+        differs = (truth.omega != measured.omega).any(axis=1)
+        self.assertGreater(differs.mean(), 0.99, "the sensor model left the rates untouched")
+        with rosbag.Bag(bag) as b:
+            statuses = [m for _, m, _ in b.read_messages(topics=["/hexa/plant_status"])]
+        self.assertTrue(statuses, "no plant_status recorded")
+        self.assertTrue(statuses[-1].environment.startswith("wind"), statuses[-1].environment)
+        self.assertIn("sensors", statuses[-1].environment)
+        self.assertGreater(abs(statuses[-1].wind.x), 0.0)
+        self.assertIn("turbulence_w20", (info.get("environment") or {}).get("text", ""))
 
 
 if __name__ == "__main__":
