@@ -42,6 +42,22 @@ def plant(target=1.0, stale=0, timeouts=0, held_at=None):
 
 
 class StatusLineTest(unittest.TestCase):
+    def test_environment_shown_when_on(self):
+        line = status_core.StatusLine("hexa")
+        nominal = plant()
+        nominal.environment = "nominal (no wind, battery or sensor model)"
+        self.assertNotIn("wind", line.format(100.0, state_at(1.0), nominal))
+        p = plant()
+        p.environment = ("wind 6.00 m/s mean (6.00, 0.00, 0.00) + Dryden W20 6.00 m/s (seed 1); "
+                         "battery drain 0.002/s; sensors (seed 2): gyro noise 0.005 rad/s")
+        p.wind.x, p.wind.y, p.wind.z = 7.5, -1.0, 0.25
+        p.supply = 0.9875
+        p.gyro_bias.z = 0.01
+        text = line.format(101.0, state_at(2.0), p)
+        self.assertIn("wind 7.6 m/s (7.5 -1.0 0.2)", text)
+        self.assertIn("supply 98.8 %", text)
+        self.assertIn("sensors on (state = measurement; gyro bias 0.00 0.00 0.57 deg/s)", text)
+
     def test_waiting_without_state(self):
         self.assertIn("waiting for the first state", status_core.StatusLine("hexa").format(0, None))
 

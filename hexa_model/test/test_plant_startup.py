@@ -60,6 +60,21 @@ class PlantStartup(unittest.TestCase):
         self.assertNotEqual(code, 0, out)
         self.assertIn("~wait_for_clearance needs ~lockstep true", out)
 
+    def test_bad_environment_file(self):
+        with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
+            f.write("wind:\n  mean: [3, 0, 0]\nsensors:\n  gyro_noize: 0.01\n")
+            path = f.name
+        try:
+            code, out = run_plant("bad_env", "_vehicle_file:=" + CONFIG, "_environment_file:=" + path)
+        finally:
+            os.unlink(path)
+        self.assertNotEqual(code, 0, out)
+        self.assertIn("FATAL", out)
+        self.assertIn("%s:4: environment key 'sensors/gyro_noize' is unknown" % path, out)
+        code, out = run_plant("no_env", "_vehicle_file:=" + CONFIG, "_environment_file:=/nonexistent/e.yaml")
+        self.assertNotEqual(code, 0, out)
+        self.assertIn("cannot open environment file '/nonexistent/e.yaml'", out)
+
 
 if __name__ == "__main__":
     rostest.rosrun("hexa_model", "plant_startup", PlantStartup, sys.argv)
