@@ -49,6 +49,8 @@ CONTROLLERS = {
     "indi": ("indi", {}),
     # The paper's DI without the adaptive vector v_ad: what the adaptation adds.
     "di_noadapt": ("di", {"rate": {"adaptive": False}}),
+    # DI with the improved, L1-style adaptation (rate_di.h; issue 13 item 3).
+    "di_l1": ("di", {"rate": {"adaptation_law": "l1"}}),
     # The paper's DI as printed: without the rotor-dynamics term of the rate stage (issue 10).
     "di_printed": ("di", {"rate": {"rotor_dynamics": False}}),
 }

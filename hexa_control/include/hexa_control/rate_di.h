@@ -51,6 +51,22 @@
 // e_ad = 0 and v_ad stays 0 through steps; with a constant model error eps the error dynamics
 // are the same as above, (1 + K_d) s^2 + K_p s + gamma (for T_a = 0), and still v_ad -> eps.
 // omega_ref restarts from the measured rate at reset(), at a gap and when adaptation is off.
+// Improved option (kL1, "l1"): an L1-style law (Hovakimyan & Cao's piecewise-constant adaptation
+// with a low-pass filter C(s) between the estimate and the control), which separates how fast the
+// model error is estimated from how fast it is compensated. A state predictor runs the designed
+// model with the estimate, omega_hat' = u + sigma_hat - a_s (omega_hat - omega), u the
+// pseudo-control through the actuator lag T_a (as the reference model above), and the
+// piecewise-constant law picks each step the sigma_hat that zeroes the next prediction error.
+// Sampled at the control step with a_s -> 0 (its only effect is a factor e^(-a_s dt) on the
+// estimate) this reduces to
+//     sigma_hat_k = (omega_k - omega_{k-1}) / dt - u_{k-1},
+// the acceleration of the last step that the model does not explain (an additive torque, an
+// inertia error times the commanded acceleration, a lag error), with no integrator to wind up
+// during commanded steps. The control
+// uses v_ad = C(s) sigma_hat, C a second-order Butterworth of cut-off l1_filter_cutoff (Hz):
+// model errors are cancelled up to that bandwidth. With the predictor sampled at the control step
+// this is also a disturbance observer with a Butterworth Q filter. v_ad is bounded as above and
+// held on a saturated axis.
 // v_ad is bounded per axis to [-v_ad_limit, v_ad_limit] (projection onto the box: an axis at
 // its bound stops integrating outwards). Adaptation is frozen on an axis whose torque the
 // allocation reported saturated (RateInput::axis_saturated) and on every axis when the state is
@@ -62,6 +78,7 @@
 #include <Eigen/Core>
 
 #include "hexa_control/controller.h"
+#include "hexa_control/low_pass.h"
 
 namespace hexa_control {
 
@@ -96,6 +113,7 @@ enum class AdaptationError {
 enum class AdaptationLaw {
   kStable,   // d(v_ad)/dt = -gamma e_ad (default; departure from the paper, see above)
   kPrinted,  // d(v_ad)/dt = +gamma e_ad (as printed; unstable, kept to demonstrate it)
+  kL1,       // v_ad = C(s) sigma_hat, piecewise-constant estimate (improved option, see above)
 };
 
 struct RateDiGains {
@@ -118,6 +136,8 @@ struct RateDiGains {
   Eigen::Vector3d gamma{300.0, 300.0, 300.0};
   // rad/s^2, bound of |v_ad| per axis (> 0).
   Eigen::Vector3d v_ad_limit{10.0, 10.0, 5.0};
+  // Hz, cut-off of the L1 law's filter C(s) (> 0, below the Nyquist frequency); unused otherwise.
+  double l1_filter_cutoff = 10.0;
   // Include the rotor gyroscopic term -omega x h in F2 (needs RateInput::rotor_speeds).
   bool gyro_compensation = true;
   // The adaptation's reference model lags the yaw torque by T_a too. Set by the rate stage:
@@ -165,6 +185,15 @@ class RateDi : public RateController {
   Eigen::Vector3d reference_acceleration_ = Eigen::Vector3d::Zero();  // omega_ref'
   Eigen::Vector3d previous_rate_cmd_ = Eigen::Vector3d::Zero();
   bool has_previous_ = false;
+  // L1 law: the last measured rate, the lagged pseudo-control, the filter C(s), the last
+  // pseudo-control.
+  void updateL1(const RateInput& in, double dt, bool advance, RateOutput& out);
+  void restartL1(const Eigen::Vector3d& rate);
+  Eigen::Vector3d l1_previous_rate_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d l1_input_ = Eigen::Vector3d::Zero();
+  ButterworthLowPass l1_filter_;
+  Eigen::Vector3d previous_v_ = Eigen::Vector3d::Zero();
+  bool l1_running_ = false;
 };
 
 }  // namespace hexa_control

@@ -36,6 +36,7 @@
 #include <Eigen/Core>
 
 #include "hexa_control/controller.h"
+#include "hexa_control/low_pass.h"
 #include "hexa_control/rate_di.h"
 
 namespace hexa_control {
@@ -51,23 +52,6 @@ struct RateIndiGains {
   double filter_cutoff = 50.0;  // Hz, F's cut-off (> 0, below the Nyquist frequency)
   IndiActuatorFeedback actuator_feedback = IndiActuatorFeedback::kRotorSpeeds;
   double max_dt = kDefaultMaxDt;  // s
-};
-
-// Second-order Butterworth low-pass (bilinear transform, pre-warped), one per channel.
-class ButterworthLowPass {
- public:
-  // Resets every channel's memory to `value` (the filter's steady state for that input).
-  void reset(const Eigen::Vector3d& value);
-  // One sample at step dt (s) with cut-off `cutoff` (Hz). Coefficients are recomputed when
-  // either changes.
-  Eigen::Vector3d filter(const Eigen::Vector3d& x, double cutoff, double dt);
-  const Eigen::Vector3d& output() const { return y1_; }
-
- private:
-  double cutoff_ = 0.0, dt_ = 0.0;
-  double b0_ = 1.0, b1_ = 0.0, b2_ = 0.0, a1_ = 0.0, a2_ = 0.0;
-  Eigen::Vector3d x1_ = Eigen::Vector3d::Zero(), x2_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d y1_ = Eigen::Vector3d::Zero(), y2_ = Eigen::Vector3d::Zero();
 };
 
 class RateIndi : public RateController {

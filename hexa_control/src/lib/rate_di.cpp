@@ -59,6 +59,11 @@ void RateDi::setGains(const RateDiGains& g) {
   require(allFinite(g.v_ad_limit) && (g.v_ad_limit.array() > 0.0).all(),
           "v_ad_limit must be finite and > 0");
   require(std::isfinite(g.max_dt) && g.max_dt > 0.0, "max_dt must be finite and > 0");
+  require(std::isfinite(g.l1_filter_cutoff) && g.l1_filter_cutoff > 0.0,
+          "l1_filter_cutoff must be finite and > 0 Hz");
+  // Switching to the L1 law continues from the v_ad in force (no jump).
+  if (g.adaptation_law == AdaptationLaw::kL1 && gains_.adaptation_law != AdaptationLaw::kL1)
+    l1_running_ = false;
   gains_ = g;
   if (!gains_.adaptive_enabled) v_ad_.setZero();
   // A tighter bound applies at once (projection onto the new box).
@@ -67,6 +72,8 @@ void RateDi::setGains(const RateDiGains& g) {
 
 void RateDi::reset() {
   v_ad_.setZero();
+  l1_running_ = false;
+  previous_v_.setZero();
   reference_rate_.setZero();
   reference_previous_rate_.setZero();
   reference_acceleration_.setZero();
@@ -75,7 +82,40 @@ void RateDi::reset() {
   has_previous_ = false;
 }
 
-void RateDi::resetAdaptation() { v_ad_.setZero(); }
+void RateDi::resetAdaptation() {
+  v_ad_.setZero();
+  l1_running_ = false;
+}
+
+void RateDi::restartL1(const Eigen::Vector3d& rate) {
+  l1_previous_rate_ = rate;
+  l1_input_ = previous_v_;
+  l1_filter_.reset(v_ad_);  // continues from the v_ad in force
+  l1_running_ = true;
+}
+
+void RateDi::updateL1(const RateInput& in, double dt, bool advance, RateOutput& out) {
+  if (!l1_running_ || !advance) {
+    for (int i = 0; i < 3; ++i) out.adaptation_frozen[i] = !advance;
+    if (!l1_running_) restartL1(in.rate);
+    return;
+  }
+  // The designed model over the interval the previous output was applied: the pseudo-control
+  // through the actuator lag (as the reference model). The piecewise-constant estimate is what
+  // the last step's rate change leaves unexplained (rate_di.h).
+  const double ta = model_.actuator_time_constant;
+  const Eigen::Vector3d lag(ta, ta, gains_.reference_yaw_lag ? ta : 0.0);
+  l1_input_ += (dt / (lag.array() + dt)).matrix().cwiseProduct(previous_v_ - l1_input_);
+  const Eigen::Vector3d sigma = (in.rate - l1_previous_rate_) / dt - l1_input_;
+  l1_previous_rate_ = in.rate;
+  const Eigen::Vector3d filtered = l1_filter_.filter(sigma, gains_.l1_filter_cutoff, dt);
+  for (int i = 0; i < 3; ++i) {
+    out.adaptation_frozen[i] = in.axis_saturated[i];
+    // Saturated: v_ad held (the torque deficit is not a model error to learn).
+    if (!out.adaptation_frozen[i])
+      v_ad_(i) = std::clamp(filtered(i), -gains_.v_ad_limit(i), gains_.v_ad_limit(i));
+  }
+}
 
 Eigen::Vector3d RateDi::proportionalGain(double dt) const {
   if (dt <= 0.0) return gains_.kp;
@@ -141,7 +181,10 @@ RateOutput RateDi::update(const RateInput& in, double dt) {
              gains_.kd.cwiseProduct(out.rate_error_derivative);
 
   // Adaptive vector (eqs. 21-23, sign and error discussed in rate_di.h).
-  if (gains_.adaptive_enabled) {
+  if (gains_.adaptive_enabled && gains_.adaptation_law == AdaptationLaw::kL1) {
+    updateL1(in, dt, advance, out);
+  } else if (gains_.adaptive_enabled) {
+    l1_running_ = false;
     const double sign = gains_.adaptation_law == AdaptationLaw::kStable ? -1.0 : 1.0;
     const bool reference = gains_.adaptation_error == AdaptationError::kReferenceModel;
     for (int i = 0; i < 3; ++i) {
@@ -153,12 +196,14 @@ RateOutput RateDi::update(const RateInput& in, double dt) {
     }
   } else {
     v_ad_.setZero();
+    l1_running_ = false;
     reference_rate_ = in.rate;
     reference_previous_rate_ = in.rate;
     reference_acceleration_.setZero();
   }
   out.v_ad = v_ad_;
   out.v = out.v_pd - out.v_ad;
+  previous_v_ = out.v;
 
   // eq. (20): tau = I (-F2 + v) = omega x I omega + omega x h + I v.
   const Eigen::Vector3d& w = in.rate;

@@ -149,13 +149,18 @@ std::vector<SettingField<RateSettings>> rateFields() {
   f.push_back(custom<S>(
       "adaptation_law",
       [](const S& s) {
-        return std::string(s.di.adaptation_law == AdaptationLaw::kPrinted ? "printed" : "stable");
+        return std::string(s.di.adaptation_law == AdaptationLaw::kPrinted ? "printed"
+                           : s.di.adaptation_law == AdaptationLaw::kL1    ? "l1"
+                                                                          : "stable");
       },
       [](S& s, const SettingValue& v) {
-        s.di.adaptation_law = std::get<std::string>(v) == "printed" ? AdaptationLaw::kPrinted
-                                                                    : AdaptationLaw::kStable;
+        const std::string& law = std::get<std::string>(v);
+        s.di.adaptation_law = law == "printed" ? AdaptationLaw::kPrinted
+                              : law == "l1"    ? AdaptationLaw::kL1
+                                               : AdaptationLaw::kStable;
       },
-      {"stable", "printed"}));
+      {"stable", "printed", "l1"}));
+  f.push_back(number<S>("l1_filter_cutoff", [](S& s) -> double& { return s.di.l1_filter_cutoff; }));
   f.push_back(custom<S>(
       "adaptation_error",
       [](const S& s) {

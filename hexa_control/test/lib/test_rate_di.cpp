@@ -166,6 +166,71 @@ TEST(RateDi, AdaptiveVectorConvergesToTheDisturbanceOverInertia) {
                 0.02 * std::abs(expected(i) / off.kp(i)));
 }
 
+TEST(RateDi, L1LawEstimatesTheDisturbanceFasterWithoutDisturbingSteps) {
+  // The L1-style law (rate_di.h): with an exact model the estimate stays ~0 through commanded
+  // steps (what is left is the change of omega x I omega within a step, which the controller
+  // holds), and a constant disturbance is estimated as I^-1 d through C(s) alone: within 2 %
+  // after the Butterworth's settling time, ~4 / (0.707 2 pi f_c) = 0.09 s at 10 Hz, against
+  // 0.36 s for the integrating law at gamma 300.
+  const hexa_model::VehicleParams p = paper();
+  RateDiGains l1;
+  l1.adaptation_law = AdaptationLaw::kL1;
+  l1.l1_filter_cutoff = 10.0;
+  const Eigen::Vector3d cmd(0.3, -0.25, 0.03);
+  const IdealRun steps = flyIdeal(l1, cmd, 0.4);
+  ASSERT_EQ(steps.saturated_steps, 0);
+  double worst_v_ad = 0.0;
+  for (const auto& v : steps.v_ad) worst_v_ad = std::max(worst_v_ad, v.norm());
+  std::printf("L1, exact model, rate steps: max |v_ad| %.3g rad/s^2\n", worst_v_ad);
+  EXPECT_LT(worst_v_ad, 0.004);  // measured 0.0026 rad/s^2, with steps demanding up to 12
+  for (int i = 0; i < 3; ++i) {
+    const double tau = (1.0 + l1.kd(i)) / l1.kp(i);
+    EXPECT_NEAR(fitTimeConstant(steps, i, 0.005) / tau, 1.0, 0.01) << "axis " << i;
+  }
+
+  const Eigen::Vector3d d(0.5, -0.4, 0.3);  // N m
+  const Eigen::Vector3d expected = p.inertia.inverse() * d;
+  auto settle = [&](const IdealRun& r, int i) {  // last time |v_ad - I^-1 d| > 2 %
+    double t = 0.0;
+    for (size_t k = 0; k < r.t.size(); ++k)
+      if (std::abs(r.v_ad[k](i) - expected(i)) > 0.02 * std::abs(expected(i))) t = r.t[k];
+    return t;
+  };
+  const IdealRun fast = flyIdeal(l1, Eigen::Vector3d::Zero(), 2.0, d);
+  const IdealRun slow = flyIdeal(RateDiGains(), Eigen::Vector3d::Zero(), 2.0, d);
+  ASSERT_EQ(fast.saturated_steps, 0);
+  for (int i = 0; i < 3; ++i) {
+    const double t_l1 = settle(fast, i), t_stable = settle(slow, i);
+    std::printf("axis %d: v_ad within 2 %% of I^-1 d after %.3f s (l1, 10 Hz), %.3f s (stable)\n",
+                i, t_l1, t_stable);
+    EXPECT_NEAR(fast.v_ad.back()(i), expected(i), 1e-3 * std::abs(expected(i)));
+    EXPECT_LT(t_l1, 0.1);  // measured 0.095 s (stable law: 0.364-0.378 s)
+    EXPECT_LT(t_l1, 0.3 * t_stable);
+    EXPECT_LT(std::abs(fast.error.back()(i)), 1e-6);
+  }
+}
+
+TEST(RateDi, L1LawSwitchesInBumplesslyAndFreezesOnSaturation) {
+  RateDi ctrl(rateModelFromVehicle(paper()));
+  RateInput in;
+  in.rate = Eigen::Vector3d(0.01, -0.02, 0.005);
+  for (int k = 0; k < 200; ++k) ctrl.update(in, 0.001);  // the integrating law moves v_ad
+  const Eigen::Vector3d before = ctrl.adaptiveVector();
+  ASSERT_GT(before.norm(), 0.0);
+  RateDiGains g = ctrl.gains();
+  g.adaptation_law = AdaptationLaw::kL1;
+  ctrl.setGains(g);
+  const RateOutput first = ctrl.update(in, 0.001);
+  EXPECT_LT((first.v_ad - before).norm(), 1e-12);  // continues from the v_ad in force
+  in.axis_saturated = {true, false, false};
+  in.rate(0) += 0.01;  // an unexplained acceleration on the saturated axis
+  const RateOutput held = ctrl.update(in, 0.001);
+  EXPECT_TRUE(held.adaptation_frozen[0]);
+  EXPECT_EQ(held.v_ad(0), first.v_ad(0));
+  g.l1_filter_cutoff = 0.0;
+  EXPECT_THROW(ctrl.setGains(g), std::invalid_argument);
+}
+
 TEST(RateDi, PrintedAdaptationSignDiverges) {
   // Linear analysis of eq. (23) with the printed law: s^2 + K_p s - gamma has a positive root.
   const RateDiGains g;
