@@ -40,6 +40,12 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/nodes/test_inner_loop_scenarios.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_inner_loop_scenarios.xml"
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/nodes)
 
+  # The environment models and the adaptation options in the in-process loop
+  # (nodes/test_environment_loop.py, issue 13; no ROS master).
+  catkin_run_tests_target("pyunit" test_environment_loop "pyunit-test_environment_loop.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/nodes/test_environment_loop.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_environment_loop.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/nodes)
+
   # One rostest per launch/*.test (each starts sim.launch; see README.md).
   file(GLOB HEXA_SYSTEM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/launch/*.test)
   foreach(system_test ${HEXA_SYSTEM_TESTS})
