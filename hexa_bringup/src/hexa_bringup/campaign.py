@@ -606,6 +606,27 @@ def expand(c):
 
 
 # -------------------------------------------------------------------------------- case texts
+# libyaml's parser and emitter when present: the case texts are made once per case on the client
+# (the pure-Python ones cost ~7 ms a case, more than a third of a short case's flight).
+_FAST_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+_FAST_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+_PARSED = {}  # file path -> (its text, the parsed document), read once per process
+
+
+def _parsed(path):
+    """The text of a case's source file and its parsed document (a fresh copy each call)."""
+    if path not in _PARSED:
+        with open(path) as f:
+            text = f.read()
+        _PARSED[path] = (text, yaml.load(text, Loader=_FAST_LOADER))
+    text, data = _PARSED[path]
+    return text, copy.deepcopy(data)
+
+
+def _dump(data):
+    return yaml.dump(data, Dumper=_FAST_DUMPER, default_flow_style=None, sort_keys=False)
+
+
 def _repr(value):
     """Text of a launch / loop parameter that parses back to the same double."""
     if isinstance(value, bool):
@@ -618,9 +639,9 @@ def _repr(value):
 def plant_airframe_text(case, nominal_text=None):
     """The plant's airframe file for a case: the nominal airframe with the scales applied."""
     if nominal_text is None:
-        with open(case["airframe_file"]) as f:
-            nominal_text = f.read()
-    data = yaml.safe_load(nominal_text)
+        _, data = _parsed(case["airframe_file"])
+    else:
+        data = yaml.load(nominal_text, Loader=_FAST_LOADER)
     data["name"] = "%s_case_%s" % (data.get("name", "airframe"), case["id"])
     data["mass"] = data["mass"] * case["mass_scale"]
     data["inertia"] = {k: v * case["inertia_scale"] for k, v in data["inertia"].items()}
@@ -634,14 +655,13 @@ def plant_airframe_text(case, nominal_text=None):
                 case["id"], case["airframe"], case["mass_scale"], case["inertia_scale"],
                 case["motor_time_constant_scale"], case["thrust_coefficient_scale"],
                 case["torque_coefficient_scale"])
-            + yaml.safe_dump(data, default_flow_style=None, sort_keys=False))
+            + _dump(data))
 
 
 def scenario_text(case):
     """The case's scenario file: the scenario's own events plus the rotor fault (after the events
     of the same time) and the campaign's duration for a scenario without one."""
-    with open(case["scenario_file"]) as f:
-        raw = yaml.safe_load(f.read())
+    _, raw = _parsed(case["scenario_file"])
     events = list(raw.get("events") or [])
     if case["fault_rotor"]:
         fault = {"time": case["fault_time"], "topic": "rotor_fault",
@@ -657,7 +677,7 @@ def scenario_text(case):
         case["id"], case["scenario"], ", rotor %d efficiency %r at %r s" % (
             case["fault_rotor"], case["fault_efficiency"], case["fault_time"])
         if case["fault_rotor"] else "")
-    return yaml.safe_dump(raw, default_flow_style=None, sort_keys=False)
+    return _dump(raw)
 
 
 def environment_text(case):
@@ -679,7 +699,7 @@ def environment_text(case):
     if not env:
         return None
     return ("# Environment of campaign case %s (hexa_bringup campaign).\n" % case["id"]
-            + yaml.safe_dump(env, default_flow_style=None, sort_keys=True))
+            + yaml.dump(env, Dumper=_FAST_DUMPER, default_flow_style=None, sort_keys=True))
 
 
 def settings_of(case):
@@ -740,10 +760,9 @@ def write_case_files(case, directory):
 
 def make_job(case):
     """What a worker needs to fly a case, without reading any file: the texts themselves."""
-    with open(case["airframe_file"]) as f:
-        nominal = f.read()
+    nominal, _ = _parsed(case["airframe_file"])
     return {"case": case, "airframe_yaml": nominal,
-            "plant_yaml": plant_airframe_text(case, nominal), "scenario_yaml": scenario_text(case),
+            "plant_yaml": plant_airframe_text(case), "scenario_yaml": scenario_text(case),
             "environment_yaml": environment_text(case)}
 
 

@@ -345,7 +345,9 @@ def _parse_trajectory(origin, where, raw, spec):
 def parse(text, origin="<scenario>"):
     """Parses and validates scenario YAML text; raises ScenarioError naming what is wrong."""
     try:
-        root = yaml.safe_load(text)
+        # libyaml's parser when present (the same documents, several times faster: campaigns
+        # parse one scenario per case).
+        root = yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
     except yaml.YAMLError as e:
         raise ScenarioError("%s: not valid YAML: %s" % (origin, e))
     if not isinstance(root, dict):
