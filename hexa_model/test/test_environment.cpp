@@ -94,8 +94,8 @@ TEST(DrydenWind, IntensityAndCorrelationTimeMatchTheSpectra) {
     w.push_back(x.z());
   }
   const Stats su = stats(u), sv = stats(v), sw = stats(w);
-  std::printf("sigma u %.4f (%.4f), v %.4f (%.4f), w %.4f (%.4f); mean u %.4f\n", su.sd,
-              s.sigma_u, sv.sd, s.sigma_v, sw.sd, s.sigma_w, su.mean);
+  std::printf("sigma u %.4f (%.4f), v %.4f (%.4f), w %.4f (%.4f); mean u %.4f\n", su.sd, s.sigma_u,
+              sv.sd, s.sigma_v, sw.sd, s.sigma_w, su.mean);
   // Measured with seed 3: u +6.7 %, v -2.1 %, w -0.3 % off the specified sigma, as expected from
   // the spread of ~350 (u) and ~2600 (v, w) independent variance samples (sd 3.8 %, 1.4 %).
   EXPECT_NEAR(su.mean, 8.0, 0.15 * s.sigma_u);

@@ -23,8 +23,8 @@
 
 #include "hexa_model/environment.h"
 #include "hexa_model/motor_model.h"
-#include "hexa_model/wind.h"
 #include "hexa_model/vehicle_params.h"
+#include "hexa_model/wind.h"
 
 namespace hexa_model {
 

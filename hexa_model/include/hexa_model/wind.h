@@ -23,7 +23,7 @@
 namespace hexa_model {
 
 struct DrydenScales {
-  double sigma_u, sigma_v, sigma_w;  // m/s
+  double sigma_u, sigma_v, sigma_w;     // m/s
   double length_u, length_v, length_w;  // m
 };
 // The low-altitude scales at `altitude` (m, above ground) for `w20` (m/s).
@@ -43,9 +43,9 @@ class DrydenWind {
   RandomSource random_;
   Eigen::Matrix3d wind_axes_;  // columns: u, v, w directions in world
   bool started_ = false;
-  double u_ = 0.0;                       // unit-variance u state
-  double v1_ = 0.0, v2_ = 0.0;           // unit-variance cascaded lags of v
-  double w1_ = 0.0, w2_ = 0.0;           // and of w
+  double u_ = 0.0;              // unit-variance u state
+  double v1_ = 0.0, v2_ = 0.0;  // unit-variance cascaded lags of v
+  double w1_ = 0.0, w2_ = 0.0;  // and of w
   Eigen::Vector3d wind_;
 };
 

@@ -49,7 +49,8 @@ void EnvironmentParams::validate(double plant_rate) const {
           "must be an integer in [0, 1000] steps");
   require(std::isfinite(sensors.estimate_rate) && sensors.estimate_rate >= 0.0 &&
               sensors.estimate_rate <= plant_rate,
-          "sensors/estimate_rate", format("must be 0 (every step) or in (0, %g] Hz, the plant rate", plant_rate));
+          "sensors/estimate_rate",
+          format("must be 0 (every step) or in (0, %g] Hz, the plant rate", plant_rate));
 }
 
 std::string EnvironmentParams::describe() const {
@@ -57,8 +58,8 @@ std::string EnvironmentParams::describe() const {
   std::string text;
   auto add = [&text](const std::string& part) { text += (text.empty() ? "" : "; ") + part; };
   if (wind.active()) {
-    std::string w = format("wind %.2f m/s mean (%.2f, %.2f", wind.mean.norm(), wind.mean.x(),
-                           wind.mean.y());
+    std::string w =
+        format("wind %.2f m/s mean (%.2f, %.2f", wind.mean.norm(), wind.mean.x(), wind.mean.y());
     w += format(", %.2f)", wind.mean.z());
     if (wind.turbulence_w20 > 0.0)
       w += format(" + Dryden W20 %.2f m/s (seed %.0f)", wind.turbulence_w20,

@@ -55,19 +55,25 @@ class Reader {
     if (!section.IsMap()) fail(section, name, "must be a map of keys");
     for (const auto& item : section) {
       const std::string key = item.first.as<std::string>();
+      std::string path = name;
+      if (!path.empty()) path += '/';
+      path += key;
       const auto h = handlers.find(key);
       if (h == handlers.end()) {
         std::string known;
-        for (const auto& k : handlers) known += (known.empty() ? "" : ", ") + k.first;
-        fail(item.first, name.empty() ? key : name + "/" + key, "is unknown (known: " + known + ")");
+        for (const auto& k : handlers) {
+          if (!known.empty()) known += ", ";
+          known += k.first;
+        }
+        fail(item.first, path, "is unknown (known: " + known + ")");
       }
-      h->second(item.second, name.empty() ? key : name + "/" + key);
+      h->second(item.second, path);
     }
   }
 
  private:
   static bool isBool(const YAML::Node& n) {
-    const std::string s = n.Scalar();
+    const std::string& s = n.Scalar();
     return s == "true" || s == "false" || s == "True" || s == "False" || s == "yes" || s == "no";
   }
   std::string origin_;
@@ -87,7 +93,8 @@ EnvironmentParams parseEnvironment(const std::string& yaml_text, const std::stri
   EnvironmentParams p;
   if (root.IsNull()) return p;  // an empty file: nominal
   const Reader r(origin);
-  using Handlers = std::map<std::string, std::function<void(const YAML::Node&, const std::string&)>>;
+  using Handlers =
+      std::map<std::string, std::function<void(const YAML::Node&, const std::string&)>>;
   auto num = [&r](double& field) {
     return [&r, &field](const YAML::Node& n, const std::string& k) { field = r.number(n, k); };
   };
@@ -102,22 +109,21 @@ EnvironmentParams parseEnvironment(const std::string& yaml_text, const std::stri
       {"turbulence_w20", num(p.wind.turbulence_w20)},
       {"seed", seed(p.wind.seed)}};
   const Handlers battery{{"drain_rate", num(p.battery.drain_rate)}};
-  const Handlers sensors{
-      {"gyro_noise", num(s.gyro_noise)},
-      {"gyro_bias", num(s.gyro_bias)},
-      {"gyro_bias_walk", num(s.gyro_bias_walk)},
-      {"attitude_noise", num(s.attitude_noise)},
-      {"position_noise", num(s.position_noise)},
-      {"velocity_noise", num(s.velocity_noise)},
-      {"acceleration_noise", num(s.acceleration_noise)},
-      {"delay_steps",
-       [&](const YAML::Node& n, const std::string& k) {
-         const std::uint64_t v = r.unsignedInteger(n, k);
-         if (v > 1000) r.fail(n, k, "must be an integer in [0, 1000] steps");
-         s.delay_steps = static_cast<int>(v);
-       }},
-      {"estimate_rate", num(s.estimate_rate)},
-      {"seed", seed(s.seed)}};
+  const Handlers sensors{{"gyro_noise", num(s.gyro_noise)},
+                         {"gyro_bias", num(s.gyro_bias)},
+                         {"gyro_bias_walk", num(s.gyro_bias_walk)},
+                         {"attitude_noise", num(s.attitude_noise)},
+                         {"position_noise", num(s.position_noise)},
+                         {"velocity_noise", num(s.velocity_noise)},
+                         {"acceleration_noise", num(s.acceleration_noise)},
+                         {"delay_steps",
+                          [&](const YAML::Node& n, const std::string& k) {
+                            const std::uint64_t v = r.unsignedInteger(n, k);
+                            if (v > 1000) r.fail(n, k, "must be an integer in [0, 1000] steps");
+                            s.delay_steps = static_cast<int>(v);
+                          }},
+                         {"estimate_rate", num(s.estimate_rate)},
+                         {"seed", seed(s.seed)}};
   const Handlers top{
       {"description", [](const YAML::Node&, const std::string&) {}},
       {"wind", [&](const YAML::Node& n, const std::string& k) { r.each(n, k, wind); }},

@@ -28,7 +28,8 @@ StateMeasurement trueMeasurement(const MultirotorPlant& plant, bool with_throttl
 SensorModel::SensorModel(const SensorParams& params, double dt)
     : params_(params), dt_(dt), random_(params.seed) {
   if (params.estimate_rate > 0.0)
-    hold_steps_ = static_cast<std::uint64_t>(std::max(1.0, std::round(1.0 / (dt * params.estimate_rate))));
+    hold_steps_ =
+        static_cast<std::uint64_t>(std::max(1.0, std::round(1.0 / (dt * params.estimate_rate))));
   if (params.gyro_bias > 0.0)
     for (int i = 0; i < 3; ++i) bias_[i] = params.gyro_bias * random_.normal();
 }

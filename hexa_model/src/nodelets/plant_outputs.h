@@ -85,8 +85,9 @@ class PlantPublisher {
     const hexa_msgs::PlantState::Ptr truth_msg =
         &state == &truth ? msg : toStateMsg(truth, setup_.world_frame);
     if (truth_pub_) truth_pub_.publish(truth_msg);
-    const PlantState s{truth.time, truth.step, truth.position, truth.velocity, truth.orientation,
-                       truth.angular_velocity, Eigen::VectorXd(), truth.on_ground};
+    const PlantState s{truth.time,        truth.step,        truth.position,
+                       truth.velocity,    truth.orientation, truth.angular_velocity,
+                       Eigen::VectorXd(), truth.on_ground};
     if (setup_.publish_clock) {
       auto clock = boost::make_shared<rosgraph_msgs::Clock>();
       clock->clock = msg->header.stamp;

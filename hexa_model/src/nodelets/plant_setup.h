@@ -161,13 +161,13 @@ inline std::string describe(const PlantSetup& s) {
     return text;
   };
   return format(
-      "plant '%s': %d rotors, %.0f Hz, real_time_factor %.2f, %s%s, motor input %s%s",
-      s.params.name.c_str(), s.params.numRotors(), s.rate, s.loop.real_time_factor,
-      s.loop.lockstep ? "lockstep" : "free-running",
-      s.loop.wait_for_clearance ? " (steps as far as the scenario player's clearance)" : "",
-      s.motor_input == MotorInput::kThrottle ? "throttle (motor_cmd)"
-                                             : "rotor speed (rotor_speed_cmd)",
-      s.options.ideal_motors ? ", ideal motors" : "") +
+             "plant '%s': %d rotors, %.0f Hz, real_time_factor %.2f, %s%s, motor input %s%s",
+             s.params.name.c_str(), s.params.numRotors(), s.rate, s.loop.real_time_factor,
+             s.loop.lockstep ? "lockstep" : "free-running",
+             s.loop.wait_for_clearance ? " (steps as far as the scenario player's clearance)" : "",
+             s.motor_input == MotorInput::kThrottle ? "throttle (motor_cmd)"
+                                                    : "rotor speed (rotor_speed_cmd)",
+             s.options.ideal_motors ? ", ideal motors" : "") +
          "; environment: " + s.environment.describe();
 }
 

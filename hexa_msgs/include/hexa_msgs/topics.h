@@ -5,8 +5,8 @@
 namespace hexa_msgs {
 namespace topics {
 
-constexpr const char* kState = "state";                         // hexa_msgs/PlantState
-constexpr const char* kOdom = "odom";                           // nav_msgs/Odometry
+constexpr const char* kState = "state";  // hexa_msgs/PlantState
+constexpr const char* kOdom = "odom";    // nav_msgs/Odometry
 // The plant's true state, published with a sensor model on (then `state` is the measurement).
 constexpr const char* kGroundTruth = "ground_truth";            // hexa_msgs/PlantState
 constexpr const char* kPlantStatus = "plant_status";            // hexa_msgs/PlantStatus

@@ -75,8 +75,8 @@ struct LoopConfig {
   bool ideal_motors = false;
   bool rotor_acceleration_torque = true;
   bool apply_rotor_faults = true;
-  bool drag = true;                                 // plant ~drag
-  bool ground_contact = true;                       // plant ~ground_contact
+  bool drag = true;            // plant ~drag
+  bool ground_contact = true;  // plant ~ground_contact
   // Wind, battery and sensors: sim.launch `environment` (a file, read by hexa_model's
   // environment_io.h as the plant nodelet reads it); empty = nominal.
   std::string environment_file;
@@ -104,10 +104,10 @@ LoopConfig makeConfig(const std::string& vehicle_file, const std::string& plant_
 // or paths, resolved in `config_dir` --, mode, controller, altitude, use_allocation_feedback,
 // strategy, motor_input, motor_control, ideal_motors, rotor_acceleration_torque,
 // apply_rotor_faults, rate, x, y, z, yaw, roll, pitch, p, q, r, tf_prefix, environment -- a file
-// path, read at once with the rate in force --), plant/<name> (drag, ground_contact), the stages' dynamic_reconfigure fields as attitude/<cfg name>, rate/<cfg
-// name>, position/<cfg name>,
-// allocation/yaw_margin, motor_controller/<kp|ki|kd|derivative_filter|feedforward> and max_dt.
-// Throws std::invalid_argument naming the parameter for an unknown name or a bad value.
+// path, read at once with the rate in force --), plant/<name> (drag, ground_contact), the
+// stages' dynamic_reconfigure fields as attitude/<cfg name>, rate/<cfg name>, position/<cfg
+// name>, allocation/yaw_margin, motor_controller/<kp|ki|kd|derivative_filter|feedforward> and
+// max_dt. Throws std::invalid_argument naming the parameter for an unknown name or a bad value.
 void setParameter(LoopConfig& config, const std::string& name, const std::string& value,
                   const std::string& config_dir = "");
 

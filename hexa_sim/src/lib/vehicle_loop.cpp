@@ -268,7 +268,7 @@ struct VehicleLoop::Chain {
   hm::TimedInputQueue inputs;
   hm::CommandRange command_range{};
   hm::DisturbanceRules disturbance_rules;
-  State state;         // the last one published
+  State state;                              // the last one published
   std::optional<StateRecord> ground_truth;  // with a sensor model: the truth of `state`
   std::unique_ptr<hm::SensorModel> sensors;
   bool with_throttle;  // motor_input throttle: the state carries the throttle in force
