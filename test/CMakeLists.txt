@@ -47,6 +47,12 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/nodes/test_hover_thrust.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_hover_thrust.xml"
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/nodes)
 
+  # The environment models and the adaptation options in the in-process loop
+  # (nodes/test_environment_loop.py, issue 13; no ROS master).
+  catkin_run_tests_target("pyunit" test_environment_loop "pyunit-test_environment_loop.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/nodes/test_environment_loop.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_environment_loop.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/nodes)
+
   # One rostest per launch/*.test (each starts sim.launch; see README.md).
   file(GLOB HEXA_SYSTEM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/launch/*.test)
   foreach(system_test ${HEXA_SYSTEM_TESTS})
@@ -73,7 +79,8 @@ if(CATKIN_ENABLE_TESTING)
     "test_scenario:=golden_rate mode:=rate airframe:=hexa_plus_lecture"
     "test_scenario:=golden_position mode:=position airframe:=quad_x controller:=pid"
     "test_scenario:=user_input mode:=attitude user_input:=true real_time_factor:=1"
-    "scenario:=paper_fig8 mode:=rate lockstep_timeout:=0.0002 max_sag:=0.001")
+    "scenario:=paper_fig8 mode:=rate lockstep_timeout:=0.0002 max_sag:=0.001"
+    "scenario:=waypoints mode:=position environment:=outdoor")
   # Trajectory tracking (issue 11): bounds = measured + margin (test/README.md).
   set(HEXA_TRACKING_CASES
     "scenario:=circle airframe:=hexa_x_paper max_rms:=0.010 max_error:=0.012"
