@@ -38,14 +38,17 @@ MARGIN = 1.2
 OFF_TRIM = {"roll": "0.1745", "q": "0.3"}  # 10 deg roll, 17 deg/s pitch rate
 
 # waypoints in `outdoor` from OFF_TRIM: measured (sag below 1 m, final horizontal error) in m.
+# Re-measured with the hover-thrust estimator (issue 13 item 2, on by default): every sag smaller
+# (hexa_x_paper di 0.0100 -> 0.0092, quad_x indi 0.0253 -> 0.0178, ...), the final horizontal
+# errors 0.0-0.3 mm larger (hexa_plus_lecture di 0.0516 -> 0.0519).
 OUTDOOR = {
-    ("hexa_x_paper", "di"): (0.0100, 0.0506),
-    ("hexa_x_paper", "indi"): (0.0133, 0.0493),
-    ("hexa_x_paper", "pid"): (0.0105, 0.0061),
-    ("hexa_plus_lecture", "di"): (0.0224, 0.0516),
-    ("hexa_plus_lecture", "indi"): (0.0237, 0.0519),
-    ("quad_x", "di"): (0.0205, 0.0569),
-    ("quad_x", "indi"): (0.0253, 0.0562),
+    ("hexa_x_paper", "di"): (0.0092, 0.0508),
+    ("hexa_x_paper", "indi"): (0.0117, 0.0494),
+    ("hexa_x_paper", "pid"): (0.0069, 0.0061),
+    ("hexa_plus_lecture", "di"): (0.0179, 0.0519),
+    ("hexa_plus_lecture", "indi"): (0.0157, 0.0520),
+    ("quad_x", "di"): (0.0157, 0.0570),
+    ("quad_x", "indi"): (0.0178, 0.0564),
 }
 # torque_steps: measured peak |roll| (deg) without adaptation, stable law, L1-style law.
 TORQUE_STEPS = {
