@@ -1004,8 +1004,14 @@ def make_client(scheduler=None, workers=None):
     _drop_source_path()
     # The workers' statistical profiler samples every thread each 10 ms: a share of a case that
     # lasts a few tens of ms (the nanny hands this configuration to the worker processes).
+    # The nanny starts workers with MALLOC_TRIM_THRESHOLD_=65536 (to hand freed memory back to
+    # the OS at once): it makes glibc's malloc trim and mmap far more often and a case ~10 %
+    # slower (benchmark_campaign); the other variables (one BLAS thread) stay.
+    environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}) or {})
+    environ.pop("MALLOC_TRIM_THRESHOLD_", None)
     dask.config.set({"distributed.worker.profile.enabled": False,
-                     "distributed.worker.profile.interval": "1s"})
+                     "distributed.worker.profile.interval": "1s",
+                     "distributed.nanny.pre-spawn-environ": environ})
     n = workers or os.cpu_count() or 1
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                            dashboard_address=None, silence_logs=40)
