@@ -217,8 +217,9 @@ class Running(unittest.TestCase):
             self.assertEqual(r["steps"], 1500)  # states 0..1499: the scenario ends at 1.5 s
             self.assertFalse(r["ground_contact"])
             self.assertLess(r["max_roll"], 3.2)  # the 3 deg step, in deg
-        nominal = [r for r in rows if r["mass_scale"] == 1.0]
-        self.assertTrue(all(r["success"] for r in nominal), [r["reason"] for r in nominal])
+        # Every case succeeds, the 20 % heavier plant too (the hover-thrust estimator, issue 13:
+        # before it that plant ended ~0.2 m low and failed the altitude bound).
+        self.assertTrue(all(r["success"] for r in rows), [r["reason"] for r in rows])
         with open(os.path.join(out, "results.csv")) as f:
             self.assertEqual(len(f.read().strip().split("\n")), 5)
         with open(os.path.join(out, "results.json")) as f:
@@ -230,7 +231,8 @@ class Running(unittest.TestCase):
         from hexa_bringup import campaign_report
         text = campaign_report.report(rows2, os.path.join(out, "report"), results_dir=out)
         self.assertIn("| di | 2 |", text)
-        self.assertIn("roslaunch hexa_bringup sim.launch", text)
+        self.assertIn("roslaunch hexa_bringup sim.launch", text)  # every case successful:
+        self.assertIn("successful, as every case", text)  # the first case's command
 
     def test_a_case_that_throws_is_recorded_as_failed(self):
         c = campaign.load(os.path.join(DATA, "tiny.yaml"))

@@ -371,16 +371,15 @@ def report(rows, directory, heatmaps=None, results_dir=None, metrics=()):
         lines.append("`campaign report %s --case ID` writes the case's plant airframe and "
                      "scenario (and settings) into `cases/ID/` and prints the command; the "
                      "graph's run is bit-identical to the loop's (hexa_test "
-                     "`campaign_rerun.test`). The first unsuccessful case of each controller:\n"
-                     % results_dir)
+                     "`campaign_rerun.test`). The first unsuccessful case of each controller (its "
+                     "first case when every one succeeded):\n" % results_dir)
         for c in controllers:
             bad = [r for r in by_ctrl[c] if not r.get("success")]
-            if bad:
-                r = bad[0]
-                cmd = rerun_command(r, os.path.join(results_dir, "cases", r["id"]))
-                lines.append("- `%s` %s (%s):\n\n  ```\n  %s\n  ```\n" % (
-                    c, r["id"], r.get("reason") or r.get("error"),
-                    cmd.replace(os.path.abspath(results_dir), "RESULTS")))
+            r = bad[0] if bad else by_ctrl[c][0]
+            why = (r.get("reason") or r.get("error")) if bad else "successful, as every case"
+            cmd = rerun_command(r, os.path.join(results_dir, "cases", r["id"]))
+            lines.append("- `%s` %s (%s):\n\n  ```\n  %s\n  ```\n" % (
+                c, r["id"], why, cmd.replace(os.path.abspath(results_dir), "RESULTS")))
     text = "\n".join(lines) + "\n"
     with open(os.path.join(directory, "report.md"), "w") as f:
         f.write(text)

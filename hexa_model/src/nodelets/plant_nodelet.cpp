@@ -135,10 +135,7 @@ class PlantNodelet : public nodelet::Nodelet {
 
   void publishState(bool republish) {
     scheduler_->onStatePublished(plant_->state().step, wallNow());
-    if (republish && outputs_.republish()) return;
-    const StateMeasurement truth =
-        trueMeasurement(*plant_, setup_.motor_input == MotorInput::kThrottle);
-    if (outputs_.publish(sensors_ ? sensors_->measure(truth) : truth, truth)) return;
+    if ((republish && outputs_.republish()) || outputs_.publish(*plant_)) return;
     // Cannot happen with checked inputs; never publish it if it does.
     NODELET_ERROR_THROTTLE(1.0, "plant state at step %lu is not finite: not published",
                            ul(plant_->state().step));
@@ -191,8 +188,7 @@ class PlantNodelet : public nodelet::Nodelet {
 
   void statusCallback(const ros::WallTimerEvent&) {
     std::lock_guard<std::mutex> lock(mutex_);
-    outputs_.publishStatus(counters_, *plant_, sensors_.get(), *scheduler_, commands_,
-                           inputs_.size());
+    outputs_.publishStatus(counters_, *plant_, *scheduler_, commands_, inputs_.size());
   }
 
   void onInit() override {
@@ -201,8 +197,6 @@ class PlantNodelet : public nodelet::Nodelet {
     const LockstepConfig& loop = setup_.loop;
     plant_ = std::make_unique<MultirotorPlant>(setup_.params, setup_.options);
     plant_->reset(setup_.initial);
-    if (setup_.environment.sensors.active())
-      sensors_ = std::make_unique<SensorModel>(setup_.environment.sensors, setup_.options.dt);
     command_range_ = commandRange(setup_.motor_input, setup_.params.motor);
     scheduler_ = std::make_unique<LockstepScheduler>(loop);
 
@@ -245,7 +239,6 @@ class PlantNodelet : public nodelet::Nodelet {
   PlantSetup setup_;
   std::unique_ptr<MultirotorPlant> plant_;
   std::unique_ptr<LockstepScheduler> scheduler_;
-  std::unique_ptr<SensorModel> sensors_;  // null: the controllers get the truth
   TimedInputQueue inputs_;
   CommandRange command_range_{};
   CommandTally commands_;

@@ -51,8 +51,10 @@ class PlantPublisher {
   void advertise(ros::NodeHandle& nh, const PlantSetup& setup) {
     setup_ = setup;
     state_pub_ = nh.advertise<hexa_msgs::PlantState>(hexa_msgs::topics::kState, 100);
-    if (setup.environment.sensors.active())
+    if (setup.environment.sensors.active()) {
+      sensors_ = std::make_unique<SensorModel>(setup.environment.sensors, setup.options.dt);
       truth_pub_ = nh.advertise<hexa_msgs::PlantState>(hexa_msgs::topics::kGroundTruth, 100);
+    }
     odom_pub_ = nh.advertise<nav_msgs::Odometry>(hexa_msgs::topics::kOdom, 10);
     status_pub_ = nh.advertise<hexa_msgs::PlantStatus>(hexa_msgs::topics::kPlantStatus, 10);
     // /clock is the process-wide ROS time source, on a handle without this nodelet's
@@ -70,10 +72,13 @@ class PlantPublisher {
     status_last_wall_ = ros::WallTime::now();
   }
 
-  // `state`: what the controllers receive (`truth` itself without a sensor model); with one,
-  // the truth goes to ground_truth. odom and tf show the truth (where the vehicle is). False
-  // (nothing published) when either is not finite.
-  bool publish(const StateMeasurement& state, const StateMeasurement& truth) {
+  // `state`: what the controllers receive, the sensor model's measurement of the plant (the
+  // truth itself without one); with one, the truth goes to ground_truth. odom and tf show the
+  // truth (where the vehicle is). False (nothing published) when either is not finite.
+  bool publish(const MultirotorPlant& plant) {
+    const StateMeasurement truth =
+        trueMeasurement(plant, setup_.motor_input == MotorInput::kThrottle);
+    const StateMeasurement& state = sensors_ ? sensors_->measure(truth) : truth;
     for (const StateMeasurement* m : {&state, &truth}) {
       if (!m->position.allFinite() || !m->velocity.allFinite() ||
           !m->angular_velocity.allFinite() || !m->orientation.coeffs().allFinite())
@@ -85,15 +90,12 @@ class PlantPublisher {
     const hexa_msgs::PlantState::Ptr truth_msg =
         &state == &truth ? msg : toStateMsg(truth, setup_.world_frame);
     if (truth_pub_) truth_pub_.publish(truth_msg);
-    const PlantState s{truth.time,        truth.step,        truth.position,
-                       truth.velocity,    truth.orientation, truth.angular_velocity,
-                       Eigen::VectorXd(), truth.on_ground};
     if (setup_.publish_clock) {
       auto clock = boost::make_shared<rosgraph_msgs::Clock>();
       clock->clock = msg->header.stamp;
       clock_pub_.publish(clock);
     }
-    if (s.step % static_cast<std::uint64_t>(setup_.odom_decimation) != 0) return true;
+    if (truth.step % static_cast<std::uint64_t>(setup_.odom_decimation) != 0) return true;
     auto odom = boost::make_shared<nav_msgs::Odometry>();
     odom->header.stamp = msg->header.stamp;
     odom->header.frame_id = setup_.world_frame;
@@ -107,9 +109,9 @@ class PlantPublisher {
     geometry_msgs::TransformStamped tf;
     tf.header = odom->header;
     tf.child_frame_id = setup_.body_frame;
-    tf.transform.translation.x = s.position.x();
-    tf.transform.translation.y = s.position.y();
-    tf.transform.translation.z = s.position.z();
+    tf.transform.translation.x = truth.position.x();
+    tf.transform.translation.y = truth.position.y();
+    tf.transform.translation.z = truth.position.z();
     tf.transform.rotation = truth_msg->orientation;
     tf_broadcaster_->sendTransform(tf);
     return true;
@@ -132,8 +134,8 @@ class PlantPublisher {
   // plant_status: the refusals in `counters` and the loop's own counters, with the real-time
   // factor measured since the last one.
   void publishStatus(const hexa_msgs::PlantStatus& counters, const MultirotorPlant& plant,
-                     const SensorModel* sensors, const LockstepScheduler& loop,
-                     const CommandTally& commands, std::size_t inputs_pending) {
+                     const LockstepScheduler& loop, const CommandTally& commands,
+                     std::size_t inputs_pending) {
     const PlantState& state = plant.state();
     const ros::WallTime now = ros::WallTime::now();
     const double wall = (now - status_last_wall_).toSec();
@@ -157,7 +159,7 @@ class PlantPublisher {
     msg->environment = setup_.environment.describe();
     msg->wind = hexa_msgs::toVector3Msg(plant.wind());
     msg->supply = plant.supply();
-    if (sensors) msg->gyro_bias = hexa_msgs::toVector3Msg(sensors->gyroBias());
+    if (sensors_) msg->gyro_bias = hexa_msgs::toVector3Msg(sensors_->gyroBias());
     status_last_sim_ = state.time;
     status_last_wall_ = now;
     status_pub_.publish(msg);
@@ -167,6 +169,7 @@ class PlantPublisher {
   PlantSetup setup_;
   ros::Publisher state_pub_, truth_pub_, odom_pub_, clock_pub_, hold_pub_, status_pub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
+  std::unique_ptr<SensorModel> sensors_;  // null: the controllers get the truth
   hexa_msgs::PlantState::ConstPtr last_state_;
   double status_last_sim_ = 0.0;
   ros::WallTime status_last_wall_;
