@@ -80,11 +80,17 @@ class HoverTest(unittest.TestCase):
         self.assertIsNotNone(st, "no plant_status")
         self.assertTrue(st.lockstep)
         self.assertEqual(st.commands_rejected, 0)
-        self.assertEqual(st.commands_stale, 0)
+        # Stale commands come only from republishes: the plant sends a republished state twice,
+        # a stage answers the second copy from its cache and the plant drops that duplicate
+        # (docs/ARCHITECTURE.md "Lockstep protocol"). At start-up, with one process per stage,
+        # the first state may be republished until every process is connected.
+        self.assertLessEqual(st.commands_stale, 2 * st.lockstep_timeouts,
+                             "%d stale commands, %d republishes" % (st.commands_stale,
+                                                                    st.lockstep_timeouts))
         rospy.loginfo("hover: worst |z - %.2f| %.4f m, xy %.4f m, tilt %.3f deg over %d states; "
-                      "plant rtf %.2f, lockstep timeouts %d, step gaps seen here %d", z_ref, r["worst_z"], r["worst_xy"],
+                      "plant rtf %.2f, lockstep timeouts %d, stale commands %d, step gaps seen here %d", z_ref, r["worst_z"], r["worst_xy"],
                       math.degrees(r["worst_tilt"]), r["n"], st.real_time_factor,
-                      st.lockstep_timeouts, r["gaps"])
+                      st.lockstep_timeouts, st.commands_stale, r["gaps"])
 
 
 if __name__ == "__main__":
