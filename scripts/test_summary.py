@@ -6,12 +6,24 @@ catkin_test_results adds the <testsuites> totals of new gtest versions to those 
 A rostest writes a wrapper file (rostest-*.xml) with one case for the whole launch next to the
 test node's own results (rosunit-*.xml / gtest-*.xml): the wrapper's case is counted only when it
 failed (e.g. the launch itself broke), so every test case is counted once.
-Prints one line per failing case and a final summary; exits 1 when anything failed or no
-result exists.
+Prints one line per failing case, followed by the first lines of its failure message (CI shows
+only the end of its log, so the reason must be next to the summary), and a final summary; exits 1
+when anything failed or no result exists.
 """
 import pathlib
 import sys
 import xml.etree.ElementTree as ET
+
+MESSAGE_LINES = 25  # of each failure's text; the assertion and the tail of the tool output
+
+
+def reason(element):
+    """The failure's message and text, shortened to its first and last lines."""
+    text = "\n".join(t for t in (element.get("message", ""), element.text or "") if t.strip())
+    lines = [l for l in text.splitlines() if l.strip()]
+    if len(lines) > MESSAGE_LINES:
+        lines = lines[:5] + ["..."] + lines[-(MESSAGE_LINES - 6):]
+    return "".join("        " + l + "\n" for l in lines)
 
 
 def main(build_dir):
@@ -36,9 +48,11 @@ def main(build_dir):
             if case.find("failure") is not None:
                 failures += 1
                 print(f"FAILED  {name}  ({f.name})")
+                print(reason(case.find("failure")), end="")
             elif case.find("error") is not None:
                 errors += 1
                 print(f"ERROR   {name}  ({f.name})")
+                print(reason(case.find("error")), end="")
             elif case.find("skipped") is not None or case.get("status") == "notrun":
                 skipped += 1
         # A rostest whose launch failed reports a suite-level error without test cases.
