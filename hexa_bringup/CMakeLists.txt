@@ -23,9 +23,12 @@ include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 
 # --- Recorder and benchmark nodelets (helper "record"; nodelet_plugins.xml) ---------------------
+# The bench plant publishes /clock as hexa_model/Plant does (its header-only ClockThrottle).
+find_package(hexa_model REQUIRED)
 add_library(${PROJECT_NAME}_nodelets
   src/nodelets/bench_nodelets.cpp
   src/nodelets/recorder_nodelet.cpp)
+target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${hexa_model_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelets ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelets ${catkin_EXPORTED_TARGETS})
 install(TARGETS ${PROJECT_NAME}_nodelets
@@ -36,7 +39,6 @@ install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 
 # Library-only loop of the graph benchmark (scripts/benchmark_graph): hexa_sim's vehicle loop in
 # one process, no ROS messages.
-find_package(hexa_model REQUIRED)
 find_package(hexa_control REQUIRED)
 find_package(hexa_allocation REQUIRED)
 find_package(hexa_sim REQUIRED)

@@ -45,6 +45,8 @@
   <arg name="altitude" default=""/>
   <arg name="tf_prefix" default=""/>
   <arg name="publish_clock" default="true"/>
+  <!-- Hz of wall time, at most (0: a /clock per step); the plant's README says why. -->
+  <arg name="clock_rate" default="1000"/>
   <arg name="markers" default="false"/>
   <arg name="marker_rate" default="30"/>
   <arg name="record" default="false"/>
@@ -168,6 +170,7 @@
       <param name="rotor_acceleration_torque" value="$(arg rotor_acceleration_torque)"/>
       <param name="apply_rotor_faults" value="$(arg apply_rotor_faults)"/>
       <param name="publish_clock" value="$(arg publish_clock)"/>
+      <param name="clock_rate" value="$(arg clock_rate)"/>
       <param name="environment_file" value="$(arg environment_file)"/>
       <!-- In lockstep the scenario player is part of it: the plant steps as far as it clears. -->
       <param name="wait_for_clearance" value="$(arg lockstep)"/>

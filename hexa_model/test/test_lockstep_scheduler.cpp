@@ -475,5 +475,39 @@ TEST(LockstepScheduler, FreeRunningClockGoingBackTakesNoStep) {
   EXPECT_EQ(loop.freeTick(kT0 + 5 * kMs).steps, 1u);
 }
 
+// /clock: at most `rate` per wall second, every step of a paced 1 kHz plant, every stamp when
+// flushed, never a stamp twice.
+TEST(ClockThrottle, AtMostRatePerWallSecondAndAlwaysOnFlush) {
+  ClockThrottle clock(1000.0);
+  // As fast as possible: a step every 0.1 ms of wall time for 100 ms -> one /clock per ms (the
+  // first, then the slots at 0.5, 1.5, ..., 99.5 ms).
+  int sent = 0;
+  for (int k = 0; k < 1000; ++k)
+    sent += clock.admit(static_cast<std::uint64_t>(k) * kMs, kT0 + k * kMs / 10, false);
+  EXPECT_EQ(sent, 101);
+  // A flush publishes the newest stamp at once, but only once.
+  EXPECT_TRUE(clock.admit(1000 * kMs, kT0 + 100 * kMs + 1, true));
+  EXPECT_FALSE(clock.admit(1000 * kMs, kT0 + 200 * kMs, true));
+  EXPECT_FALSE(clock.admit(1000 * kMs, kT0 + 200 * kMs, false));
+}
+
+TEST(ClockThrottle, PacedPlantPublishesEveryStep) {
+  ClockThrottle clock(1000.0);
+  // Real time at 1 kHz with the pace timer's jitter (steps 0.92..1.08 ms apart).
+  WallNanos wall = kT0;
+  int sent = 0;
+  for (int k = 0; k < 1000; ++k) {
+    wall += kMs + ((k % 2) ? 80000 : -80000);
+    sent += clock.admit(static_cast<std::uint64_t>(k) * kMs, wall, false);
+  }
+  EXPECT_EQ(sent, 1000);
+}
+
+TEST(ClockThrottle, ZeroRateIsEveryStep) {
+  ClockThrottle clock(0.0);
+  for (int k = 0; k < 100; ++k) EXPECT_TRUE(clock.admit(static_cast<std::uint64_t>(k), kT0, false));
+  EXPECT_FALSE(clock.admit(99, kT0, false));  // the same stamp twice
+}
+
 }  // namespace
 }  // namespace hexa_model

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include <hexa_model/lockstep_scheduler.h>  // ClockThrottle
 #include <hexa_msgs/AllocationStatus.h>
 #include <hexa_msgs/MotorCommand.h>
 #include <hexa_msgs/PlantState.h>
@@ -69,7 +70,7 @@ class BenchPlant : public nodelet::Nodelet {
     const double timeout = pnh.param("lockstep_timeout", 0.5);
     state_pub_ = nh.advertise<hexa_msgs::PlantState>(hexa_msgs::topics::kState, 10);
     // As hexa_model/Plant: /clock on a handle without the loader's remappings (vehicle.launch and
-    // benchmark_graph remap /clock away from the loader processes).
+    // benchmark_graph remap /clock away from the loader processes), at most 1 kHz wall.
     if (publish_clock_)
       clock_pub_ = ros::NodeHandle().advertise<rosgraph_msgs::Clock>("/clock", 10);
     cmd_sub_ = nh.subscribe(hexa_msgs::topics::kMotorCmd, 10, &BenchPlant::onCommand, this,
@@ -101,7 +102,8 @@ class BenchPlant : public nodelet::Nodelet {
     m->step = step_;
     m->header.stamp.fromSec(static_cast<double>(step_) * dt_);
     m->header.frame_id = hexa_msgs::topics::kWorldFrame;
-    if (publish_clock_) {
+    if (publish_clock_ && clock_throttle_.admit(m->header.stamp.toNSec(),
+                                                ros::WallTime::now().toNSec(), /*flush=*/false)) {
       auto c = boost::make_shared<rosgraph_msgs::Clock>();
       c->clock = m->header.stamp;
       clock_pub_.publish(c);
@@ -113,6 +115,7 @@ class BenchPlant : public nodelet::Nodelet {
   int rotors_ = 6;
   double dt_ = 0.001;
   bool publish_clock_ = false;
+  hexa_model::ClockThrottle clock_throttle_;  // the plant's default ~clock_rate
   std::uint64_t max_steps_ = 0;
   std::uint64_t step_ = 0;
   std::uint64_t answered_ = 0;

@@ -16,6 +16,7 @@
 // deadline.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 
@@ -141,6 +142,35 @@ class LockstepScheduler {
   std::uint64_t stale_commands_ = 0;
   std::uint64_t timeouts_ = 0;
   std::uint64_t deadlines_missed_ = 0;
+};
+
+// Which states' stamps go out on /clock. Every node under use_sim_time (rosout included) gets
+// each /clock and wakes for it; at real_time_factor 0 a /clock per step cost the one-manager
+// chain a fifth of its steps/s (benchmark_graph). So /clock goes out at most `rate` times per wall
+// second (0: at every step), always when `flush` (the plant holds or waits: ROS time catches up
+// with the last state), and never twice for one stamp. The slots are a period apart and sit half
+// a period before the expected next step, so a paced plant at `rate` steps/s (1 kHz: the
+// default) publishes every step despite its pace timer's jitter. rosbag play publishes its clock
+// at 100 Hz by default (--hz).
+class ClockThrottle {
+ public:
+  explicit ClockThrottle(double rate = 1000.0)
+      : period_(rate > 0.0 ? static_cast<WallNanos>(1e9 / rate) : 0) {}
+  // True when the stamp `stamp_ns` (sim time) is to be published now (then recorded as sent).
+  bool admit(std::uint64_t stamp_ns, WallNanos now, bool flush) {
+    if (sent_any_ && stamp_ns == last_stamp_) return false;
+    if (!flush && sent_any_ && now < next_slot_) return false;
+    next_slot_ = sent_any_ ? std::max(next_slot_ + period_, now - period_ / 2) : now + period_ / 2;
+    sent_any_ = true;
+    last_stamp_ = stamp_ns;
+    return true;
+  }
+
+ private:
+  WallNanos period_;  // 0: every step
+  bool sent_any_ = false;
+  std::uint64_t last_stamp_ = 0;
+  WallNanos next_slot_ = 0;  // the earliest wall time of the next /clock
 };
 
 }  // namespace hexa_model

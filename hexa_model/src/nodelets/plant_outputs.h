@@ -50,6 +50,7 @@ class PlantPublisher {
  public:
   void advertise(ros::NodeHandle& nh, const PlantSetup& setup) {
     setup_ = setup;
+    clock_throttle_ = ClockThrottle(setup.clock_rate);
     state_pub_ = nh.advertise<hexa_msgs::PlantState>(hexa_msgs::topics::kState, 100);
     if (setup.environment.sensors.active()) {
       sensors_ = std::make_unique<SensorModel>(setup.environment.sensors, setup.options.dt);
@@ -90,11 +91,7 @@ class PlantPublisher {
     const hexa_msgs::PlantState::Ptr truth_msg =
         &state == &truth ? msg : toStateMsg(truth, setup_.world_frame);
     if (truth_pub_) truth_pub_.publish(truth_msg);
-    if (setup_.publish_clock) {
-      auto clock = boost::make_shared<rosgraph_msgs::Clock>();
-      clock->clock = msg->header.stamp;
-      clock_pub_.publish(clock);
-    }
+    publishClock(msg->header.stamp, /*flush=*/false);
     if (truth.step % static_cast<std::uint64_t>(setup_.odom_decimation) != 0) return true;
     auto odom = boost::make_shared<nav_msgs::Odometry>();
     odom->header.stamp = msg->header.stamp;
@@ -125,11 +122,15 @@ class PlantPublisher {
   // stale (counted).
   bool republish() {
     if (!last_state_) return false;
+    publishClock(last_state_->header.stamp, /*flush=*/true);
     state_pub_.publish(last_state_);
     state_pub_.publish(last_state_);
     return true;
   }
-  void publishHold() { hold_pub_.publish(last_state_); }  // the state just answered
+  void publishHold() {  // the state just answered; ROS time catches up with it
+    if (last_state_) publishClock(last_state_->header.stamp, /*flush=*/true);
+    hold_pub_.publish(last_state_);
+  }
 
   // plant_status: the refusals in `counters` and the loop's own counters, with the real-time
   // factor measured since the last one.
@@ -166,6 +167,16 @@ class PlantPublisher {
   }
 
  private:
+  // /clock = the stamp of the last state, as ClockThrottle admits it (~clock_rate).
+  void publishClock(const ros::Time& stamp, bool flush) {
+    if (!setup_.publish_clock ||
+        !clock_throttle_.admit(stamp.toNSec(), ros::WallTime::now().toNSec(), flush))
+      return;
+    auto clock = boost::make_shared<rosgraph_msgs::Clock>();
+    clock->clock = stamp;
+    clock_pub_.publish(clock);
+  }
+
   PlantSetup setup_;
   ros::Publisher state_pub_, truth_pub_, odom_pub_, clock_pub_, hold_pub_, status_pub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
@@ -173,6 +184,7 @@ class PlantPublisher {
   hexa_msgs::PlantState::ConstPtr last_state_;
   double status_last_sim_ = 0.0;
   ros::WallTime status_last_wall_;
+  ClockThrottle clock_throttle_;
 };
 
 }  // namespace hexa_model
