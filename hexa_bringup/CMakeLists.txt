@@ -26,7 +26,9 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 # The bench plant publishes /clock as hexa_model/Plant does (its header-only ClockThrottle).
 find_package(hexa_model REQUIRED)
 add_library(${PROJECT_NAME}_nodelets
-  src/nodelets/bench_nodelets.cpp
+  src/nodelets/bench_plant.cpp
+  src/nodelets/bench_relay.cpp
+  src/nodelets/latency_probe.cpp
   src/nodelets/recorder_nodelet.cpp)
 target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${hexa_model_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelets ${catkin_LIBRARIES})
