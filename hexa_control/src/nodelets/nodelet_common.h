@@ -15,10 +15,12 @@
 
 #include <ros/ros.h>
 #include <Eigen/Core>
+#include <boost/make_shared.hpp>
 
 #include <hexa_model/ros/vehicle_param.h>
 #include <hexa_model/vehicle_params.h>
 #include <hexa_msgs/AttitudeSetpoint.h>
+#include <hexa_msgs/ControllerStatus.h>
 #include <hexa_msgs/PlantState.h>
 #include <hexa_msgs/RateSetpoint.h>
 #include <hexa_msgs/conversions.h>
@@ -31,6 +33,7 @@
 #include "hexa_control/altitude_pid.h"
 #include "hexa_control/bumpless_fade.h"
 #include "hexa_control/controller.h"
+#include "hexa_control/hover_thrust_estimator.h"
 #include "hexa_control/stages.h"
 
 namespace hexa_control {
@@ -274,6 +277,34 @@ std::optional<Previous<Stage, Settings>> applyPending(std::optional<Settings>& p
   }
   pending.reset();
   return previous;
+}
+
+// What every stage's ControllerStatus reports of step `step`: the law in force, the thrust and
+// hover-thrust estimator, and the input counters (stale_states: inputs not used; the caller's sum
+// of its guard's and pairing's counts). The caller adds its stage's own fields.
+struct StatusCounters {
+  std::uint64_t rejected_setpoints = 0;
+  std::uint64_t stale_states = 0;
+  std::uint64_t late_setpoints = 0;
+};
+inline hexa_msgs::ControllerStatus::Ptr makeStatus(const std_msgs::Header& header,
+                                                   std::uint64_t step,
+                                                   const std::string& controller, const char* stage,
+                                                   double thrust, const HoverThrustStatus& hover,
+                                                   const StatusCounters& counters) {
+  auto status = boost::make_shared<hexa_msgs::ControllerStatus>();
+  status->header = header;
+  status->step = step;
+  status->controller = controller;
+  status->stage = stage;
+  status->thrust = thrust;
+  status->hover_mass = hover.mass;
+  status->hover_thrust_active = hover.active;
+  status->hover_thrust_refused = hover.refused;
+  status->rejected_setpoints = counters.rejected_setpoints;
+  status->stale_states = counters.stale_states;
+  status->late_setpoints = counters.late_setpoints;
+  return status;
 }
 
 }  // namespace nodelet_common

@@ -206,20 +206,13 @@ class PositionNodelet : public nodelet::Nodelet {
     attitude_pub_.publish(cmd);
     last_output_ = cmd;
 
-    auto status = boost::make_shared<hexa_msgs::ControllerStatus>();
-    status->header.stamp = x.header.stamp;
-    status->header.frame_id = world_frame_;
-    status->step = x.step;
-    status->controller = stage_->active().controller;
-    status->stage = "position";
+    std_msgs::Header header;
+    header.stamp = x.header.stamp;
+    header.frame_id = world_frame_;
+    auto status =
+        nc::makeStatus(header, x.step, stage_->active().controller, "position", out.thrust,
+                       out.hover_thrust, {rejected_setpoints_, guard_.notUsed(), timing_.late()});
     status->altitude_error = z_ref - x.position.z;
-    status->thrust = out.thrust;
-    status->rejected_setpoints = rejected_setpoints_;
-    status->hover_mass = out.hover_thrust.mass;
-    status->hover_thrust_active = out.hover_thrust.active;
-    status->hover_thrust_refused = out.hover_thrust.refused;
-    status->stale_states = guard_.notUsed();
-    status->late_setpoints = timing_.late();
     status_pub_.publish(status);
   }
 

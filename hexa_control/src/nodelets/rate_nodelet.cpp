@@ -246,26 +246,18 @@ class RateNodelet : public nodelet::Nodelet {
     torque_pub_.publish(cmd);
     last_output_ = cmd;
 
-    auto status = boost::make_shared<hexa_msgs::ControllerStatus>();
-    status->header = cmd->header;
-    status->step = x.step;
-    status->controller = stage_->active().controller;
-    status->stage = "rate";
+    // Not used: stale, repeated, jumping or forged states, and streamed setpoints the pairing
+    // dropped (a re-sent answer to a republish, an out-of-order or far-ahead step).
+    auto status = nc::makeStatus(
+        cmd->header, x.step, stage_->active().controller, "rate", y(3), out.hover_thrust,
+        {rejected_setpoints_, guard_.notUsed() + pairing_.droppedA() + pairing_.droppedB(),
+         timing_.late()});
     status->rate_command = hexa_msgs::toVector3Msg(in.rate_cmd);
     status->rate_error = hexa_msgs::toVector3Msg(out.law.rate_error);
     status->v_pd = hexa_msgs::toVector3Msg(out.law.v_pd);
     status->v_ad = hexa_msgs::toVector3Msg(out.law.v_ad);
     for (int i = 0; i < 3; ++i) status->adaptation_frozen[i] = out.law.adaptation_frozen[i];
     status->altitude_error = out.altitude ? out.altitude->error : 0.0;
-    status->thrust = y(3);
-    status->rejected_setpoints = rejected_setpoints_;
-    status->hover_mass = out.hover_thrust.mass;
-    status->hover_thrust_active = out.hover_thrust.active;
-    status->hover_thrust_refused = out.hover_thrust.refused;
-    // Not used: stale, repeated, jumping or forged states, and streamed setpoints the pairing
-    // dropped (a re-sent answer to a republish, an out-of-order or far-ahead step).
-    status->stale_states = guard_.notUsed() + pairing_.droppedA() + pairing_.droppedB();
-    status->late_setpoints = timing_.late();
     status_pub_.publish(status);
   }
 
