@@ -19,7 +19,6 @@
 
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
-#include <boost/make_shared.hpp>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <hexa_msgs/AllocationStatus.h>
@@ -27,19 +26,17 @@
 #include <hexa_msgs/PlantState.h>
 #include <hexa_msgs/RateSetpoint.h>
 #include <hexa_msgs/TorqueThrust.h>
-#include <hexa_msgs/conversions.h>
 #include <hexa_msgs/step_pairing.h>
 #include <hexa_msgs/topics.h>
 
 #include "hexa_control/RateConfig.h"
-#include "hexa_control/altitude_pid.h"
-#include "hexa_control/registry.h"
 #include "hexa_control/ros/live_settings.h"
 #include "hexa_control/settings.h"
 #include "hexa_control/stages.h"
 #include "hexa_control/vehicle_model.h"
 #include "hexa_model/ros/applied_inputs.h"
 #include "nodelet_common.h"
+#include "rate_messages.h"
 
 namespace hexa_control {
 
@@ -76,19 +73,14 @@ class RateNodelet : public nodelet::Nodelet {
     status_pub_ = nh.advertise<hexa_msgs::ControllerStatus>(hexa_msgs::topics::kRateStatus, 10);
     applied_.advertise(nh, "rate");
 
-    const RateSettings initial = settings_.start(
-        pnh, rateSettingsCodec(), "hexa_control/Rate",
-        {[this](RateSettings s) { return resolved(std::move(s)); },
-         [this](const RateSettings& s) { validate(s); },
-         // A reset_adaptive press not yet applied survives a second change.
-         [](const RateSettings& pending, RateSettings& next) {
-           next.reset_adaptation = next.reset_adaptation || pending.reset_adaptation;
-         },
-         [](RateSettings s) {
-           s.reset_adaptation = false;  // a button: reads back false
-           return s;
-         }},
-        mutex_);
+    const RateSettings initial =
+        settings_.start(pnh, rateSettingsCodec(), "hexa_control/Rate",
+                        {[this](RateSettings s) {
+                           return rate_messages::resolved(std::move(s), max_dt_, max_total_thrust_);
+                         },
+                         [this](const RateSettings& s) { rate_messages::validate(vehicle_, s); },
+                         rate_messages::keepResetPress, rate_messages::readBack},
+                        mutex_);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       stage_ = std::make_unique<RateStage>(rateModelFromVehicle(vehicle_),
@@ -104,29 +96,12 @@ class RateNodelet : public nodelet::Nodelet {
       feedback_sub_ = nh.subscribe(hexa_msgs::topics::kAllocationStatus, 10,
                                    &RateNodelet::onAllocationStatus, this, hints);
     }
+    const char* feedback = !use_allocation_feedback_ ? ""
+                           : wait_feedback_          ? ", waits for allocation feedback"
+                                                     : ", allocation feedback";
     NODELET_INFO("hexa_control/Rate: %s, controller %s, %s setpoint, %s%s", vehicle_.name.c_str(),
                  initial.controller.c_str(), setpoint_stream_ ? "streamed" : "user (held)",
-                 lockstep_ ? "lockstep" : "free-running",
-                 use_allocation_feedback_ ? (wait_feedback_ ? ", waits for allocation feedback"
-                                                            : ", allocation feedback")
-                                          : "");
-  }
-
-  // ---------------------------------------------------------------- dynamic_reconfigure
-  // The values that come from the airframe and ~max_dt, not from the cfg.
-  RateSettings resolved(RateSettings s) const {
-    s.di.max_dt = s.pid.max_dt = s.indi.max_dt = s.altitude.max_dt = max_dt_;
-    s.altitude.thrust_max = s.thrust_max_fraction * max_total_thrust_;
-    return s;
-  }
-
-  // Checks a whole new set on scratch controllers (the library throws on invalid values).
-  void validate(const RateSettings& s) const {
-    if (!std::isfinite(s.bumpless_time))
-      throw std::invalid_argument("bumpless_time must be finite");
-    makeRateControllerSet(rateModelFromVehicle(vehicle_), s);  // each law checks its gains
-    AltitudePid(altitudeModelFromVehicle(vehicle_), s.altitude);
-    HoverThrustEstimator::validate(s.hover_thrust);
+                 lockstep_ ? "lockstep" : "free-running", feedback);
   }
 
   // ---------------------------------------------------------------- inputs
@@ -208,11 +183,8 @@ class RateNodelet : public nodelet::Nodelet {
     if (setpoint) acceptSetpoint(*setpoint);
     nc::takeDueInputs(inputs_, applied_, hexa_msgs::topics::kRateSetpoint, x,
                       [this](const hexa_msgs::RateSetpoint& sp) { acceptSetpoint(sp); });
-    if (!have_setpoint_) {
-      // Rate mode before the first setpoint: zero rates, hold the initial altitude.
-      held_ = hexa_msgs::RateSetpoint();
-      held_.thrust_mode = hexa_msgs::RateSetpoint::THRUST_FROM_ALTITUDE;
-      held_.altitude = initial_altitude_ ? *initial_altitude_ : x.position.z;
+    if (!have_setpoint_) {  // rate mode before the first setpoint
+      held_ = rate_messages::holdAltitude(initial_altitude_ ? *initial_altitude_ : x.position.z);
       initial_altitude_ = held_.altitude;
       have_setpoint_ = true;
     }
@@ -220,12 +192,8 @@ class RateNodelet : public nodelet::Nodelet {
     const std::string late = nc::lateWarning(timing_, "rate_setpoint", x);
     if (!late.empty()) NODELET_WARN_THROTTLE(1.0, "%s", late.c_str());
 
-    RateStageInput in;
-    in.rate_cmd = hexa_msgs::toEigen(held_.body_rate);
-    in.rate = hexa_msgs::toEigen(x.angular_velocity);
-    in.rotor_speeds = hexa_msgs::toEigen(x.rotor_speeds);
+    RateStageInput in = rate_messages::stageInput(held_, x);
     if (use_feedback || (!lockstep_ && gate_.hasFeedback())) in.saturated = feedback_saturated_;
-    in.thrust = nc::thrustInput(held_.thrust_mode, held_.thrust, held_.altitude, x);
     const RateStageOutput out = stage_->step(in, dt, settings_.pending());
     if (!out.settings_error.empty())
       NODELET_ERROR("hexa_control/Rate: settings not applied: %s", out.settings_error.c_str());
@@ -235,40 +203,24 @@ class RateNodelet : public nodelet::Nodelet {
           1.0, "non-finite torque/thrust at step %lu replaced by zero torque and hover thrust",
           static_cast<unsigned long>(x.step));
     }
-    const Eigen::Vector4d& y = out.y;
-
-    auto cmd = boost::make_shared<hexa_msgs::TorqueThrust>();
-    cmd->header.stamp = x.header.stamp;
-    cmd->header.frame_id = body_frame_;
-    cmd->step = x.step;
-    cmd->torque = hexa_msgs::toVector3Msg(y.head<3>());
-    cmd->thrust = y(3);
+    auto cmd = rate_messages::torqueThrust(x, body_frame_, out.y);
     torque_pub_.publish(cmd);
     last_output_ = cmd;
-
     // Not used: stale, repeated, jumping or forged states, and streamed setpoints the pairing
     // dropped (a re-sent answer to a republish, an out-of-order or far-ahead step).
-    auto status = nc::makeStatus(
-        cmd->header, x.step, stage_->active().controller, "rate", y(3), out.hover_thrust,
+    auto status = rate_messages::status(
+        *cmd, stage_->active().controller, in, out,
         {rejected_setpoints_, guard_.notUsed() + pairing_.droppedA() + pairing_.droppedB(),
          timing_.late()});
-    status->rate_command = hexa_msgs::toVector3Msg(in.rate_cmd);
-    status->rate_error = hexa_msgs::toVector3Msg(out.law.rate_error);
-    status->v_pd = hexa_msgs::toVector3Msg(out.law.v_pd);
-    status->v_ad = hexa_msgs::toVector3Msg(out.law.v_ad);
-    for (int i = 0; i < 3; ++i) status->adaptation_frozen[i] = out.law.adaptation_frozen[i];
-    status->altitude_error = out.altitude ? out.altitude->error : 0.0;
     status_pub_.publish(status);
   }
 
-  // Parameters and model.
-  hexa_model::VehicleParams vehicle_;
+  hexa_model::VehicleParams vehicle_;  // parameters and model
   double max_total_thrust_ = 0.0;
   nc::SetpointLimits limits_;
   bool setpoint_stream_ = false;
   bool lockstep_ = true;
-  bool use_allocation_feedback_ = true;
-  bool wait_feedback_ = true;
+  bool use_allocation_feedback_ = true, wait_feedback_ = true;
   double max_dt_ = kDefaultMaxDt;
   std::string body_frame_;
 
@@ -276,10 +228,9 @@ class RateNodelet : public nodelet::Nodelet {
   LiveSettings<Config, RateSettings> settings_;
   std::unique_ptr<RateStage> stage_;
   nc::StateGuard guard_;
-  hexa_msgs::TimedInputs<SetpointPtr> inputs_;  // user setpoints waiting for their step
-  hexa_model::AppliedInputs applied_;           // and the record of the step they took effect
-  hexa_msgs::TorqueThrust::ConstPtr
-      last_output_;  // answer of the last computed step (re-sent on a republish)
+  hexa_msgs::TimedInputs<SetpointPtr> inputs_;     // user setpoints waiting for their step
+  hexa_model::AppliedInputs applied_;              // and the record of the step they took effect
+  hexa_msgs::TorqueThrust::ConstPtr last_output_;  // of the last step computed (re-sent)
   hexa_msgs::StepPairing<StatePtr, SetpointPtr> pairing_;
   // Step k waits for the allocation status of step k-1 (lockstep).
   hexa_msgs::FeedbackGate<std::pair<StatePtr, SetpointPtr>> gate_;
@@ -288,8 +239,7 @@ class RateNodelet : public nodelet::Nodelet {
   nc::SetpointTiming timing_;
   std::optional<double> initial_altitude_;
   std::array<bool, 3> feedback_saturated_{{false, false, false}};
-  std::uint64_t rejected_setpoints_ = 0;
-  std::uint64_t nonfinite_outputs_ = 0;
+  std::uint64_t rejected_setpoints_ = 0, nonfinite_outputs_ = 0;
 
   ros::Publisher torque_pub_, status_pub_;
   ros::Subscriber state_sub_, setpoint_sub_, feedback_sub_;
