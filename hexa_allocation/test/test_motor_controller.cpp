@@ -260,3 +260,26 @@ TEST(MotorPid, ReferenceModelMakesAMismatchedMotorRespondLikeTheModel) {
   // Measured: 548.7 rad/s open loop, 32.1 rad/s pid (0.058 of it); bound + 20 %.
   EXPECT_LT(rms[1], 0.07 * rms[0]);
 }
+
+// rotor_speed_cmd vetting: wrong length or non-finite -> the last valid command; out of range ->
+// clamped into [0, speed_max]; otherwise the command itself, bit for bit.
+TEST(SpeedCommandCheck, RefusesClampsOrPassesThrough) {
+  using hexa_allocation::checkSpeedCommand;
+  using hexa_allocation::SpeedCommandVerdict;
+  const Eigen::VectorXd last = Eigen::VectorXd::Constant(3, 400.0);
+  const double max = 1000.0;
+  for (const std::vector<double>& bad :
+       {std::vector<double>{1.0, 2.0}, std::vector<double>{1.0, 2.0, 3.0, 4.0},
+        std::vector<double>{1.0, std::nan(""), 3.0}, std::vector<double>{1.0, 2.0, -HUGE_VAL}}) {
+    const auto c = checkSpeedCommand(bad, 3, max, last);
+    EXPECT_EQ(c.verdict, SpeedCommandVerdict::kRefused);
+    EXPECT_EQ(c.speeds, last);
+  }
+  const auto clamped = checkSpeedCommand({-5.0, 500.0, 1e9}, 3, max, last);
+  EXPECT_EQ(clamped.verdict, SpeedCommandVerdict::kClamped);
+  EXPECT_EQ(clamped.speeds, Eigen::Vector3d(0.0, 500.0, max));
+  const std::vector<double> good{0.0, 123.456789, max};
+  const auto ok = checkSpeedCommand(good, 3, max, last);
+  EXPECT_EQ(ok.verdict, SpeedCommandVerdict::kAccepted);
+  EXPECT_EQ(ok.speeds, Eigen::Vector3d(good[0], good[1], good[2]));
+}

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -95,5 +96,16 @@ class MotorSpeedController {
   bool last_input_invalid_ = false;
   std::uint64_t invalid_inputs_ = 0;
 };
+
+// A rotor_speed_cmd as the motor controller takes it (README "Bad input"). A command of the wrong
+// length or with a non-finite entry is refused and replaced by `last_valid` (the step is still
+// answered, lockstep); otherwise each speed is clamped into [0, speed_max].
+enum class SpeedCommandVerdict { kAccepted, kClamped, kRefused };
+struct SpeedCommandCheck {
+  SpeedCommandVerdict verdict = SpeedCommandVerdict::kAccepted;
+  Eigen::VectorXd speeds;  // rad/s, what the controller is given
+};
+SpeedCommandCheck checkSpeedCommand(const std::vector<double>& speeds, int rotors, double speed_max,
+                                    const Eigen::VectorXd& last_valid);
 
 }  // namespace hexa_allocation

@@ -24,15 +24,11 @@
 #include "hexa_msgs/lockstep.h"
 #include "hexa_msgs/step_pairing.h"
 #include "hexa_msgs/topics.h"
+#include "motor_settings.h"
 
 namespace hexa_allocation {
 
 constexpr const char* kMotorStatusTopic = "motor_status";  // diagnostic_msgs/DiagnosticStatus, 1 Hz
-
-struct MotorSettings {
-  MotorControlMode mode = MotorControlMode::kClosedLoopPid;
-  MotorPidGains gains;
-};
 
 class MotorControllerNodelet : public nodelet::Nodelet {
  private:
@@ -88,29 +84,15 @@ class MotorControllerNodelet : public nodelet::Nodelet {
   }
 
   void onReconfigure(MotorControllerConfig& config, uint32_t /*level*/) {
-    MotorSettings s;
-    s.gains.kp = config.kp;
-    s.gains.ki = config.ki;
-    s.gains.kd = config.kd;
-    s.gains.derivative_filter = config.derivative_filter;
-    s.gains.feedforward = config.feedforward;
-    s.gains.reference_model = config.reference_model;
     std::lock_guard<std::mutex> lock(mutex_);
     try {
-      s.mode = motorControlModeFromString(config.mode);
-      controller_->setGains(s.gains);
-      controller_->setMode(s.mode);
+      const MotorControlMode mode = motorControlModeFromString(config.mode);
+      controller_->setGains(gainsFromConfig(config));
+      controller_->setMode(mode);
     } catch (const std::exception& e) {
       NODELET_ERROR("hexa_allocation/MotorController: reconfigure refused: %s", e.what());
     }
-    const MotorPidGains& g = controller_->gains();
-    config.mode = toString(controller_->mode());
-    config.kp = g.kp;
-    config.ki = g.ki;
-    config.kd = g.kd;
-    config.derivative_filter = g.derivative_filter;
-    config.feedforward = g.feedforward;
-    config.reference_model = g.reference_model;
+    toConfig(controller_->mode(), controller_->gains(), config);  // what is in force
   }
 
   void onState(const hexa_msgs::PlantState::ConstPtr& msg) {
@@ -138,9 +120,16 @@ class MotorControllerNodelet : public nodelet::Nodelet {
 
   void onSpeedCmd(const hexa_msgs::RotorSpeeds::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    hexa_msgs::RotorSpeeds::ConstPtr cmd = msg;
     const int n = params_.numRotors();
-    if (static_cast<int>(msg->speeds.size()) != n || !hexa_msgs::allFinite(msg->speeds)) {
+    const SpeedCommandCheck check =
+        checkSpeedCommand(msg->speeds, n, params_.motor.speed_max, last_valid_speeds_);
+    hexa_msgs::RotorSpeeds::ConstPtr cmd = msg;
+    if (check.verdict != SpeedCommandVerdict::kAccepted) {
+      auto fixed = boost::make_shared<hexa_msgs::RotorSpeeds>(*msg);
+      fixed->speeds = hexa_msgs::toStdVector(check.speeds);
+      cmd = fixed;
+    }
+    if (check.verdict == SpeedCommandVerdict::kRefused) {
       // Still answer the step (lockstep), with the last valid command.
       ++rejected_commands_;
       NODELET_WARN_THROTTLE(1.0,
@@ -148,29 +137,12 @@ class MotorControllerNodelet : public nodelet::Nodelet {
                             "non-finite): holding the last valid command (%lu refused so far)",
                             static_cast<unsigned long>(msg->step), msg->speeds.size(), n,
                             static_cast<unsigned long>(rejected_commands_));
-      auto held = boost::make_shared<hexa_msgs::RotorSpeeds>();
-      held->header = msg->header;
-      held->step = msg->step;
-      held->speeds = hexa_msgs::toStdVector(last_valid_speeds_);
-      cmd = held;
-    } else {
-      bool clamped = false;
-      Eigen::VectorXd v = hexa_msgs::toEigen(msg->speeds);
-      for (int i = 0; i < n; ++i) {
-        const double c = std::clamp(v(i), 0.0, params_.motor.speed_max);
-        clamped = clamped || c != v(i);
-        v(i) = c;
-      }
-      if (clamped) {
-        ++clamped_commands_;
-        NODELET_WARN_THROTTLE(1.0, "rotor_speed_cmd step %lu clamped into [0, %g] rad/s",
-                              static_cast<unsigned long>(msg->step), params_.motor.speed_max);
-        auto fixed = boost::make_shared<hexa_msgs::RotorSpeeds>(*msg);
-        fixed->speeds = hexa_msgs::toStdVector(v);
-        cmd = fixed;
-      }
-      last_valid_speeds_ = v;
+    } else if (check.verdict == SpeedCommandVerdict::kClamped) {
+      ++clamped_commands_;
+      NODELET_WARN_THROTTLE(1.0, "rotor_speed_cmd step %lu clamped into [0, %g] rad/s",
+                            static_cast<unsigned long>(msg->step), params_.motor.speed_max);
     }
+    last_valid_speeds_ = check.speeds;
     if (auto pair = pairing_.addB(cmd)) compute(*pair->first, *pair->second);
   }
 
