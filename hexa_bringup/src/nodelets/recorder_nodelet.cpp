@@ -12,84 +12,31 @@
 // backlog (memory) grows and a throttled warning names it once it exceeds ~warn_backlog.
 //
 // Bag time of a message = its header stamp (sim time of the step it answers) when it has a
-// non-zero one, else ros::Time::now() (sim time under /use_sim_time). The file is written as
+// non-zero one, else ros::Time::now() (the last /clock under /use_sim_time). The file is written as
 // <bag>.active and renamed to <bag> when closed, like `rosbag record`.
 #include <atomic>
 #include <cstdio>
 #include <deque>
-#include <functional>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <sstream>
 #include <string>
 #include <thread>
-#include <type_traits>
 #include <vector>
 
-#include <geometry_msgs/PoseStamped.h>
-#include <geometry_msgs/WrenchStamped.h>
-#include <hexa_msgs/AllocationStatus.h>
-#include <hexa_msgs/AttitudeSetpoint.h>
-#include <hexa_msgs/ControllerStatus.h>
-#include <hexa_msgs/FlatTrajectory.h>
-#include <hexa_msgs/InputApplied.h>
-#include <hexa_msgs/MotorCommand.h>
-#include <hexa_msgs/PlantState.h>
-#include <hexa_msgs/PlantStatus.h>
-#include <hexa_msgs/RateSetpoint.h>
-#include <hexa_msgs/RotorFault.h>
-#include <hexa_msgs/RotorSpeeds.h>
-#include <hexa_msgs/TorqueThrust.h>
-#include <hexa_msgs/topics.h>
-#include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <rosbag/bag.h>
 #include <rosbag/exceptions.h>
-#include <std_msgs/String.h>
-#include <topic_tools/shape_shifter.h>
 #include <pluginlib/class_list_macros.hpp>
 
 #include "hexa_bringup/write_queue.h"
+#include "recorder_topics.h"
 
 namespace hexa_bringup {
 
-namespace {
-
-// Messages with a std_msgs/Header have `header.stamp`; the others are stamped on receipt.
-template <class M, class = void>
-struct HasHeader : std::false_type {};
-template <class M>
-struct HasHeader<M, std::void_t<decltype(std::declval<M>().header.stamp)>> : std::true_type {};
-
-template <class M>
-ros::Time bagTime(const M& msg) {
-  ros::Time t;
-  if constexpr (HasHeader<M>::value) t = msg.header.stamp;
-  if (t.isZero()) t = ros::Time::now();
-  if (t < ros::TIME_MIN) t = ros::TIME_MIN;  // rosbag refuses time 0 (before the first /clock)
-  return t;
-}
-
-const std::vector<std::string> kDefaultTopics = {
-    hexa_msgs::topics::kState, hexa_msgs::topics::kGroundTruth, hexa_msgs::topics::kRateSetpoint,
-    hexa_msgs::topics::kAttitudeSetpoint, hexa_msgs::topics::kTorqueThrust,
-    hexa_msgs::topics::kRotorSpeedCmd, hexa_msgs::topics::kMotorCmd,
-    hexa_msgs::topics::kAllocationStatus, hexa_msgs::topics::kRateStatus,
-    hexa_msgs::topics::kAttitudeStatus, hexa_msgs::topics::kPlantStatus,
-    hexa_msgs::topics::kDisturbance, hexa_msgs::topics::kRotorFault,
-    hexa_msgs::topics::kPositionSetpoint, hexa_msgs::topics::kFlatTrajectory,
-    hexa_msgs::topics::kTrajectory,
-    // what replay needs to feed inputs exactly
-    hexa_msgs::topics::kInputsApplied, hexa_msgs::topics::kScenarioInfo};
-
-std::string baseName(const std::string& topic) {
-  const auto slash = topic.find_last_of('/');
-  return slash == std::string::npos ? topic : topic.substr(slash + 1);
-}
-
-}  // namespace
+using recorder_topics::bagTime;
+using recorder_topics::baseName;
 
 class Recorder : public nodelet::Nodelet {
  public:
@@ -127,7 +74,7 @@ class Recorder : public nodelet::Nodelet {
       NODELET_FATAL("~bag (path of the bag file to write) is required");
       throw std::runtime_error("hexa_bringup/Recorder: ~bag is required");
     }
-    std::vector<std::string> topics = kDefaultTopics;
+    std::vector<std::string> topics = recorder_topics::kDefaultTopics;
     if (pnh.hasParam("topics") && !pnh.getParam("topics", topics)) {
       NODELET_FATAL("~topics must be a list of topic names");
       throw std::runtime_error("hexa_bringup/Recorder: ~topics must be a list of strings");
@@ -170,28 +117,8 @@ class Recorder : public nodelet::Nodelet {
   }
 
   void subscribe(std::size_t i, const std::string& base, const ros::TransportHints& hints) {
-    namespace t = hexa_msgs::topics;
-    if (base == t::kState || base == t::kGroundTruth)
-      return subscribeAs<hexa_msgs::PlantState>(i, hints);
-    if (base == t::kRateSetpoint) return subscribeAs<hexa_msgs::RateSetpoint>(i, hints);
-    if (base == t::kAttitudeSetpoint) return subscribeAs<hexa_msgs::AttitudeSetpoint>(i, hints);
-    if (base == t::kTorqueThrust) return subscribeAs<hexa_msgs::TorqueThrust>(i, hints);
-    if (base == t::kRotorSpeedCmd) return subscribeAs<hexa_msgs::RotorSpeeds>(i, hints);
-    if (base == t::kMotorCmd) return subscribeAs<hexa_msgs::MotorCommand>(i, hints);
-    if (base == t::kAllocationStatus) return subscribeAs<hexa_msgs::AllocationStatus>(i, hints);
-    if (base == t::kRateStatus || base == t::kAttitudeStatus)
-      return subscribeAs<hexa_msgs::ControllerStatus>(i, hints);
-    if (base == t::kPlantStatus) return subscribeAs<hexa_msgs::PlantStatus>(i, hints);
-    if (base == t::kDisturbance) return subscribeAs<geometry_msgs::WrenchStamped>(i, hints);
-    if (base == t::kRotorFault) return subscribeAs<hexa_msgs::RotorFault>(i, hints);
-    if (base == t::kPositionSetpoint) return subscribeAs<geometry_msgs::PoseStamped>(i, hints);
-    if (base == t::kFlatTrajectory) return subscribeAs<hexa_msgs::FlatTrajectory>(i, hints);
-    if (base == t::kOdom) return subscribeAs<nav_msgs::Odometry>(i, hints);
-    if (base == t::kInputsApplied) return subscribeAs<hexa_msgs::InputApplied>(i, hints);
-    if (base == t::kScenarioInfo) return subscribeAs<std_msgs::String>(i, hints);
-    // Any other topic: type taken from the publisher. Intra-process delivery then serialises
-    // once (no zero-copy), still lossless.
-    subscribeAs<topic_tools::ShapeShifter>(i, hints);
+    recorder_topics::withMessageType(
+        base, [&](auto type) { subscribeAs<typename decltype(type)::type>(i, hints); });
   }
 
   template <class M>
