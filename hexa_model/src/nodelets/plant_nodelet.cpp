@@ -158,17 +158,13 @@ class PlantNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     const int n = plant_->params().numRotors();
     const bool valid = rotorFaultValid(msg->rotor, msg->efficiency, n);
-    std::string reason;
+    std::string reason =
+        valid ? "" : "rotor must be in 1.." + std::to_string(n) + " and efficiency in [0, 1]";
     if (valid && admit(msg->header.stamp, RotorFaultInput{msg->rotor, msg->efficiency}, reason))
       return;
     ++counters_.faults_rejected;
-    if (!valid) {
-      NODELET_WARN_THROTTLE(
-          1.0, "rotor_fault rejected: rotor %d must be in 1..%d and efficiency %g in [0, 1]",
-          static_cast<int>(msg->rotor), n, msg->efficiency);
-    } else {
-      NODELET_WARN_THROTTLE(1.0, "rotor_fault rejected (%s)", reason.c_str());
-    }
+    NODELET_WARN_THROTTLE(1.0, "rotor_fault rejected: rotor %d, efficiency %g (%s)",
+                          static_cast<int>(msg->rotor), msg->efficiency, reason.c_str());
   }
 
   // A checked input: applied now (stamp not ahead), queued for its stamp, or refused (false).
