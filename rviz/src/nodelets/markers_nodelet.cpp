@@ -23,35 +23,18 @@
 #include "hexa_msgs/conversions.h"
 #include "hexa_msgs/topics.h"
 #include "hexa_rviz/marker_geometry.h"
+#include "marker_array.h"
 
 namespace hexa_rviz {
 
 namespace {
 
-using visualization_msgs::Marker;
-
 // Positions beyond this are treated as corrupt input (m).
 constexpr double kMaxAbsPosition = 1.0e6;
-
-std_msgs::ColorRGBA toColorMsg(const Rgba& c) {
-  std_msgs::ColorRGBA m;
-  m.r = static_cast<float>(c.r);
-  m.g = static_cast<float>(c.g);
-  m.b = static_cast<float>(c.b);
-  m.a = static_cast<float>(c.a);
-  return m;
-}
 
 bool plausiblePosition(const geometry_msgs::Point& p) {
   return hexa_msgs::allFinite(p) && std::abs(p.x) < kMaxAbsPosition &&
          std::abs(p.y) < kMaxAbsPosition && std::abs(p.z) < kMaxAbsPosition;
-}
-
-// A usable rotation: finite and not far from unit length (it is normalised before use).
-bool plausibleQuaternion(const geometry_msgs::Quaternion& q) {
-  if (!hexa_msgs::allFinite(q)) return false;
-  const double norm = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
-  return norm > 0.5 && norm < 1.5;
 }
 
 }  // namespace
@@ -168,164 +151,26 @@ class MarkersNodelet : public nodelet::Nodelet {
     changed_ = true;
   }
 
-  Marker makeMarker(const char* ns, int id, int32_t type, const Rgba& colour) const {
-    Marker m;
-    m.header.frame_id = frame_id_;
-    m.header.stamp = stamp_;
-    m.ns = ns;
-    m.id = id;
-    m.type = type;
-    m.action = Marker::ADD;
-    m.pose.orientation.w = 1.0;
-    m.color = toColorMsg(colour);
-    return m;
-  }
-
-  Marker deleted(const char* ns, int id) const {
-    Marker m;
-    m.header.frame_id = frame_id_;
-    m.header.stamp = stamp_;
-    m.ns = ns;
-    m.id = id;
-    m.action = Marker::DELETE;
-    return m;
-  }
-
   void onTimer(const ros::WallTimerEvent&) {
     auto out = boost::make_shared<visualization_msgs::MarkerArray>();
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (!changed_ || !state_) return;
       changed_ = false;
-      fill(*out);
+      MarkerScene scene;
+      scene.state = state_.get();
+      scene.attitude = attitude_.get();
+      scene.position = position_.get();
+      scene.geometry = geometry_.get();
+      scene.trail = trail_.get();
+      scene.health = health_;
+      scene.frame_id = frame_id_;
+      scene.vehicle_name = params_.name;
+      scene.show_labels = show_labels_;
+      scene.rejected_inputs = rejected_inputs_;
+      buildMarkers(scene, *out);
     }
     pub_.publish(out);
-  }
-
-  // Builds every marker of the current state (caller holds the mutex).
-  void fill(visualization_msgs::MarkerArray& out) {
-    stamp_ = state_->header.stamp;
-    const Eigen::Vector3d p = hexa_msgs::toEigen(state_->position);
-    const Eigen::Quaterniond q = hexa_msgs::toEigen(state_->orientation).normalized();
-    const VehicleVisual v =
-        geometry_->compute(p, q, hexa_msgs::toEigen(state_->rotor_speeds), health_);
-    const double arm = geometry_->meanArm();
-    auto& markers = out.markers;
-
-    Marker body = makeMarker("body", 0, Marker::CYLINDER, colours::kFrame);
-    body.pose.position = hexa_msgs::toPointMsg(p);
-    body.pose.orientation = hexa_msgs::toQuaternionMsg(q);
-    body.scale.x = body.scale.y = 0.6 * arm;
-    body.scale.z = 0.12 * arm;
-    markers.push_back(body);
-
-    Marker nose = makeMarker("nose", 0, Marker::ARROW, colours::kNose);
-    // Slightly above the rotor plane and past the front discs, so it is never hidden.
-    nose.points.push_back(hexa_msgs::toPointMsg(p + q * Eigen::Vector3d(0.0, 0.0, 0.08 * arm)));
-    nose.points.push_back(
-        hexa_msgs::toPointMsg(p + q * Eigen::Vector3d(1.2 * arm, 0.0, 0.08 * arm)));
-    nose.scale.x = 0.1 * arm;
-    nose.scale.y = 0.2 * arm;
-    nose.scale.z = 0.25 * arm;
-    markers.push_back(nose);
-
-    for (int i = 0; i < geometry_->numRotors(); ++i) {
-      const RotorVisual& r = v.rotors[i];
-      Marker a = makeMarker("arms", i, Marker::CUBE, colours::kFrame);
-      a.pose.position = hexa_msgs::toPointMsg(v.arm_centres[i]);
-      a.pose.orientation = hexa_msgs::toQuaternionMsg(v.arm_orientations[i]);
-      a.scale.x = geometry_->hubsBody()[i].norm();
-      a.scale.y = 0.07 * arm;
-      a.scale.z = 0.05 * arm;
-      markers.push_back(a);
-
-      Marker disc = makeMarker("rotors", i, Marker::CYLINDER, r.colour);
-      disc.pose.position = hexa_msgs::toPointMsg(r.hub);
-      disc.pose.orientation = hexa_msgs::toQuaternionMsg(q);
-      disc.scale.x = disc.scale.y = 2.0 * geometry_->rotorRadius();
-      disc.scale.z = 0.03 * arm;
-      markers.push_back(disc);
-
-      if ((r.thrust_tip - r.hub).norm() > 1e-3) {
-        Marker t = makeMarker("thrust", i, Marker::ARROW, colours::kThrust);
-        t.points.push_back(hexa_msgs::toPointMsg(r.hub));
-        t.points.push_back(hexa_msgs::toPointMsg(r.thrust_tip));
-        t.scale.x = 0.05 * arm;
-        t.scale.y = 0.1 * arm;
-        t.scale.z = 0.15 * arm;
-        markers.push_back(t);
-      } else {
-        markers.push_back(deleted("thrust", i));
-      }
-
-      if (show_labels_) {
-        Marker label = makeMarker("labels", i, Marker::TEXT_VIEW_FACING, colours::kText);
-        const Eigen::Vector3d outward = q * (1.35 * geometry_->hubsBody()[i]);
-        label.pose.position = hexa_msgs::toPointMsg(p + outward + Eigen::Vector3d(0, 0, 0.1 * arm));
-        label.text = std::to_string(i + 1);
-        if (r.condition == RotorCondition::kFailed) label.text += " failed";
-        if (r.condition == RotorCondition::kSaturated) label.text += " sat";
-        label.scale.z = 0.3 * arm;
-        markers.push_back(label);
-      }
-    }
-
-    if (show_labels_) {
-      Marker name = makeMarker("status", 0, Marker::TEXT_VIEW_FACING, colours::kText);
-      name.pose.position = hexa_msgs::toPointMsg(p + Eigen::Vector3d(0, 0, 1.2 * arm));
-      std::ostringstream text;
-      text << params_.name;
-      if (rejected_inputs_ > 0) text << "  (" << rejected_inputs_ << " inputs ignored)";
-      name.text = text.str();
-      name.scale.z = 0.3 * arm;
-      markers.push_back(name);
-    }
-
-    if (attitude_) {
-      Marker ghost = makeMarker("attitude_setpoint", 0, Marker::LINE_LIST, colours::kSetpoint);
-      const Eigen::Quaterniond qd =
-          quaternionFromEuler(attitude_->roll, attitude_->pitch, attitude_->yaw);
-      for (const auto& point : geometry_->ghostLines(p, qd)) {
-        ghost.points.push_back(hexa_msgs::toPointMsg(point));
-      }
-      ghost.scale.x = 0.08 * arm;
-      markers.push_back(ghost);
-    } else {
-      markers.push_back(deleted("attitude_setpoint", 0));
-    }
-
-    if (position_) {
-      Marker sp = makeMarker("position_setpoint", 0, Marker::SPHERE, colours::kSetpoint);
-      if (!position_->header.frame_id.empty()) sp.header.frame_id = position_->header.frame_id;
-      sp.pose.position = position_->pose.position;
-      sp.scale.x = sp.scale.y = sp.scale.z = 0.3 * arm;
-      markers.push_back(sp);
-      // Heading arrow only for a real rotation (an all-zero quaternion means "no yaw given").
-      if (plausibleQuaternion(position_->pose.orientation)) {
-        Marker heading = sp;
-        heading.ns = "position_setpoint_heading";
-        heading.type = Marker::ARROW;
-        heading.pose.orientation = position_->pose.orientation;
-        heading.scale.x = arm;
-        heading.scale.y = heading.scale.z = 0.08 * arm;
-        markers.push_back(heading);
-      } else {
-        markers.push_back(deleted("position_setpoint_heading", 0));
-      }
-    } else {
-      markers.push_back(deleted("position_setpoint", 0));
-      markers.push_back(deleted("position_setpoint_heading", 0));
-    }
-
-    if (trail_->size() >= 2) {
-      Marker trail = makeMarker("trail", 0, Marker::LINE_STRIP, colours::kTrail);
-      for (const auto& point : trail_->points())
-        trail.points.push_back(hexa_msgs::toPointMsg(point));
-      trail.scale.x = 0.04 * arm;
-      markers.push_back(trail);
-    } else {
-      markers.push_back(deleted("trail", 0));
-    }
   }
 
   hexa_model::VehicleParams params_;
@@ -345,7 +190,6 @@ class MarkersNodelet : public nodelet::Nodelet {
   RotorHealth health_;
   uint64_t rejected_inputs_ = 0;
   bool changed_ = false;
-  ros::Time stamp_;
 };
 
 }  // namespace hexa_rviz
