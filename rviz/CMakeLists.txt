@@ -27,7 +27,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 add_library(${PROJECT_NAME} src/lib/marker_geometry.cpp)
 target_link_libraries(${PROJECT_NAME} ${hexa_model_LIBRARIES})
 
-add_library(${PROJECT_NAME}_nodelets src/nodelets/markers_nodelet.cpp src/nodelets/marker_array.cpp)
+add_library(${PROJECT_NAME}_nodelets src/nodelets/marker_array.cpp src/nodelets/markers_nodelet.cpp)
 target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME} ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelets ${catkin_EXPORTED_TARGETS})
 
