@@ -34,6 +34,7 @@
 #include "hexa_control/bumpless_fade.h"
 #include "hexa_control/controller.h"
 #include "hexa_control/hover_thrust_estimator.h"
+#include "hexa_control/setpoint_limits.h"
 #include "hexa_control/stages.h"
 
 namespace hexa_control {
@@ -55,17 +56,9 @@ inline std::string readBodyFrame(ros::NodeHandle& pnh) {
   return tf_prefix + hexa_msgs::topics::kBodyFrame;
 }
 
-// Limits beyond which a setpoint is "absurd" and refused (README "Parameters"). They are
-// sanity bounds, not flight envelopes: the controllers' own limits (rate limits, thrust
-// limits) still apply to every accepted setpoint.
-struct SetpointLimits {
-  double max_tilt = M_PI / 3.0;  // rad, |roll|, |pitch| of an attitude setpoint
-  double max_yaw = 2.0 * M_PI;   // rad, |yaw| (it is wrapped; more is most likely degrees)
-  double max_rate = 10.0;        // rad/s, |P|, |Q|, |R| and |Euler-rate feed-forward|
-  double min_altitude = -1.0;    // m, world ENU z
-  double max_altitude = 1000.0;  // m
-  double max_thrust = 0.0;       // N, direct thrust (set to n c_T w_max^2 of the airframe)
-};
+// The setpoint limits and checks are hexa_control/setpoint_limits.h (shared with hexa_sim).
+using hexa_control::outside;
+using hexa_control::SetpointLimits;
 
 // Reads ~max_tilt_setpoint, ~max_rate_setpoint, ~min_altitude_setpoint, ~max_altitude_setpoint.
 // Throws std::invalid_argument on nonsense.
@@ -88,12 +81,6 @@ inline SetpointLimits readSetpointLimits(ros::NodeHandle& pnh, double max_thrust
   return l;
 }
 
-inline std::string outside(const char* what, double value, double lo, double hi) {
-  std::ostringstream os;
-  os << what << " = " << value << " outside [" << lo << ", " << hi << "]";
-  return os.str();
-}
-
 // ~initial_altitude (m), held until the first setpoint arrives; nothing when it is not set (the
 // stage then holds the first state's altitude). Throws std::invalid_argument outside the limits.
 inline std::optional<double> readInitialAltitude(ros::NodeHandle& pnh, const SetpointLimits& l) {
@@ -109,46 +96,26 @@ inline std::optional<double> readInitialAltitude(ros::NodeHandle& pnh, const Set
 // Empty when the thrust source (mode + altitude or thrust) is acceptable, else the reason.
 inline std::string checkThrustSource(std::uint8_t mode, double altitude, double thrust,
                                      const SetpointLimits& l) {
-  if (mode == hexa_msgs::RateSetpoint::THRUST_FROM_ALTITUDE) {
-    if (!std::isfinite(altitude)) return "altitude is not finite";
-    if (altitude < l.min_altitude || altitude > l.max_altitude)
-      return outside("altitude (m)", altitude, l.min_altitude, l.max_altitude);
-    return "";
-  }
-  if (mode == hexa_msgs::RateSetpoint::THRUST_DIRECT) {
-    if (!std::isfinite(thrust)) return "thrust is not finite";
-    if (thrust < 0.0 || thrust > l.max_thrust)
-      return outside("thrust (N)", thrust, 0.0, l.max_thrust);
-    return "";
-  }
-  return "thrust_mode " + std::to_string(mode) +
-         " is neither THRUST_FROM_ALTITUDE (0) nor THRUST_DIRECT (1)";
+  if (mode != hexa_msgs::RateSetpoint::THRUST_FROM_ALTITUDE &&
+      mode != hexa_msgs::RateSetpoint::THRUST_DIRECT)
+    return "thrust_mode " + std::to_string(mode) +
+           " is neither THRUST_FROM_ALTITUDE (0) nor THRUST_DIRECT (1)";
+  return hexa_control::checkThrustSource(mode == hexa_msgs::RateSetpoint::THRUST_DIRECT, altitude,
+                                         thrust, l);
 }
 
 // Empty when the attitude setpoint is acceptable, else the reason.
 inline std::string checkAttitudeSetpoint(const hexa_msgs::AttitudeSetpoint& m,
                                          const SetpointLimits& l) {
-  if (!std::isfinite(m.roll) || !std::isfinite(m.pitch) || !std::isfinite(m.yaw))
-    return "roll/pitch/yaw not finite";
-  if (std::abs(m.roll) > l.max_tilt) return outside("roll (rad)", m.roll, -l.max_tilt, l.max_tilt);
-  if (std::abs(m.pitch) > l.max_tilt)
-    return outside("pitch (rad)", m.pitch, -l.max_tilt, l.max_tilt);
-  if (std::abs(m.yaw) > l.max_yaw) return outside("yaw (rad)", m.yaw, -l.max_yaw, l.max_yaw);
-  if (!hexa_msgs::allFinite(m.euler_rate)) return "euler_rate not finite";
-  const Eigen::Vector3d r = hexa_msgs::toEigen(m.euler_rate);
-  if (r.cwiseAbs().maxCoeff() > l.max_rate)
-    return outside("euler_rate component (rad/s)", r.cwiseAbs().maxCoeff(), -l.max_rate,
-                   l.max_rate);
-  return checkThrustSource(m.thrust_mode, m.altitude, m.thrust, l);
+  const std::string bad =
+      hexa_control::checkAttitude(m.roll, m.pitch, m.yaw, hexa_msgs::toEigen(m.euler_rate), l);
+  return bad.empty() ? checkThrustSource(m.thrust_mode, m.altitude, m.thrust, l) : bad;
 }
 
 // Empty when the rate setpoint is acceptable, else the reason.
 inline std::string checkRateSetpoint(const hexa_msgs::RateSetpoint& m, const SetpointLimits& l) {
-  if (!hexa_msgs::allFinite(m.body_rate)) return "body_rate not finite";
-  const Eigen::Vector3d r = hexa_msgs::toEigen(m.body_rate);
-  if (r.cwiseAbs().maxCoeff() > l.max_rate)
-    return outside("body_rate component (rad/s)", r.cwiseAbs().maxCoeff(), -l.max_rate, l.max_rate);
-  return checkThrustSource(m.thrust_mode, m.altitude, m.thrust, l);
+  const std::string bad = hexa_control::checkBodyRate(hexa_msgs::toEigen(m.body_rate), l);
+  return bad.empty() ? checkThrustSource(m.thrust_mode, m.altitude, m.thrust, l) : bad;
 }
 
 // Empty when the fields a controller reads are finite, else the reason.

@@ -7,6 +7,7 @@
 
 #include <hexa_allocation/effectiveness.h>
 #include <hexa_control/position_stage.h>
+#include <hexa_control/setpoint_limits.h>
 #include <hexa_control/stages.h>
 #include <hexa_control/trajectory.h>
 #include <hexa_control/vehicle_model.h>
@@ -76,34 +77,20 @@ namespace {
 // (hexa_allocation/src/nodelets/allocation_nodelet.cpp, kAbsurdDemandFactor).
 constexpr double kAbsurdDemandFactor = 1000.0;
 
-// hexa_control nodelet_common.h SetpointLimits with its defaults (sim.launch sets none of them).
-struct SetpointLimits {
-  double max_tilt = M_PI / 3.0;
-  double max_yaw = 2.0 * M_PI;
-  double max_rate = 10.0;
-  double min_altitude = -1.0;
-  double max_altitude = 1000.0;
-  double max_thrust = 0.0;
-  double max_horizontal = 1000.0;  // Position's ~max_horizontal_setpoint
+// hexa_control's setpoint limits with the nodelets' defaults (sim.launch sets none of them),
+// and Position's ~max_horizontal_setpoint.
+struct SetpointLimits : hc::SetpointLimits {
+  double max_horizontal = 1000.0;
 };
 
-bool thrustSourceOk(bool direct, double altitude, double thrust, const SetpointLimits& l) {
-  if (!direct)
-    return std::isfinite(altitude) && altitude >= l.min_altitude && altitude <= l.max_altitude;
-  return std::isfinite(thrust) && thrust >= 0.0 && thrust <= l.max_thrust;
-}
-
 bool attitudeSetpointOk(const AttitudeSetpointInput& m, const SetpointLimits& l) {
-  if (!std::isfinite(m.roll) || !std::isfinite(m.pitch) || !std::isfinite(m.yaw)) return false;
-  if (std::abs(m.roll) > l.max_tilt || std::abs(m.pitch) > l.max_tilt) return false;
-  if (std::abs(m.yaw) > l.max_yaw || !m.euler_rate.allFinite()) return false;
-  if (m.euler_rate.cwiseAbs().maxCoeff() > l.max_rate) return false;
-  return thrustSourceOk(m.direct_thrust, m.altitude, m.thrust, l);
+  return hc::checkAttitude(m.roll, m.pitch, m.yaw, m.euler_rate, l).empty() &&
+         hc::checkThrustSource(m.direct_thrust, m.altitude, m.thrust, l).empty();
 }
 
 bool rateSetpointOk(const RateSetpointInput& m, const SetpointLimits& l) {
-  if (!m.body_rate.allFinite() || m.body_rate.cwiseAbs().maxCoeff() > l.max_rate) return false;
-  return thrustSourceOk(m.direct_thrust, m.altitude, m.thrust, l);
+  return hc::checkBodyRate(m.body_rate, l).empty() &&
+         hc::checkThrustSource(m.direct_thrust, m.altitude, m.thrust, l).empty();
 }
 
 hc::ThrustInput thrustInput(bool direct, double thrust, double altitude, const StateRecord& x) {
