@@ -30,6 +30,9 @@
 #include <rosbag/exceptions.h>
 #include <pluginlib/class_list_macros.hpp>
 
+#include <hexa_msgs/PlantState.h>
+#include <hexa_msgs/topics.h>
+
 #include "hexa_bringup/write_queue.h"
 #include "recorder_topics.h"
 
@@ -110,6 +113,7 @@ class Recorder : public nodelet::Nodelet {
     // Subscriptions last: callbacks may start as soon as the first one exists.
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     for (std::size_t i = 0; i < topics.size(); ++i) subscribe(i, baseName(topics[i]), hints);
+    subscribeHeldStart(topics, hints);
 
     std::ostringstream names;
     for (const auto& t : topics_) names << ' ' << t.name;
@@ -132,7 +136,43 @@ class Recorder : public nodelet::Nodelet {
         ros::VoidConstPtr(), hints);
   }
 
+  // nodelet loads are not ordered: a recorder loaded after the plant misses the states published
+  // before it subscribed. A plant that waits for the scenario's clearance holds at its first step
+  // and latches that state on scenario_hold, so the recorder keeps the latched state and, if the
+  // first `state` it receives is the step after it (the plant was still holding), writes it first:
+  // the bag then starts at the scenario's first step. Otherwise it is dropped.
+  void subscribeHeldStart(const std::vector<std::string>& topics,
+                          const ros::TransportHints& hints) {
+    for (std::size_t i = 0; i < topics.size(); ++i) {
+      const std::string base = baseName(topics[i]);
+      if (base != hexa_msgs::topics::kState) continue;
+      state_topic_ = i;
+      const std::string hold =
+          topics[i].substr(0, topics[i].size() - base.size()) + hexa_msgs::topics::kScenarioHold;
+      hold_sub_ = getNodeHandle().subscribe<hexa_msgs::PlantState>(
+          hold, 1,
+          boost::function<void(const hexa_msgs::PlantState::ConstPtr&)>(
+              [this](const hexa_msgs::PlantState::ConstPtr& msg) {
+                if (topics_[state_topic_].received == 0) held_start_ = msg;
+              }),
+          ros::VoidConstPtr(), hints);
+      return;
+    }
+  }
+
   void enqueue(std::size_t i, const ros::Time& time, const boost::shared_ptr<void const>& msg) {
+    if (i == state_topic_ && topics_[i].received == 0 && held_start_) {
+      const auto state = boost::static_pointer_cast<hexa_msgs::PlantState const>(msg);
+      if (state->step == held_start_->step + 1) {
+        ++topics_[i].received;
+        queue_.push(Item{i, bagTime(*held_start_), held_start_});
+        NODELET_WARN(
+            "recorder started after state %lu: wrote the plant's held state of that step "
+            "(scenario_hold) first",
+            static_cast<unsigned long>(held_start_->step));
+      }
+      held_start_.reset();
+    }
     ++topics_[i].received;  // nodelet callbacks of one nodelet run one at a time
     const std::size_t backlog = queue_.push(Item{i, time, msg});
     if (warn_backlog_ > 0 && backlog > warn_backlog_) {
@@ -166,6 +206,7 @@ class Recorder : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(stop_mutex_);
     if (stopped_ || !writer_.joinable()) return;
     stopped_ = true;
+    hold_sub_.shutdown();
     for (auto& t : topics_) t.sub.shutdown();
     queue_.close();
     writer_.join();
@@ -197,6 +238,9 @@ class Recorder : public nodelet::Nodelet {
   std::thread writer_;
   std::size_t warn_backlog_ = 0;
   std::atomic<std::uint64_t> write_errors_{0};
+  std::size_t state_topic_ = static_cast<std::size_t>(-1);  // index of `state`, if recorded
+  ros::Subscriber hold_sub_;
+  hexa_msgs::PlantState::ConstPtr held_start_;  // latched hold, until the first state
   std::mutex stop_mutex_;
   bool stopped_ = false;
 };
