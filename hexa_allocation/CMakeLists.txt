@@ -35,6 +35,7 @@ add_library(${PROJECT_NAME}
   src/lib/control_allocator.cpp
   src/lib/effectiveness.cpp
   src/lib/motor_controller.cpp
+  src/lib/stage_settings.cpp
   src/lib/prioritized_allocator.cpp
   src/lib/small_lp.cpp
 )
@@ -73,6 +74,11 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${test_name} ${PROJECT_NAME} gtest_main)
     target_compile_definitions(${test_name} PRIVATE HEXA_CONFIG_DIR="${hexa_description_CONFIG_DIR}")
   endforeach()
+
+  # Every .cfg field mapped to the settings both ways, .cfg defaults = library defaults.
+  catkin_add_gtest(test_stage_settings_cfg test/test_stage_settings_cfg.cpp)
+  target_link_libraries(test_stage_settings_cfg ${PROJECT_NAME} ${catkin_LIBRARIES} gtest_main)
+  add_dependencies(test_stage_settings_cfg ${PROJECT_NAME}_gencfg)
 
   # The prioritized strategy and the controllability check against the Clp reference LP.
   catkin_add_gtest(test_prioritized test/test_prioritized.cpp)

@@ -46,7 +46,7 @@
   <arg name="tf_prefix" default=""/>
   <arg name="publish_clock" default="true"/>
   <!-- Hz of wall time, at most (0: a /clock per step); the plant's README says why. -->
-  <arg name="clock_rate" default="1000"/>
+  <arg name="clock_rate" default="100"/>
   <arg name="markers" default="false"/>
   <arg name="marker_rate" default="30"/>
   <arg name="record" default="false"/>
@@ -124,6 +124,7 @@
       <remap if="$(arg one_manager)" from="/clock" to="clock_not_used"/>
       <param name="vehicle_file" value="$(arg vehicle_file)"/>
       <param name="strategy" value="$(arg strategy)"/>
+      <param name="lockstep" value="$(arg lockstep)"/>
     </node>
 
     <!-- motor_input:=rotor_speed bypasses the motor controller: the plant takes rotor_speed_cmd. -->

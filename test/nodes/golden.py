@@ -10,7 +10,8 @@ What is not compared, and why:
 - plant_status: it reports wall-clock pacing and republish counts, which depend on the machine;
 - ControllerStatus.stale_states: it counts republished states, i.e. lockstep timeouts, which
   depend on the machine's load (the states themselves are compared);
-- the ControllerStatus fields added since the bags were recorded (NEWER_STATUS_FIELDS);
+- the ControllerStatus and AllocationStatus fields added since the bags were recorded
+  (NEWER_STATUS_FIELDS, NEWER_ALLOCATION_FIELDS);
 - the order of messages across topics (delivery order between topics is not part of the
   contract; within a topic, messages are compared per step).
 A republished message (the same step sent again with identical bytes) counts once.
@@ -34,6 +35,9 @@ STEP_PERIOD = 1e-3  # s, the plant's 1 kHz
 # recorded with) do not have them.
 NEWER_STATUS_FIELDS = ("hover_mass", "hover_thrust_active", "hover_thrust_refused")
 _NEWER_STATUS_BYTES = 8 + 1 + 8
+# Appended to AllocationStatus since (issue 9, the allocation's StateGuard): uint64 = 8 bytes.
+NEWER_ALLOCATION_FIELDS = ("dropped_demands",)
+_NEWER_ALLOCATION_BYTES = 8
 
 
 def _payload(msg):
@@ -44,6 +48,8 @@ def _payload(msg):
         msg.stale_states = 0
         if hasattr(msg, NEWER_STATUS_FIELDS[0]):
             newer = _NEWER_STATUS_BYTES
+    elif msg._type == "hexa_msgs/AllocationStatus" and hasattr(msg, NEWER_ALLOCATION_FIELDS[0]):
+        newer = _NEWER_ALLOCATION_BYTES
     buf = io.BytesIO()
     msg.serialize(buf)
     data = buf.getvalue()

@@ -38,9 +38,10 @@ CASES = {
              "golden_rate.yaml", 1900),
 }
 NOT_COMPARED = {"header.seq", "stale_states"}
-# ControllerStatus fields added since the bags were recorded (issue 13: the hover-thrust
-# estimator); the loop's messages are compared without them (nodes/golden.py likewise).
-NEWER_FIELDS = {"hover_mass", "hover_thrust_active", "hover_thrust_refused"}
+# Fields added since the bags were recorded (ControllerStatus, issue 13: the hover-thrust
+# estimator; AllocationStatus, issue 9: the allocation's StateGuard); the loop's messages are
+# compared without them (nodes/golden.py likewise).
+NEWER_FIELDS = {"hover_mass", "hover_thrust_active", "hover_thrust_refused", "dropped_demands"}
 EVENT_TOPICS = ("disturbance", "rotor_fault")
 # The entry stage's setpoint topic in each mode is the player's (events, not per step).
 ENTRY_TOPIC = {"rate": "rate_setpoint", "attitude": "attitude_setpoint",

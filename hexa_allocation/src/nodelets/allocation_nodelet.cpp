@@ -14,7 +14,9 @@
 
 #include "hexa_allocation/AllocationConfig.h"
 #include "hexa_allocation/control_allocator.h"
+#include "hexa_allocation/stage_settings.h"
 #include "hexa_model/ros/applied_inputs.h"
+#include "hexa_model/ros/config_codec.h"
 #include "hexa_model/ros/reconfigure_server.h"
 #include "hexa_model/ros/vehicle_param.h"
 #include "hexa_msgs/AllocationStatus.h"
@@ -34,24 +36,26 @@ namespace hexa_allocation {
 // beyond while tumbling), so a plain 10 deg yaw step (20 N m) is a legitimate saturating demand.
 constexpr double kAbsurdDemandFactor = 1000.0;
 
-// Settings changed at run time (dynamic_reconfigure), as a plain struct.
-struct AllocationSettings {
-  std::string strategy;
-  double yaw_margin = 0.0;
-};
-
 class AllocationNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
 
-    AllocationSettings settings;
-    pnh.param<std::string>("strategy", settings.strategy, kDefaultStrategy);
-    pnh.param("yaw_margin", settings.yaw_margin, 0.0);
+    bool lockstep = true;
+    pnh.param("lockstep", lockstep, true);
+    guard_ = hexa_msgs::StateGuard(
+        lockstep ? hexa_msgs::StateGuard::Mode::kLockstep : hexa_msgs::StateGuard::Mode::kFreeRunning,
+        "torque_thrust");
+    // The server reads the start-up parameters (~strategy, ~yaw_margin) and throws (logged) on a
+    // non-finite one; the stage is built from them through the settings table, so an unknown
+    // strategy or a bad margin fails the load too.
+    reconfigure_ =
+        std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh, "hexa_allocation/Allocation");
     try {
       params_ = hexa_model::loadVehicleParam(pnh);
-      applySettings(settings);  // throws on an unknown strategy or a bad margin
+      applySettings(
+          hexa_model::settingsFromConfig(reconfigure_->current(), allocationSettingsCodec()));
     } catch (const std::exception& e) {
       NODELET_FATAL("hexa_allocation/Allocation: %s", e.what());
       throw;
@@ -69,10 +73,7 @@ class AllocationNodelet : public nodelet::Nodelet {
     fault_sub_ = nh.subscribe(hexa_msgs::topics::kRotorFault, 10, &AllocationNodelet::onRotorFault,
                               this, hints);
 
-    // The server reads ~strategy / ~yaw_margin itself; the callback validates and applies.
-    // Throws (logged) on a non-finite start-up parameter: the load fails.
-    reconfigure_ =
-        std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh, "hexa_allocation/Allocation");
+    // Live changes: the callback validates and applies.
     reconfigure_->setCallback(boost::bind(&AllocationNodelet::onReconfigure, this,
                                           boost::placeholders::_1, boost::placeholders::_2));
     NODELET_INFO("hexa_allocation/Allocation: %s, %d rotors, strategy %s, yaw_margin %.2f",
@@ -97,18 +98,15 @@ class AllocationNodelet : public nodelet::Nodelet {
   }
 
   void onReconfigure(AllocationConfig& config, uint32_t /*level*/) {
-    AllocationSettings s;
-    s.strategy = config.strategy;
-    s.yaw_margin = config.yaw_margin;
     std::lock_guard<std::mutex> lock(mutex_);
     try {
-      applySettings(s);
+      applySettings(hexa_model::settingsFromConfig(config, allocationSettingsCodec()));
     } catch (const std::exception& e) {
       NODELET_ERROR("hexa_allocation/Allocation: reconfigure refused: %s", e.what());
     }
     // Report what is in force (dynparam get shows it).
-    config.strategy = allocator_->strategy();
-    config.yaw_margin = allocator_->yawMargin();
+    const AllocationSettings in_force{allocator_->strategy(), allocator_->yawMargin()};
+    hexa_model::configFromSettings(in_force, allocationSettingsCodec(), config);
   }
 
   // Why a demand is refused, or empty when it is acceptable.
@@ -128,13 +126,24 @@ class AllocationNodelet : public nodelet::Nodelet {
 
   void onTorqueThrust(const hexa_msgs::TorqueThrust::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (has_step_ && msg->step < last_step_) {
-      NODELET_WARN_THROTTLE(1.0, "torque_thrust step went back from %lu to %lu (plant reset?)",
-                            static_cast<unsigned long>(last_step_),
-                            static_cast<unsigned long>(msg->step));
+    // A demand is computed once per step, as every stage computes a state once
+    // (hexa_msgs::StateGuard): the rate stage re-sends its cached demand k when the plant
+    // republishes state k, and this stage re-sends its cached answer to it (nothing recomputed,
+    // so a rotor fault that arrived meanwhile waits for step k+1). Stale, jumping or forged
+    // demands are dropped and counted; the identical demand twice (the republish) resyncs.
+    // Non-finite values are not a reason to drop: the step is answered with the safe output.
+    const hexa_msgs::Stamp stamp{msg->header.stamp.sec, msg->header.stamp.nsec};
+    std::string warning;
+    const auto use = guard_.triage(msg->step, stamp, "", last_speeds_ != nullptr, warning);
+    if (use == hexa_msgs::StateGuard::Use::kResendAnswer) {
+      ++resent_answers_;
+      status_pub_.publish(last_status_);
+      speeds_pub_.publish(last_speeds_);
+      return;
     }
-    last_step_ = msg->step;
-    has_step_ = true;
+    if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
+    if (use == hexa_msgs::StateGuard::Use::kDrop) return;
+    guard_.accept(msg->step, stamp);
     // Rotor faults wait for the demand of the step their stamp names (hexa_msgs::TimedInputs).
     last_demand_stamp_ = {msg->header.stamp.sec, msg->header.stamp.nsec};
     for (auto& due : faults_.take(last_demand_stamp_)) {
@@ -170,6 +179,7 @@ class AllocationNodelet : public nodelet::Nodelet {
     status->rotor_efficiency = hexa_msgs::toStdVector(allocator_->rotorEfficiency());
     status->condition_number = r.condition_number;
     status->rejected_inputs = rejected_inputs_;
+    status->dropped_demands = guard_.notUsed() - resent_answers_;
     // The status first: in one manager the rate stage's queue then holds allocation_status k
     // before state k+1 can exist (the plant needs motor_cmd k, which needs rotor_speed_cmd k),
     // so the saturation feedback of step k is always in time for step k+1.
@@ -180,6 +190,8 @@ class AllocationNodelet : public nodelet::Nodelet {
     speeds->step = msg->step;
     speeds->speeds = hexa_msgs::toStdVector(r.rotor_speeds);
     speeds_pub_.publish(speeds);
+    last_status_ = status;  // the cached answer of this step
+    last_speeds_ = speeds;
   }
 
   void onRotorFault(const hexa_msgs::RotorFault::ConstPtr& msg) {
@@ -226,8 +238,10 @@ class AllocationNodelet : public nodelet::Nodelet {
   // Safe output: zero demand (all healthy rotors at speed_min) until a valid demand arrives.
   Eigen::Vector4d last_valid_demand_ = Eigen::Vector4d::Zero();
   std::uint64_t rejected_inputs_ = 0;
-  std::uint64_t last_step_ = 0;
-  bool has_step_ = false;
+  hexa_msgs::StateGuard guard_;      // of the demands' steps (~lockstep)
+  std::uint64_t resent_answers_ = 0;  // repeated demands answered again
+  hexa_msgs::AllocationStatus::ConstPtr last_status_;  // the cached answer of the last step
+  hexa_msgs::RotorSpeeds::ConstPtr last_speeds_;
 
   ros::Publisher speeds_pub_, status_pub_;
   ros::Subscriber demand_sub_, fault_sub_;

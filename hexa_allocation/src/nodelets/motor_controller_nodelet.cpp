@@ -15,6 +15,8 @@
 
 #include "hexa_allocation/MotorControllerConfig.h"
 #include "hexa_allocation/motor_controller.h"
+#include "hexa_allocation/stage_settings.h"
+#include "hexa_model/ros/config_codec.h"
 #include "hexa_model/ros/reconfigure_server.h"
 #include "hexa_model/ros/vehicle_param.h"
 #include "hexa_msgs/MotorCommand.h"
@@ -24,7 +26,6 @@
 #include "hexa_msgs/lockstep.h"
 #include "hexa_msgs/step_pairing.h"
 #include "hexa_msgs/topics.h"
-#include "motor_settings.h"
 
 namespace hexa_allocation {
 
@@ -38,24 +39,22 @@ class MotorControllerNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    std::string mode;
-    pnh.param<std::string>("mode", mode, "pid");
-    MotorPidGains g;
-    pnh.param("kp", g.kp, g.kp);
-    pnh.param("ki", g.ki, g.ki);
-    pnh.param("kd", g.kd, g.kd);
-    pnh.param("derivative_filter", g.derivative_filter, g.derivative_filter);
-    pnh.param("feedforward", g.feedforward, g.feedforward);
-    pnh.param("reference_model", g.reference_model, g.reference_model);
     bool lockstep = true;
     pnh.param("lockstep", lockstep, true);
     guard_ = hexa_msgs::StateGuard(lockstep ? hexa_msgs::StateGuard::Mode::kLockstep
                                             : hexa_msgs::StateGuard::Mode::kFreeRunning);
     pairing_ = Pairing(kPairingCapacity, guard_.maxStepJump());
+    // The server reads the start-up parameters (~mode and the gains) and throws (logged) on a
+    // non-finite one; the controller is built from them through the settings table, so an
+    // unknown mode or invalid gains fail the load too.
+    reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh,
+                                                       "hexa_allocation/MotorController");
     try {
       params_ = hexa_model::loadVehicleParam(pnh);
+      const MotorControllerSettings s =
+          hexa_model::settingsFromConfig(reconfigure_->current(), motorControllerSettingsCodec());
       controller_ = std::make_unique<MotorSpeedController>(params_.motor, params_.numRotors(),
-                                                           motorControlModeFromString(mode), g);
+                                                           s.mode, s.gains);
     } catch (const std::exception& e) {
       NODELET_FATAL("hexa_allocation/MotorController: %s", e.what());
       throw;
@@ -74,9 +73,7 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     status_timer_ =
         nh.createWallTimer(ros::WallDuration(1.0), &MotorControllerNodelet::publishStatus, this);
 
-    // Throws (logged) on a non-finite start-up parameter: the load fails.
-    reconfigure_ = std::make_shared<ReconfigureServer>(reconfigure_mutex_, pnh,
-                                                       "hexa_allocation/MotorController");
+    // Live changes: the callback validates and applies.
     reconfigure_->setCallback(boost::bind(&MotorControllerNodelet::onReconfigure, this,
                                           boost::placeholders::_1, boost::placeholders::_2));
     NODELET_INFO("hexa_allocation/MotorController: %s, %d motors, mode %s", params_.name.c_str(),
@@ -86,13 +83,16 @@ class MotorControllerNodelet : public nodelet::Nodelet {
   void onReconfigure(MotorControllerConfig& config, uint32_t /*level*/) {
     std::lock_guard<std::mutex> lock(mutex_);
     try {
-      const MotorControlMode mode = motorControlModeFromString(config.mode);
-      controller_->setGains(gainsFromConfig(config));
-      controller_->setMode(mode);
+      const MotorControllerSettings s =
+          hexa_model::settingsFromConfig(config, motorControllerSettingsCodec());
+      controller_->setGains(s.gains);
+      controller_->setMode(s.mode);
     } catch (const std::exception& e) {
       NODELET_ERROR("hexa_allocation/MotorController: reconfigure refused: %s", e.what());
     }
-    toConfig(controller_->mode(), controller_->gains(), config);  // what is in force
+    // What is in force (dynparam get shows it).
+    const MotorControllerSettings in_force{controller_->mode(), controller_->gains()};
+    hexa_model::configFromSettings(in_force, motorControllerSettingsCodec(), config);
   }
 
   void onState(const hexa_msgs::PlantState::ConstPtr& msg) {

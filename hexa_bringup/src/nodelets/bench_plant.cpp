@@ -26,11 +26,12 @@ class BenchPlant : public nodelet::Nodelet {
     rotors_ = pnh.param("rotors", 6);
     dt_ = pnh.param("dt", 0.001);
     publish_clock_ = pnh.param("publish_clock", false);
+    clock_throttle_ = hexa_model::ClockThrottle(pnh.param("clock_rate", hexa_model::kDefaultClockRate));
     max_steps_ = static_cast<std::uint64_t>(std::max(0, pnh.param("max_steps", 0)));
     const double timeout = pnh.param("lockstep_timeout", 0.5);
     state_pub_ = nh.advertise<hexa_msgs::PlantState>(hexa_msgs::topics::kState, 10);
     // As hexa_model/Plant: /clock on a handle without the loader's remappings (vehicle.launch and
-    // benchmark_graph remap /clock away from the loader processes), at most 1 kHz wall.
+    // benchmark_graph remap /clock away from the loader processes), at most ~clock_rate per wall s.
     if (publish_clock_)
       clock_pub_ = ros::NodeHandle().advertise<rosgraph_msgs::Clock>("/clock", 10);
     cmd_sub_ = nh.subscribe(hexa_msgs::topics::kMotorCmd, 10, &BenchPlant::onCommand, this,
@@ -75,7 +76,7 @@ class BenchPlant : public nodelet::Nodelet {
   int rotors_ = 6;
   double dt_ = 0.001;
   bool publish_clock_ = false;
-  hexa_model::ClockThrottle clock_throttle_;  // the plant's default ~clock_rate
+  hexa_model::ClockThrottle clock_throttle_;  // ~clock_rate, as the plant's
   std::uint64_t max_steps_ = 0;
   std::uint64_t step_ = 0;
   std::uint64_t answered_ = 0;

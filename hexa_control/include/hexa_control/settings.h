@@ -1,19 +1,14 @@
 // Live settings of the controller stages and the one table per stage that maps them to the
-// dynamic_reconfigure fields of cfg/Attitude.cfg, cfg/Rate.cfg and cfg/Position.cfg, both ways.
+// dynamic_reconfigure fields of cfg/Attitude.cfg, cfg/Rate.cfg and cfg/Position.cfg, both ways
+// (the table type: hexa_model/settings_codec.h).
 //
-// The nodelets (through hexa_control/ros/config_codec.h), the library loop tools and the tests
-// all go through these tables, so a cfg field and the gain it sets are written down once. A
-// field is addressed by its cfg name; its value is a double, a bool or a string (the three cfg
-// types the stages use). String fields list their choices: decoding refuses anything else.
+// The nodelets (through hexa_model/ros/config_codec.h), the library loop tools and the tests
+// all go through these tables, so a cfg field and the gain it sets are written down once.
 //
 // Pure C++17 + Eigen: no ROS here.
 #pragma once
 
-#include <functional>
-#include <map>
 #include <string>
-#include <variant>
-#include <vector>
 
 #include "hexa_control/altitude_pid.h"
 #include "hexa_control/attitude_di.h"
@@ -22,6 +17,7 @@
 #include "hexa_control/position_control.h"
 #include "hexa_control/rate_di.h"
 #include "hexa_control/rate_indi.h"
+#include "hexa_model/settings_codec.h"
 
 namespace hexa_control {
 
@@ -76,47 +72,15 @@ struct PositionSettings {
   HoverThrustGains hover_thrust;     // the position laws' thrust m (g + a_z): m_eff
 };
 
-using SettingValue = std::variant<double, bool, std::string>;
-
-// One cfg field: how to read it from the settings and how to write it into them.
-template <class Settings>
-struct SettingField {
-  std::string name;
-  SettingValue default_value;        // its kind (double/bool/string) and the library default
-  std::vector<std::string> choices;  // string fields: the accepted values
-  std::function<SettingValue(const Settings&)> get;
-  std::function<void(Settings&, const SettingValue&)> set;  // value of the field's kind
-};
-
-template <class Settings>
-class SettingsCodec {
- public:
-  explicit SettingsCodec(std::vector<SettingField<Settings>> fields);
-
-  const std::vector<SettingField<Settings>>& fields() const { return fields_; }
-  // nullptr for a name that is not a field.
-  const SettingField<Settings>* find(const std::string& name) const;
-  // Writes one field. Throws std::invalid_argument for an unknown name, a value of another kind
-  // or a string outside the field's choices.
-  void set(Settings& s, const std::string& name, const SettingValue& value) const;
-  // As set(), from text ("1.5", "true"/"false"/"1"/"0", or a choice).
-  void setFromText(Settings& s, const std::string& name, const std::string& text) const;
-  // Every field's value, by name.
-  std::map<std::string, SettingValue> encode(const Settings& s) const;
-  // `base` with every given field written (others unchanged). Throws as set().
-  Settings decode(const std::map<std::string, SettingValue>& values, Settings base = {}) const;
-
- private:
-  std::vector<SettingField<Settings>> fields_;
-  std::map<std::string, std::size_t> index_;
-};
+// The table types (hexa_model/settings_codec.h), shared with hexa_allocation's stages.
+using hexa_model::SettingField;
+using hexa_model::SettingsCodec;
+using hexa_model::SettingValue;
+using hexa_model::toText;
 
 // The tables of the three stages (built once).
 const SettingsCodec<AttitudeSettings>& attitudeSettingsCodec();
 const SettingsCodec<RateSettings>& rateSettingsCodec();
 const SettingsCodec<PositionSettings>& positionSettingsCodec();
-
-// "1.5" / "true" as in setFromText, for messages: the value printed as text.
-std::string toText(const SettingValue& v);
 
 }  // namespace hexa_control

@@ -1,7 +1,5 @@
 #include "hexa_control/settings.h"
 
-#include <cstdlib>
-#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -11,46 +9,9 @@ namespace hexa_control {
 
 namespace {
 
-const char* kindName(std::size_t index) {
-  static const char* kNames[] = {"a number", "a boolean", "a string"};
-  return index < 3 ? kNames[index] : "?";
-}
-
-// A field of type T (double or bool) read and written through one member reference.
-template <class T, class S, class Ref>
-SettingField<S> member(const char* name, Ref ref) {
-  SettingField<S> f;
-  f.name = name;
-  // Reading through the non-const reference only; nothing is written.
-  f.get = [ref](const S& s) -> SettingValue { return ref(const_cast<S&>(s)); };
-  f.set = [ref](S& s, const SettingValue& v) { ref(s) = std::get<T>(v); };
-  f.default_value = f.get(S{});
-  return f;
-}
-
-template <class S, class Ref>
-SettingField<S> number(const char* name, Ref ref) {
-  return member<double, S>(name, ref);
-}
-
-template <class S, class Ref>
-SettingField<S> flag(const char* name, Ref ref) {
-  return member<bool, S>(name, ref);
-}
-
-// A field with its own reader and writer (one cfg field feeding two gains, an enum, a limit
-// whose "none" is 0 in the cfg).
-template <class S, class Get, class Set>
-SettingField<S> custom(const char* name, Get get, Set set,
-                       const std::vector<std::string>& choices = {}) {
-  SettingField<S> f;
-  f.name = name;
-  f.choices = choices;
-  f.get = [get](const S& s) -> SettingValue { return get(s); };
-  f.set = std::move(set);
-  f.default_value = f.get(S{});
-  return f;
-}
+using hexa_model::setting_fields::custom;
+using hexa_model::setting_fields::flag;
+using hexa_model::setting_fields::number;
 
 constexpr const char* kAxes[] = {"roll", "pitch", "yaw"};
 
@@ -279,84 +240,6 @@ std::vector<SettingField<PositionSettings>> positionFields() {
 
 }  // namespace
 
-template <class Settings>
-SettingsCodec<Settings>::SettingsCodec(std::vector<SettingField<Settings>> fields)
-    : fields_(std::move(fields)) {
-  for (std::size_t i = 0; i < fields_.size(); ++i) {
-    if (!index_.emplace(fields_[i].name, i).second)
-      throw std::logic_error("settings field '" + fields_[i].name + "' defined twice");
-  }
-}
-
-template <class Settings>
-const SettingField<Settings>* SettingsCodec<Settings>::find(const std::string& name) const {
-  const auto it = index_.find(name);
-  return it == index_.end() ? nullptr : &fields_[it->second];
-}
-
-template <class Settings>
-void SettingsCodec<Settings>::set(Settings& s, const std::string& name,
-                                  const SettingValue& value) const {
-  const SettingField<Settings>* f = find(name);
-  if (!f) throw std::invalid_argument("unknown setting '" + name + "'");
-  if (value.index() != f->default_value.index())
-    throw std::invalid_argument(name + " must be " + kindName(f->default_value.index()) + ", not " +
-                                kindName(value.index()));
-  if (!f->choices.empty()) {
-    const std::string& text = std::get<std::string>(value);
-    bool known = false;
-    std::string list;
-    for (const std::string& c : f->choices) {
-      known = known || c == text;
-      list += (list.empty() ? "" : ", ") + c;
-    }
-    if (!known)
-      throw std::invalid_argument(name + " must be one of " + list + ", not '" + text + "'");
-  }
-  f->set(s, value);
-}
-
-template <class Settings>
-void SettingsCodec<Settings>::setFromText(Settings& s, const std::string& name,
-                                          const std::string& text) const {
-  const SettingField<Settings>* f = find(name);
-  if (!f) throw std::invalid_argument("unknown setting '" + name + "'");
-  switch (f->default_value.index()) {
-    case 0: {
-      char* end = nullptr;
-      const double v = std::strtod(text.c_str(), &end);
-      if (text.empty() || *end != '\0')
-        throw std::invalid_argument(name + ": not a number: '" + text + "'");
-      set(s, name, v);
-      return;
-    }
-    case 1:
-      if (text == "true" || text == "True" || text == "1") return set(s, name, true);
-      if (text == "false" || text == "False" || text == "0") return set(s, name, false);
-      throw std::invalid_argument(name + ": not a boolean: '" + text + "'");
-    default:
-      set(s, name, text);
-  }
-}
-
-template <class Settings>
-std::map<std::string, SettingValue> SettingsCodec<Settings>::encode(const Settings& s) const {
-  std::map<std::string, SettingValue> out;
-  for (const auto& f : fields_) out.emplace(f.name, f.get(s));
-  return out;
-}
-
-template <class Settings>
-Settings SettingsCodec<Settings>::decode(const std::map<std::string, SettingValue>& values,
-                                         Settings base) const {
-  for (const auto& [name, value] : values) set(base, name, value);
-  return base;
-}
-
-template class SettingsCodec<AttitudeSettings>;
-template class SettingsCodec<RateSettings>;
-template class SettingsCodec<PositionSettings>;
-
 const SettingsCodec<AttitudeSettings>& attitudeSettingsCodec() {
   static const SettingsCodec<AttitudeSettings> codec(attitudeFields());
   return codec;
@@ -370,17 +253,6 @@ const SettingsCodec<RateSettings>& rateSettingsCodec() {
 const SettingsCodec<PositionSettings>& positionSettingsCodec() {
   static const SettingsCodec<PositionSettings> codec(positionFields());
   return codec;
-}
-
-std::string toText(const SettingValue& v) {
-  if (const double* d = std::get_if<double>(&v)) {
-    std::ostringstream os;
-    os.precision(17);
-    os << *d;
-    return os.str();
-  }
-  if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
-  return std::get<std::string>(v);
 }
 
 }  // namespace hexa_control

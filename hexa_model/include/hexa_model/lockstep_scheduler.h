@@ -152,9 +152,12 @@ class LockstepScheduler {
 // a period before the expected next step, so a paced plant at `rate` steps/s (1 kHz: the
 // default) publishes every step despite its pace timer's jitter. rosbag play publishes its clock
 // at 100 Hz by default (--hz).
+// Hz of wall time: the plant's (and the bench plant's) default ~clock_rate.
+inline constexpr double kDefaultClockRate = 100.0;
+
 class ClockThrottle {
  public:
-  explicit ClockThrottle(double rate = 1000.0)
+  explicit ClockThrottle(double rate = kDefaultClockRate)
       : period_(rate > 0.0 ? static_cast<WallNanos>(1e9 / rate) : 0) {}
   // True when the stamp `stamp_ns` (sim time) is to be published now (then recorded as sent).
   bool admit(std::uint64_t stamp_ns, WallNanos now, bool flush) {

@@ -33,7 +33,7 @@ struct PlantSetup {
   MotorInput motor_input = MotorInput::kThrottle;
   int odom_decimation = 10;
   bool publish_clock = true;
-  double clock_rate = 1000.0;  // Hz wall, at most (0 = every step; ClockThrottle)
+  double clock_rate = kDefaultClockRate;  // Hz wall, at most (0 = every step; ClockThrottle)
   double status_rate = 1.0;    // Hz, wall
   bool apply_rotor_faults = true;
   std::string world_frame;
@@ -88,7 +88,7 @@ inline PlantSetup readPlantSetup(const ros::NodeHandle& pnh,
   pnh.param("odom_decimation", s.odom_decimation, 10);
   require(s.odom_decimation >= 1, "~odom_decimation must be >= 1");
   pnh.param("publish_clock", s.publish_clock, true);
-  pnh.param("clock_rate", s.clock_rate, 1000.0);
+  pnh.param("clock_rate", s.clock_rate, kDefaultClockRate);
   require(std::isfinite(s.clock_rate) && s.clock_rate >= 0.0,
           "~clock_rate must be >= 0 Hz (0 = a /clock at every step)");
   pnh.param("status_rate", s.status_rate, 1.0);

@@ -6,7 +6,7 @@
 //     numbers refused) is built on the nodelet's private handle with its own recursive mutex; it
 //     reads every field from the parameter server at start (what launch files set), clamps it to
 //     the .cfg bounds and calls back at once.
-//   - The callback decodes the Config through the stage's table (config_codec.h), lets the stage
+//   - The callback decodes the Config through the stage's table (hexa_model/ros/config_codec.h), lets the stage
 //     complete it (`resolve`: airframe-dependent values) and check it (`validate`: throws). A
 //     refused set leaves the previous one in force and `dynparam get` shows that one.
 //   - An accepted set waits in pending() (guarded by the stage's compute mutex) until the next
@@ -24,8 +24,8 @@
 #include <ros/ros.h>
 #include <boost/thread/recursive_mutex.hpp>
 
-#include "hexa_control/ros/config_codec.h"
 #include "hexa_control/settings.h"
+#include "hexa_model/ros/config_codec.h"
 #include "hexa_model/ros/reconfigure_server.h"
 
 namespace hexa_control {

@@ -73,6 +73,14 @@ class ReconfigureServer {
     store(config);
   }
 
+  // The values in force: before setCallback, the checked start-up values (the parameter
+  // server's, clamped to the cfg bounds), so a node can build its stage from them and fail its
+  // load on a bad one before any callback runs.
+  ConfigType current() const {
+    boost::recursive_mutex::scoped_lock lock(mutex_);
+    return config_;
+  }
+
   std::uint64_t refused() const {
     boost::recursive_mutex::scoped_lock lock(mutex_);
     return refused_;

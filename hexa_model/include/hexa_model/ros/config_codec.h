@@ -1,8 +1,10 @@
-// dynamic_reconfigure Config <-> stage settings through the stage's field table (settings.h).
+// dynamic_reconfigure Config <-> stage settings through the stage's field table
+// (hexa_model/settings_codec.h).
 // The generated Config is turned into its dynamic_reconfigure/Config message (name -> value
 // lists) and every entry goes through the table, so no field is written out here. A cfg field
 // without a table entry throws (std::invalid_argument), and the cfg round-trip test
-// (test/ros/test_settings_cfg.cpp) proves every field is mapped both ways.
+// (hexa_model/testing/cfg_round_trip.h, run by every package with such a table) proves every
+// field is mapped both ways.
 #pragma once
 
 #include <stdexcept>
@@ -10,9 +12,9 @@
 
 #include <dynamic_reconfigure/Config.h>
 
-#include "hexa_control/settings.h"
+#include "hexa_model/settings_codec.h"
 
-namespace hexa_control {
+namespace hexa_model {
 
 // `base` with every field of `config` written through `codec`.
 template <class Config, class Settings>
@@ -45,4 +47,4 @@ void configFromSettings(const Settings& settings, const SettingsCodec<Settings>&
   config.__fromMessage__(msg);
 }
 
-}  // namespace hexa_control
+}  // namespace hexa_model
