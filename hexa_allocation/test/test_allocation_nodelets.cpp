@@ -67,13 +67,6 @@ class Harness {
     publishState(step);
   }
 
-  // The same for the Allocation's demands: a demand that jumps ahead is dropped until the rate
-  // stage re-sends it (as it does when the plant republishes); here the repeat is sent at once.
-  void restartDemandAt(std::uint64_t step, double thrust, double tx, double ty, double tz) {
-    publishDemand(step, thrust, tx, ty, tz);
-    publishDemand(step, thrust, tx, ty, tz);
-  }
-
   void publishState(std::uint64_t step) {
     auto s = boost::make_shared<hexa_msgs::PlantState>();
     s->header.stamp = stampOf(step);
@@ -227,7 +220,7 @@ TEST_F(AllocationNodelets, BadDemandsNeverReachTheMotors) {
   const double inf = std::numeric_limits<double>::infinity();
   std::uint64_t k = 300;
   h.restartAt(k);
-  h.restartDemandAt(k, kHover, 0.2, 0.0, 0.0);  // last valid demand
+  h.publishDemand(k, kHover, 0.2, 0.0, 0.0);  // last valid demand
   ASSERT_TRUE(h.waitForStep(k, true));
   std::vector<double> valid;
   {
@@ -311,7 +304,7 @@ TEST_F(AllocationNodelets, RotorFaultFromTopic) {
   const std::uint64_t k = 500;
   h.restartAt(k);
   // Zero roll torque: rotor 2 (opposite the failed one) would have to stop for zero yaw.
-  h.restartDemandAt(k, kHover, 0.0, -0.2, 0.0);
+  h.publishDemand(k, kHover, 0.0, -0.2, 0.0);
   ASSERT_TRUE(h.waitForStep(k, true));
   std::lock_guard<std::mutex> lock(h.mutex_);
   const auto& s = h.speeds_[k].front()->speeds;
@@ -359,7 +352,7 @@ TEST_F(AllocationNodelets, ReconfigureShowsWhatIsInForce) {
   Harness& h = *harness_;
   const std::uint64_t k = 600;
   h.restartAt(k);
-  h.restartDemandAt(k, kHover, 0.0, 0.0, 0.0);
+  h.publishDemand(k, kHover, 0.0, 0.0, 0.0);
   ASSERT_TRUE(h.waitForStep(k, true));
   std::lock_guard<std::mutex> lock(h.mutex_);
   EXPECT_EQ(h.status_[k].front()->strategy, "pseudo_inverse");
@@ -382,11 +375,10 @@ TEST_F(AllocationNodelets, OpenLoopModeStillAnswersEveryStep) {
   for (std::uint64_t k = 700; k < 750; ++k) {
     if (k == 700) {
       h.restartAt(k);
-      h.restartDemandAt(k, kHover, 0.0, 0.0, 0.0);
     } else {
       h.publishState(k);
-      h.publishDemand(k, kHover, 0.0, 0.0, 0.0);
     }
+    h.publishDemand(k, kHover, 0.0, 0.0, 0.0);
     ASSERT_TRUE(h.waitForStep(k, true));
   }
   ros::WallDuration(0.3).sleep();
@@ -402,35 +394,35 @@ TEST_F(AllocationNodelets, OpenLoopModeStillAnswersEveryStep) {
   }
 }
 
-// The Allocation computes each demand once (hexa_msgs::StateGuard): a repeat of the last step
-// gets the cached answer (a rotor fault that arrived meanwhile waits for the next step), and
-// stale or forged steps are dropped, counted in allocation_status.dropped_demands.
-TEST_F(AllocationNodelets, RepeatsGetTheCachedAnswerStaleAndForgedDemandsAreDropped) {
+// A repeat of the last demand (the rate stage's re-send) gets the cached answer, and a rotor fault
+// that arrived meanwhile waits for the next step; demands out of sequence (forged, stale) are
+// answered with their own step and counted, and the motor controller's pairing drops them.
+TEST_F(AllocationNodelets, RepeatsGetTheCachedAnswerOutOfSequenceDemandsAreCounted) {
   Harness& h = *harness_;
   const std::uint64_t k = 800;
   h.restartAt(k);
-  h.restartDemandAt(k, kHover, 0.1, 0.0, 0.0);
+  h.publishDemand(k, kHover, 0.1, 0.0, 0.0);
   ASSERT_TRUE(h.waitForStep(k, true));
-  std::uint64_t dropped_before = 0;
+  hexa_msgs::AllocationStatus first;
   std::vector<double> first_speeds;
   {
     std::lock_guard<std::mutex> lock(h.mutex_);
-    dropped_before = h.status_[k].front()->dropped_demands;
+    first = *h.status_[k].front();
     first_speeds = h.speeds_[k].front()->speeds;
-    EXPECT_EQ(h.status_[k].front()->rotor_efficiency[2], 1.0);
+    EXPECT_EQ(first.rotor_efficiency[2], 1.0);
   }
-  h.publishFault(3, 0.5);  // unstamped: from the next computed step
+  h.publishFault(3, 0.5);          // unstamped: from the next computed step
   ros::WallDuration(0.2).sleep();  // the fault must be waiting when the repeat comes
   h.publishDemand(k, kHover, 0.1, 0.0, 0.0);  // the rate stage's re-send of step k
   const auto answers = [&](std::uint64_t step) {
     std::lock_guard<std::mutex> lock(h.mutex_);
     return std::make_pair(h.speeds_[step].size(), h.status_[step].size());
   };
+  const auto two = std::make_pair(std::size_t{2}, std::size_t{2});
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(5.0);
-  while (answers(k) != std::make_pair(std::size_t{2}, std::size_t{2}) && ros::WallTime::now() < end)
-    ros::WallDuration(0.001).sleep();
-  ASSERT_EQ(answers(k), std::make_pair(std::size_t{2}, std::size_t{2})) << "no re-sent answer";
-  // Forged and stale demands: no answer, counted.
+  while (answers(k) != two && ros::WallTime::now() < end) ros::WallDuration(0.001).sleep();
+  ASSERT_EQ(answers(k), two) << "no re-sent answer";
+  // Out of sequence: a forged step and an old one, answered with their step.
   const std::uint64_t forged = std::numeric_limits<std::uint64_t>::max();
   h.publishDemand(forged, kHover, 5.0, 0.0, 0.0, Harness::stampOf(k + 1));
   h.publishDemand(k - 1, kHover, 0.0, 0.0, 0.0);
@@ -439,17 +431,23 @@ TEST_F(AllocationNodelets, RepeatsGetTheCachedAnswerStaleAndForgedDemandsAreDrop
   ASSERT_TRUE(h.waitForStep(k + 1, true));
   ros::WallDuration(0.3).sleep();  // late answers would show up here
   std::lock_guard<std::mutex> lock(h.mutex_);
-  EXPECT_EQ(h.speeds_[k].back()->speeds, first_speeds);  // the identical answer
   hexa_msgs::AllocationStatus resent = *h.status_[k].back();
-  resent.header.seq = h.status_[k].front()->header.seq;  // set by the transport
-  EXPECT_EQ(resent, *h.status_[k].front());
-  EXPECT_EQ(h.speeds_.count(forged), 0u);
-  EXPECT_EQ(h.speeds_[k - 1].size(), 0u);
+  resent.header.seq = first.header.seq;  // set by the transport
+  EXPECT_EQ(resent, first);              // the identical answer, fault not applied
+  EXPECT_EQ(h.speeds_[k].back()->speeds, first_speeds);
+  EXPECT_EQ(h.speeds_[forged].size(), 1u);
+  EXPECT_EQ(h.speeds_[k - 1].size(), 1u);
   ASSERT_EQ(h.speeds_[k + 1].size(), 1u);
   const auto& st = *h.status_[k + 1].front();
-  EXPECT_EQ(st.dropped_demands, dropped_before + 2);
+  // k - 1 after the forged step, and k + 1 after k - 1: three out of sequence.
+  EXPECT_EQ(st.out_of_sequence_demands, first.out_of_sequence_demands + 3);
+  EXPECT_EQ(st.resent_answers, first.resent_answers + 1);
   EXPECT_EQ(st.rotor_efficiency[2], 0.5);  // the fault, at the next computed step
-  EXPECT_EQ(h.motor_[k].size(), 1u);       // the motor controller paired step k once
+  EXPECT_DOUBLE_EQ(st.demanded_torque.x, 0.1);
+  // The motor controller answered each real step once and no forged one.
+  EXPECT_EQ(h.motor_[k].size(), 1u);
+  EXPECT_EQ(h.motor_[k + 1].size(), 1u);
+  EXPECT_EQ(h.motor_.count(forged), 0u);
 }
 
 int main(int argc, char** argv) {

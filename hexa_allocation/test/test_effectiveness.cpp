@@ -1,5 +1,7 @@
 // Effectiveness matrix against the paper's eq. (5) and the lecture's M6 / M6^dagger.
 #include <cmath>
+#include <limits>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <Eigen/QR>
@@ -124,6 +126,28 @@ TEST_P(EveryAirframe, WrenchAuthorityIsAllRotorsAtFullSpeed) {
   EXPECT_NEAR(w(3), std::max(cw, p.numRotors() - cw) * p.torque_coefficient * w2, 1e-9 * w(3));
   EXPECT_GT(w(1), 0.0);
   EXPECT_GT(w(2), 0.0);
+}
+
+// The Allocation's refusal rule: anything beyond 1000 x an axis' authority, in either sign, or
+// non-finite; a saturating demand at the bound itself (and a 20 N m yaw step) is accepted.
+TEST_P(EveryAirframe, DemandCheckRefusesOnlyAbsurdOrNonFinite) {
+  const Eigen::Vector4d w = hexa_allocation::wrenchAuthority(airframe(GetParam()));
+  const double f = hexa_allocation::kAbsurdDemandFactor;
+  EXPECT_EQ(hexa_allocation::checkWrenchDemand(Eigen::Vector4d(w(0), 0, 0, 20.0), w), "");
+  for (int a = 0; a < 4; ++a) {
+    Eigen::Vector4d d = Eigen::Vector4d::Zero();
+    d(a) = f * w(a);
+    EXPECT_EQ(hexa_allocation::checkWrenchDemand(d, w), "") << "axis " << a;
+    for (double sign : {1.0, -1.0}) {
+      d(a) = sign * f * w(a) * (1.0 + 1e-9);
+      const std::string why = hexa_allocation::checkWrenchDemand(d, w);
+      EXPECT_EQ(why.rfind("axis " + std::to_string(a) + " demand ", 0), 0u) << why;
+    }
+    d(a) = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_EQ(hexa_allocation::checkWrenchDemand(d, w), "non-finite value");
+    d(a) = -std::numeric_limits<double>::infinity();
+    EXPECT_EQ(hexa_allocation::checkWrenchDemand(d, w), "non-finite value");
+  }
 }
 
 // Every airframe file in hexa_description/config.

@@ -124,7 +124,6 @@
       <remap if="$(arg one_manager)" from="/clock" to="clock_not_used"/>
       <param name="vehicle_file" value="$(arg vehicle_file)"/>
       <param name="strategy" value="$(arg strategy)"/>
-      <param name="lockstep" value="$(arg lockstep)"/>
     </node>
 
     <!-- motor_input:=rotor_speed bypasses the motor controller: the plant takes rotor_speed_cmd. -->

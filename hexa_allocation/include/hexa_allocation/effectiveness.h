@@ -3,6 +3,8 @@
 // Pure Eigen; no ROS.
 #pragma once
 
+#include <string>
+
 #include <Eigen/Core>
 
 #include "hexa_model/vehicle_params.h"
@@ -31,6 +33,17 @@ EffectivenessMatrix effectivenessMatrix(const hexa_model::VehicleParams& params,
 // the axis one way at speed_max, the others at 0): thrust, |tau_x|, |tau_y|, |tau_z|.
 // Used to define "absurd" demands (see README) and for axis scaling.
 Eigen::Vector4d wrenchAuthority(const hexa_model::VehicleParams& params);
+
+// A demand beyond this multiple of the vehicle's wrench authority is not a saturating controller
+// any more but a fault (unit error, overflow). Not 10: yaw authority is only the c_Q drag torque
+// (1.49 N m on hexa_x_paper) while the DI rate loop asks J_zz K_p = 14.6 N m per rad/s of
+// yaw-rate error (up to its 2 rad/s rate_limit and beyond while tumbling), so a plain 10 deg yaw
+// step (20 N m) is a legitimate saturating demand.
+constexpr double kAbsurdDemandFactor = 1000.0;
+
+// Why the Allocation refuses a demand (thrust, tau_x, tau_y, tau_z): a non-finite value, or an
+// axis beyond kAbsurdDemandFactor x `authority` (wrenchAuthority). Empty when it is acceptable.
+std::string checkWrenchDemand(const Eigen::Vector4d& demand, const Eigen::Vector4d& authority);
 
 // --- Lecture 11 (Quan Quan) frame conversion --------------------------------------------------
 // The lecture writes the wrench in FRD body axes (x forward, y right, z down) with thrust as a

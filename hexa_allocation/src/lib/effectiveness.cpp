@@ -1,6 +1,8 @@
 #include "hexa_allocation/effectiveness.h"
 
 #include <algorithm>
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -51,6 +53,19 @@ Eigen::Vector4d wrenchAuthority(const hexa_model::VehicleParams& params) {
 Eigen::Matrix4d fluFrdWrenchSwap() { return Eigen::Vector4d(1.0, 1.0, -1.0, -1.0).asDiagonal(); }
 
 double fluAngleFromClockwiseAzimuth(double azimuth_clockwise) { return -azimuth_clockwise; }
+
+std::string checkWrenchDemand(const Eigen::Vector4d& demand, const Eigen::Vector4d& authority) {
+  if (!demand.allFinite()) return "non-finite value";
+  for (int a = 0; a < 4; ++a) {
+    if (std::abs(demand(a)) > kAbsurdDemandFactor * authority(a)) {
+      std::ostringstream os;
+      os << "axis " << a << " demand " << demand(a) << " exceeds " << kAbsurdDemandFactor
+         << " x the vehicle's authority " << authority(a);
+      return os.str();
+    }
+  }
+  return std::string();
+}
 
 EffectivenessMatrix toFrd(const EffectivenessMatrix& b_flu) { return fluFrdWrenchSwap() * b_flu; }
 

@@ -1,9 +1,9 @@
 // hexa_allocation/Allocation: torque_thrust -> rotor_speed_cmd + allocation_status.
-// Thin wrapper: validates messages and parameters, calls hexa_allocation::ControlAllocator.
+// Thin wrapper: answers a repeated demand with its cached answer, checks demands and parameters
+// (checkWrenchDemand, the settings table), calls hexa_allocation::ControlAllocator.
 #include <cmath>
 #include <memory>
 #include <mutex>
-#include <sstream>
 #include <string>
 
 #include <nodelet/nodelet.h>
@@ -29,24 +29,12 @@
 
 namespace hexa_allocation {
 
-// A demand beyond this multiple of the vehicle's wrench authority (all rotors at speed_max) is
-// not a saturating controller any more but a fault (unit error, overflow): it is refused.
-// Not 10: yaw authority is only the c_Q drag torque (1.49 N m on hexa_x_paper) while the DI rate
-// loop asks J_zz K_p = 14.6 N m per rad/s of yaw-rate error (up to its 2 rad/s rate_limit and
-// beyond while tumbling), so a plain 10 deg yaw step (20 N m) is a legitimate saturating demand.
-constexpr double kAbsurdDemandFactor = 1000.0;
-
 class AllocationNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
 
-    bool lockstep = true;
-    pnh.param("lockstep", lockstep, true);
-    guard_ = hexa_msgs::StateGuard(
-        lockstep ? hexa_msgs::StateGuard::Mode::kLockstep : hexa_msgs::StateGuard::Mode::kFreeRunning,
-        "torque_thrust");
     // The server reads the start-up parameters (~strategy, ~yaw_margin) and throws (logged) on a
     // non-finite one; the stage is built from them through the settings table, so an unknown
     // strategy or a bad margin fails the load too.
@@ -109,48 +97,40 @@ class AllocationNodelet : public nodelet::Nodelet {
     hexa_model::configFromSettings(in_force, allocationSettingsCodec(), config);
   }
 
-  // Why a demand is refused, or empty when it is acceptable.
-  std::string checkDemand(const hexa_msgs::TorqueThrust& m) const {
-    if (!std::isfinite(m.thrust) || !hexa_msgs::allFinite(m.torque)) return "non-finite value";
-    const Eigen::Vector4d d(m.thrust, m.torque.x, m.torque.y, m.torque.z);
-    for (int a = 0; a < kNumAxes; ++a) {
-      if (std::abs(d(a)) > kAbsurdDemandFactor * authority_(a)) {
-        std::ostringstream os;
-        os << "axis " << a << " demand " << d(a) << " exceeds " << kAbsurdDemandFactor
-           << " x the vehicle's authority " << authority_(a);
-        return os.str();
-      }
-    }
-    return std::string();
-  }
-
   void onTorqueThrust(const hexa_msgs::TorqueThrust::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    // A demand is computed once per step, as every stage computes a state once
-    // (hexa_msgs::StateGuard): the rate stage re-sends its cached demand k when the plant
-    // republishes state k, and this stage re-sends its cached answer to it (nothing recomputed,
-    // so a rotor fault that arrived meanwhile waits for step k+1). Stale, jumping or forged
-    // demands are dropped and counted; the identical demand twice (the republish) resyncs.
-    // Non-finite values are not a reason to drop: the step is answered with the safe output.
+    // The rate stage re-sends its cached demand k when the plant republishes state k: the exact
+    // repeat of the last computed demand gets the cached answer again (identical, nothing
+    // recomputed, so a rotor fault that arrived meanwhile waits for step k+1). Any other demand is
+    // computed, also one out of sequence (stale, jumping or forged: counted and warned about).
+    // The allocation has no memory to protect, and its answers carry the demand's step, so the
+    // motor controller's step pairing drops those of a wrong step; refusing them instead would
+    // let a forged demand wedge this stage until it saw a real one twice, which takes the plant
+    // two lockstep timeouts when the rate stage is resynchronising in the same republish.
     const hexa_msgs::Stamp stamp{msg->header.stamp.sec, msg->header.stamp.nsec};
-    std::string warning;
-    const auto use = guard_.triage(msg->step, stamp, "", last_speeds_ != nullptr, warning);
-    if (use == hexa_msgs::StateGuard::Use::kResendAnswer) {
+    if (last_speeds_ && msg->step == last_speeds_->step && stamp == last_demand_stamp_) {
       ++resent_answers_;
       status_pub_.publish(last_status_);
       speeds_pub_.publish(last_speeds_);
       return;
     }
-    if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
-    if (use == hexa_msgs::StateGuard::Use::kDrop) return;
-    guard_.accept(msg->step, stamp);
+    if (last_speeds_ && msg->step != last_speeds_->step + 1) {
+      ++out_of_sequence_;
+      NODELET_WARN_THROTTLE(1.0,
+                            "torque_thrust step %lu out of sequence (last computed step %lu): "
+                            "answered with its step (%lu out of sequence so far)",
+                            static_cast<unsigned long>(msg->step),
+                            static_cast<unsigned long>(last_speeds_->step),
+                            static_cast<unsigned long>(out_of_sequence_));
+    }
     // Rotor faults wait for the demand of the step their stamp names (hexa_msgs::TimedInputs).
-    last_demand_stamp_ = {msg->header.stamp.sec, msg->header.stamp.nsec};
+    last_demand_stamp_ = stamp;
     for (auto& due : faults_.take(last_demand_stamp_)) {
       applied_.publish(*due.input, hexa_msgs::topics::kRotorFault, msg->step, msg->header.stamp);
       applyFault(*due.input);
     }
-    const std::string problem = checkDemand(*msg);
+    const std::string problem = checkWrenchDemand(
+        Eigen::Vector4d(msg->thrust, msg->torque.x, msg->torque.y, msg->torque.z), authority_);
     if (problem.empty()) {
       last_valid_demand_ << msg->thrust, msg->torque.x, msg->torque.y, msg->torque.z;
     } else {
@@ -179,7 +159,8 @@ class AllocationNodelet : public nodelet::Nodelet {
     status->rotor_efficiency = hexa_msgs::toStdVector(allocator_->rotorEfficiency());
     status->condition_number = r.condition_number;
     status->rejected_inputs = rejected_inputs_;
-    status->dropped_demands = guard_.notUsed() - resent_answers_;
+    status->out_of_sequence_demands = out_of_sequence_;
+    status->resent_answers = resent_answers_;
     // The status first: in one manager the rate stage's queue then holds allocation_status k
     // before state k+1 can exist (the plant needs motor_cmd k, which needs rotor_speed_cmd k),
     // so the saturation feedback of step k is always in time for step k+1.
@@ -238,8 +219,8 @@ class AllocationNodelet : public nodelet::Nodelet {
   // Safe output: zero demand (all healthy rotors at speed_min) until a valid demand arrives.
   Eigen::Vector4d last_valid_demand_ = Eigen::Vector4d::Zero();
   std::uint64_t rejected_inputs_ = 0;
-  hexa_msgs::StateGuard guard_;      // of the demands' steps (~lockstep)
-  std::uint64_t resent_answers_ = 0;  // repeated demands answered again
+  std::uint64_t out_of_sequence_ = 0;  // demands neither the next step nor a repeat
+  std::uint64_t resent_answers_ = 0;   // repeated demands answered again
   hexa_msgs::AllocationStatus::ConstPtr last_status_;  // the cached answer of the last step
   hexa_msgs::RotorSpeeds::ConstPtr last_speeds_;
 

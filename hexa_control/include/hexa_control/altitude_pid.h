@@ -32,6 +32,11 @@ struct AltitudeModel {
   double vertical_drag = 0.0;
 };
 
+// Throws std::invalid_argument("<who>: <field> must be ...") unless mass and gravity are finite
+// and > 0 and the time constant and drag finite and >= 0. One check for both users of the
+// model: AltitudePid and HoverThrustEstimator.
+void checkAltitudeModel(const AltitudeModel& model, const char* who);
+
 struct AltitudeGains {
   double kp = 4.0;  // 1/s^2. Closed-loop tuned, see README.md "Gains".
   double ki = 0.3;  // 1/s^3

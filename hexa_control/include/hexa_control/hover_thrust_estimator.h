@@ -32,16 +32,14 @@
 
 #include <cstdint>
 
+#include "hexa_control/altitude_pid.h"
 #include "hexa_control/controller.h"
 
 namespace hexa_control {
 
-struct HoverThrustModel {
-  double mass = 0.0;                 // kg, the controllers' model (vehicle file), > 0
-  double gravity = 0.0;              // m/s^2, > 0
-  double motor_time_constant = 0.0;  // s, T_m of the airframe (>= 0; 0 = no lag)
-  double vertical_drag = 0.0;        // N/(m/s), d_z = k_W of the airframe (>= 0; 0 = none)
-};
+// The controllers' vertical model (vehicle file): mass, gravity, the motor time constant T_m
+// (0 = no lag) and the vertical drag d_z = k_W (0 = none); the altitude loop's own.
+using HoverThrustModel = AltitudeModel;
 
 struct HoverThrustGains {
   // Live settings (cfg fields hover_thrust_estimator, hover_thrust_time_constant,

@@ -4,11 +4,13 @@
 // own limits (rate limits, thrust limits) still apply to every accepted setpoint. Pure C++.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace hexa_control {
 
@@ -65,6 +67,33 @@ inline std::string checkBodyRate(const Eigen::Vector3d& body_rate, const Setpoin
   if (body_rate.cwiseAbs().maxCoeff() > l.max_rate)
     return outside("body_rate component (rad/s)", body_rate.cwiseAbs().maxCoeff(), -l.max_rate,
                    l.max_rate);
+  return "";
+}
+
+// Bounds of a position reference (the Position stage's setpoints and trajectory points):
+// |x|, |y| <= max_horizontal (m, ~max_horizontal_setpoint), z in [min_altitude, max_altitude]
+// (m, world ENU; the stage copies SetpointLimits').
+struct PositionBounds {
+  double max_horizontal = 1000.0;
+  double min_altitude = -1.0, max_altitude = 1000.0;
+};
+
+// Empty when the (finite) point is within the bounds, else why.
+inline std::string checkPositionBounds(const Eigen::Vector3d& p, const PositionBounds& b) {
+  if (std::abs(p.x()) > b.max_horizontal || std::abs(p.y()) > b.max_horizontal)
+    return outside("|x| or |y| (m)", std::max(std::abs(p.x()), std::abs(p.y())), 0.0,
+                   b.max_horizontal);
+  if (p.z() < b.min_altitude || p.z() > b.max_altitude)
+    return outside("z (m)", p.z(), b.min_altitude, b.max_altitude);
+  return "";
+}
+
+// Empty when q is a finite unit quaternion (norm within 1 %), else why.
+inline std::string checkUnitQuaternion(const Eigen::Quaterniond& q) {
+  if (!q.coeffs().allFinite()) return "orientation not finite";
+  if (std::abs(q.norm() - 1.0) > 0.01)
+    return "orientation is not a unit quaternion (norm " + std::to_string(q.norm()) +
+           "); give e.g. orientation: {w: 1.0} for yaw 0";
   return "";
 }
 

@@ -15,12 +15,18 @@ bool finiteNonNegative(double x) { return std::isfinite(x) && x >= 0.0; }
 bool finitePositive(double x) { return std::isfinite(x) && x > 0.0; }
 }  // namespace
 
+void checkAltitudeModel(const AltitudeModel& model, const char* who) {
+  const auto check = [who](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string(who) + ": " + what);
+  };
+  check(finitePositive(model.mass), "mass must be finite and > 0");
+  check(finitePositive(model.gravity), "gravity must be finite and > 0");
+  check(finiteNonNegative(model.motor_time_constant), "motor_time_constant must be finite and >= 0");
+  check(finiteNonNegative(model.vertical_drag), "vertical_drag must be finite and >= 0");
+}
+
 AltitudePid::AltitudePid(const AltitudeModel& model, const AltitudeGains& gains) {
-  require(finitePositive(model.mass), "mass must be finite and > 0");
-  require(finitePositive(model.gravity), "gravity must be finite and > 0");
-  require(finiteNonNegative(model.motor_time_constant),
-          "motor_time_constant must be finite and >= 0");
-  require(finiteNonNegative(model.vertical_drag), "vertical_drag must be finite and >= 0");
+  checkAltitudeModel(model, "AltitudePid");
   model_ = model;
   mass_ = model.mass;
   setGains(gains);

@@ -20,11 +20,7 @@ constexpr double kMinThrustFraction = 0.1;
 
 HoverThrustEstimator::HoverThrustEstimator(const HoverThrustModel& model,
                                            const HoverThrustGains& gains) {
-  require(finitePositive(model.mass), "mass must be finite and > 0");
-  require(finitePositive(model.gravity), "gravity must be finite and > 0");
-  require(finiteNonNegative(model.motor_time_constant),
-          "motor_time_constant must be finite and >= 0");
-  require(finiteNonNegative(model.vertical_drag), "vertical_drag must be finite and >= 0");
+  checkAltitudeModel(model, "HoverThrustEstimator");
   model_ = model;
   setGains(gains);
   reset();

@@ -26,36 +26,18 @@
 namespace hexa_control {
 namespace nodelet_common {
 
-// Bounds of a position reference: |x|, |y| <= max_horizontal (m), z within the altitude limits.
-struct PositionBounds {
-  double max_horizontal = 1000.0;
-  double min_altitude = -1.0, max_altitude = 1000.0;
-};
-
 inline std::string checkFrame(const std::string& frame_id) {
   if (frame_id.empty() || frame_id == hexa_msgs::topics::kWorldFrame) return "";
   return "frame_id '" + frame_id + "' is not '" + hexa_msgs::topics::kWorldFrame +
          "' (no tf lookup here)";
 }
 
-inline std::string checkBounds(const Eigen::Vector3d& p, const PositionBounds& b) {
-  if (std::abs(p.x()) > b.max_horizontal || std::abs(p.y()) > b.max_horizontal)
-    return outside("|x| or |y| (m)", std::max(std::abs(p.x()), std::abs(p.y())), 0.0,
-                   b.max_horizontal);
-  if (p.z() < b.min_altitude || p.z() > b.max_altitude)
-    return outside("z (m)", p.z(), b.min_altitude, b.max_altitude);
-  return "";
-}
-
 // Yaw of a unit quaternion, or the reason it is not one.
 inline std::string yawOf(const geometry_msgs::Quaternion& m, double& yaw) {
-  if (!hexa_msgs::allFinite(m)) return "orientation not finite";
   const Eigen::Quaterniond q = hexa_msgs::toEigen(m);
-  if (std::abs(q.norm() - 1.0) > 0.01)
-    return "orientation is not a unit quaternion (norm " + std::to_string(q.norm()) +
-           "); give e.g. orientation: {w: 1.0} for yaw 0";
-  yaw = hexa_model::eulerZYXFromQuaternion(q).z();
-  return "";
+  const std::string bad = checkUnitQuaternion(q);
+  if (bad.empty()) yaw = hexa_model::eulerZYXFromQuaternion(q).z();
+  return bad;
 }
 
 inline std::string checkSetpoint(const geometry_msgs::PoseStamped& m, const PositionBounds& b,
@@ -64,7 +46,7 @@ inline std::string checkSetpoint(const geometry_msgs::PoseStamped& m, const Posi
   if (!bad.empty()) return bad;
   if (!hexa_msgs::allFinite(m.pose.position)) return "position not finite";
   p = hexa_msgs::toEigen(m.pose.position);
-  bad = checkBounds(p, b);
+  bad = checkPositionBounds(p, b);
   return bad.empty() ? yawOf(m.pose.orientation, yaw) : bad;
 }
 
@@ -107,7 +89,7 @@ inline std::string toCommand(const hexa_msgs::FlatTrajectory& m, const PositionB
     k.point.yaw = q.yaw;
     k.point.yaw_rate = q.yaw_rate;
     k.point.yaw_acceleration = q.yaw_acceleration;
-    if (k.point.position.allFinite()) bad = checkBounds(k.point.position, b);
+    if (k.point.position.allFinite()) bad = checkPositionBounds(k.point.position, b);
     if (!bad.empty()) return "point " + std::to_string(c.knots.size()) + ": " + bad;
     c.knots.push_back(k);
   }
@@ -133,7 +115,7 @@ inline std::string toCommand(const trajectory_msgs::MultiDOFJointTrajectory& m,
     k.time = q.time_from_start.toSec();
     k.point.position = hexa_msgs::toEigen(q.transforms[0].translation);
     bad = yawOf(q.transforms[0].rotation, k.point.yaw);
-    if (bad.empty() && k.point.position.allFinite()) bad = checkBounds(k.point.position, b);
+    if (bad.empty() && k.point.position.allFinite()) bad = checkPositionBounds(k.point.position, b);
     if (!bad.empty()) return where + bad;
     if (!q.velocities.empty()) {
       k.point.velocity = hexa_msgs::toEigen(q.velocities[0].linear);

@@ -220,7 +220,7 @@ class PositionNodelet : public nodelet::Nodelet {
   PositionPlantConstants plant_;
   double max_total_thrust_ = 0.0;
   nc::SetpointLimits limits_;
-  nc::PositionBounds bounds_;
+  PositionBounds bounds_;
   bool lockstep_ = true;
   std::string world_frame_, body_frame_;
 

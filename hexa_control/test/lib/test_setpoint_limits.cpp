@@ -47,5 +47,24 @@ TEST(SetpointLimits, AttitudeAndBodyRate) {
   EXPECT_EQ(checkBodyRate(Eigen::Vector3d(HUGE_VAL, 0.0, 0.0), l), "body_rate not finite");
 }
 
+TEST(SetpointLimits, PositionBoundsAndUnitQuaternion) {
+  const PositionBounds b{50.0, -1.0, 120.0};
+  EXPECT_EQ(checkPositionBounds(Eigen::Vector3d(50.0, -50.0, 120.0), b), "");
+  EXPECT_EQ(checkPositionBounds(Eigen::Vector3d(0.0, 0.0, -1.0), b), "");
+  EXPECT_NE(checkPositionBounds(Eigen::Vector3d(0.0, -50.0 - 1e-9, 1.0), b).find("|x| or |y|"),
+            std::string::npos);
+  EXPECT_NE(checkPositionBounds(Eigen::Vector3d(50.0 + 1e-9, 0.0, 1.0), b), "");
+  EXPECT_NE(checkPositionBounds(Eigen::Vector3d(0.0, 0.0, -1.0 - 1e-9), b).find("z (m)"),
+            std::string::npos);
+  EXPECT_NE(checkPositionBounds(Eigen::Vector3d(0.0, 0.0, 120.0 + 1e-9), b), "");
+  EXPECT_EQ(checkUnitQuaternion(Eigen::Quaterniond::Identity()), "");
+  EXPECT_EQ(checkUnitQuaternion(Eigen::Quaterniond(1.0099, 0.0, 0.0, 0.0)), "");
+  EXPECT_NE(checkUnitQuaternion(Eigen::Quaterniond(1.0101, 0.0, 0.0, 0.0)).find("unit quaternion"),
+            std::string::npos);
+  EXPECT_NE(checkUnitQuaternion(Eigen::Quaterniond(0.0, 0.0, 0.0, 0.0)), "");  // rostopic's default
+  EXPECT_EQ(checkUnitQuaternion(Eigen::Quaterniond(std::nan(""), 0.0, 0.0, 0.0)),
+            "orientation not finite");
+}
+
 }  // namespace
 }  // namespace hexa_control

@@ -79,11 +79,8 @@ class StateGuard {
   // (the caller also drops what it paired or held for those steps).
   enum class Use { kCompute, kResync, kResendAnswer, kDrop };
 
-  // `what`: the input's name in the warnings ("state"; the Allocation guards its demands).
-  explicit StateGuard(Mode mode = Mode::kLockstep, std::string what = "state")
-      : mode_(mode),
-        max_step_jump_(mode == Mode::kLockstep ? 1 : kFreeRunningMaxStepJump),
-        what_(std::move(what)) {}
+  explicit StateGuard(Mode mode = Mode::kLockstep)
+      : mode_(mode), max_step_jump_(mode == Mode::kLockstep ? 1 : kFreeRunningMaxStepJump) {}
 
   // Sorts an arriving state. `bad`: empty when every field the stage reads is finite, else why
   // not. kCompute: fresh and finite. kResync: confirms the candidate (see the class comment).
@@ -94,8 +91,8 @@ class StateGuard {
              std::string& warning) {
     if (!bad.empty()) {
       ++not_used_;
-      warning = what_ + " step " + std::to_string(step) + " not used (" + bad + "); " +
-                std::to_string(not_used_) + " " + what_ + "s not used so far";
+      warning = "state step " + std::to_string(step) + " not used (" + bad + "); " +
+                std::to_string(not_used_) + " states not used so far";
       return Use::kDrop;
     }
     const Verdict verdict = check(step, stamp);
@@ -108,7 +105,7 @@ class StateGuard {
       return Use::kResendAnswer;
     }
     if (confirmsCandidate(step, stamp)) {
-      warning = what_ + " step " + std::to_string(step) + " resynchronised (last computed step " +
+      warning = "state step " + std::to_string(step) + " resynchronised (last computed step " +
                 std::to_string(last_step_) + ", " + verdictName(verdict) +
                 "): following the plant from here; " + std::to_string(resyncs_ + 1) +
                 " resyncs so far";
@@ -121,7 +118,7 @@ class StateGuard {
     candidate_step_ = step;
     candidate_stamp_ = stamp;
     ++not_used_;
-    warning = what_ + " step " + std::to_string(step) + " not used: " + verdictName(verdict) +
+    warning = "state step " + std::to_string(step) + " not used: " + verdictName(verdict) +
               " (last computed step " + std::to_string(last_step_) + "); " +
               std::to_string(not_used_) + " stale so far";
     return Use::kDrop;
@@ -185,7 +182,6 @@ class StateGuard {
 
   Mode mode_;
   std::uint64_t max_step_jump_;
-  std::string what_;
   std::uint64_t not_used_ = 0;
   std::uint64_t resyncs_ = 0;
   bool has_last_ = false;

@@ -38,6 +38,7 @@
 #include <hexa_model/environment.h>
 #include <hexa_model/multirotor_plant.h>
 #include <hexa_model/plant_inputs.h>
+#include <hexa_model/sensor_model.h>
 #include <hexa_model/vehicle_params.h>
 #include <hexa_msgs/lockstep.h>
 
@@ -184,13 +185,9 @@ struct ControllerStatusRecord {
     hover_thrust_refused = h.refused;
   }
 };
-struct StateRecord {
-  Eigen::Vector3d position, velocity, velocity_body, acceleration, euler, angular_velocity;
-  Eigen::Quaterniond orientation;
-  Eigen::VectorXd rotor_speeds;
-  Eigen::VectorXd throttle;  // empty with motor_input rotor_speed
-  bool on_ground = false;
-};
+// The fields of a `state` message: hexa_model's measurement, the one definition the plant
+// nodelet publishes from (its step and time are the published state's, as in StepRecord).
+using StateRecord = hexa_model::StateMeasurement;
 struct AttitudeSetpointRecord {  // position stage -> attitude stage (THRUST_DIRECT)
   double roll = 0.0, pitch = 0.0, yaw = 0.0, thrust = 0.0, altitude = 0.0;
   Eigen::Vector3d euler_rate = Eigen::Vector3d::Zero();  // rad/s, feed-forward (trajectories)

@@ -73,14 +73,11 @@ PositionSetpointInput PositionSetpointInput::fromYaw(const Eigen::Vector3d& p, d
 // ------------------------------------------------------------------------ the nodelets' checks
 namespace {
 
-// A demand beyond this multiple of the wrench authority is refused by the allocation
-// (hexa_allocation/src/nodelets/allocation_nodelet.cpp, kAbsurdDemandFactor).
-constexpr double kAbsurdDemandFactor = 1000.0;
-
 // hexa_control's setpoint limits with the nodelets' defaults (sim.launch sets none of them),
-// and Position's ~max_horizontal_setpoint.
+// and Position's bounds (~max_horizontal_setpoint; the altitude limits are the same).
 struct SetpointLimits : hc::SetpointLimits {
   double max_horizontal = 1000.0;
+  hc::PositionBounds positionBounds() const { return {max_horizontal, min_altitude, max_altitude}; }
 };
 
 bool attitudeSetpointOk(const AttitudeSetpointInput& m, const SetpointLimits& l) {
@@ -308,26 +305,13 @@ struct VehicleLoop::Chain {
 
   RefusedInputs refused;
 
-  static void fill(StateRecord& f, const hm::StateMeasurement& m) {
-    f.position = m.position;
-    f.velocity = m.velocity;
-    f.velocity_body = m.velocity_body;
-    f.acceleration = m.acceleration;
-    f.orientation = m.orientation;
-    f.euler = m.euler;
-    f.angular_velocity = m.angular_velocity;
-    f.rotor_speeds = m.rotor_speeds;
-    f.throttle = m.throttle;
-    f.on_ground = m.on_ground;
-  }
-
   // plant_outputs.h publish(): the measurement on state, the truth on ground_truth.
   void publishState() {
     const hm::StateMeasurement truth = hm::trueMeasurement(*plant, with_throttle);
     state.step = truth.step;
     state.stamp = stampFromSec(truth.time);
-    fill(state.fields, sensors ? sensors->measure(truth) : truth);
-    if (sensors) fill(ground_truth.emplace(), truth);
+    state.fields = sensors ? sensors->measure(truth) : truth;
+    if (sensors) ground_truth.emplace(truth);
   }
 
   // position_nodelet.cpp applyTrajectory (position_inputs.h toCommand): refused ones counted.
@@ -340,9 +324,7 @@ struct VehicleLoop::Chain {
     cmd.append = m.append;
     for (std::size_t i = 0; ok && i < m.points.size(); ++i) {
       const Eigen::Vector3d& p = m.points[i].position;
-      if (p.allFinite() &&
-          (std::abs(p.x()) > limits.max_horizontal || std::abs(p.y()) > limits.max_horizontal ||
-           p.z() < limits.min_altitude || p.z() > limits.max_altitude))
+      if (p.allFinite() && !hc::checkPositionBounds(p, limits.positionBounds()).empty())
         ok = false;
       cmd.knots.push_back({m.time_from_start[i].toSec(), m.points[i]});
     }
@@ -512,9 +494,8 @@ void VehicleLoop::send(const PositionSetpointInput& in) {
   const Eigen::Vector3d& p = in.position;
   const Eigen::Quaterniond& q = in.orientation;
   const bool ok = (in.frame_id.empty() || in.frame_id == "world") && p.allFinite() &&
-                  q.coeffs().allFinite() && std::abs(p.x()) <= c.limits.max_horizontal &&
-                  std::abs(p.y()) <= c.limits.max_horizontal && p.z() >= c.limits.min_altitude &&
-                  p.z() <= c.limits.max_altitude && std::abs(q.norm() - 1.0) <= 0.01;
+                  hc::checkPositionBounds(p, c.limits.positionBounds()).empty() &&
+                  hc::checkUnitQuaternion(q).empty();
   if (!ok) {
     ++c.position_rejected;
     return;
@@ -601,7 +582,8 @@ void VehicleLoop::computeStep() {
   r.time = c.plant->state().time;
   r.stamp = x.stamp;
   r.state = xs;
-  r.ground_truth = c.ground_truth;
+  // Emplaced: the optional's copy assignment trips GCC 12's -Wmaybe-uninitialized (Eigen).
+  if (c.ground_truth) r.ground_truth.emplace(*c.ground_truth);
 
   // Position stage (position_nodelet.cpp compute): attitude_setpoint k.
   std::optional<AttitudeSetpointInput> streamed_attitude;
@@ -757,10 +739,7 @@ void VehicleLoop::computeStep() {
   {
     const Eigen::Vector4d& y = r.torque_thrust;
     const Eigen::Vector4d d(y(3), y(0), y(1), y(2));
-    bool ok = d.allFinite();
-    for (int a = 0; ok && a < ha::kNumAxes; ++a)
-      ok = std::abs(d(a)) <= kAbsurdDemandFactor * c.authority(a);
-    if (ok)
+    if (ha::checkWrenchDemand(d, c.authority).empty())
       c.last_valid_demand = d;
     else
       ++c.allocation_rejected;
@@ -786,11 +765,12 @@ void VehicleLoop::computeStep() {
   Eigen::VectorXd command = r.rotor_speed_cmd;
   if (c.motor) {
     const int n = config_.vehicle.numRotors();
-    Eigen::VectorXd speed_cmd = c.last_valid_speeds;
-    if (r.rotor_speed_cmd.size() == n && r.rotor_speed_cmd.allFinite()) {
-      speed_cmd = r.rotor_speed_cmd.cwiseMax(0.0).cwiseMin(config_.vehicle.motor.speed_max);
-      c.last_valid_speeds = speed_cmd;
-    }
+    const std::vector<double> requested(r.rotor_speed_cmd.data(),
+                                        r.rotor_speed_cmd.data() + r.rotor_speed_cmd.size());
+    const Eigen::VectorXd speed_cmd =
+        ha::checkSpeedCommand(requested, n, config_.vehicle.motor.speed_max, c.last_valid_speeds)
+            .speeds;
+    c.last_valid_speeds = speed_cmd;
     double dt = 0.0;  // the time the previous throttle was applied
     if (c.motor_has_last_stamp) dt = hexa_msgs::secondsBetween(x.stamp, c.motor_last_stamp);
     if (!std::isfinite(dt) || dt < 0.0) dt = 0.0;
