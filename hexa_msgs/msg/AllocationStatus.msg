@@ -18,4 +18,3 @@ float64[] rotor_efficiency               # per rotor, [0, 1] as in force (1 = he
 float64 condition_number                 # of the effectiveness matrix restricted to the controllable axes
 uint64 rejected_inputs                   # cumulative count of torque_thrust messages replaced by the safe output
 uint64 out_of_sequence_demands           # cumulative count of torque_thrust messages whose step was neither the next one nor a repeat of the last (stale, jumping, forged): answered all the same, with their step
-uint64 resent_answers                    # cumulative count of repeats of the last demand (the rate stage's re-send when the plant republishes) answered with the cached answer

@@ -35,10 +35,10 @@ STEP_PERIOD = 1e-3  # s, the plant's 1 kHz
 # recorded with) do not have them.
 NEWER_STATUS_FIELDS = ("hover_mass", "hover_thrust_active", "hover_thrust_refused")
 _NEWER_STATUS_BYTES = 8 + 1 + 8
-# Appended to AllocationStatus since (issue 9, the allocation's repeat and sequence counters):
-# two uint64 = 16 bytes.
-NEWER_ALLOCATION_FIELDS = ("out_of_sequence_demands", "resent_answers")
-_NEWER_ALLOCATION_BYTES = 16
+# Appended to AllocationStatus since (issue 9, the allocation's out-of-sequence counter): uint64 =
+# 8 bytes.
+NEWER_ALLOCATION_FIELDS = ("out_of_sequence_demands",)
+_NEWER_ALLOCATION_BYTES = 8
 
 
 def _payload(msg):

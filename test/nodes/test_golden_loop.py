@@ -39,10 +39,9 @@ CASES = {
 }
 NOT_COMPARED = {"header.seq", "stale_states"}
 # Fields added since the bags were recorded (ControllerStatus, issue 13: the hover-thrust
-# estimator; AllocationStatus, issue 9: the allocation's repeat and sequence counters); the loop's
+# estimator; AllocationStatus, issue 9: the allocation's out-of-sequence counter); the loop's
 # messages are compared without them (nodes/golden.py likewise).
-NEWER_FIELDS = {"hover_mass", "hover_thrust_active", "hover_thrust_refused", "out_of_sequence_demands",
-                "resent_answers"}
+NEWER_FIELDS = {"hover_mass", "hover_thrust_active", "hover_thrust_refused", "out_of_sequence_demands"}
 EVENT_TOPICS = ("disturbance", "rotor_fault")
 # The entry stage's setpoint topic in each mode is the player's (events, not per step).
 ENTRY_TOPIC = {"rate": "rate_setpoint", "attitude": "attitude_setpoint",

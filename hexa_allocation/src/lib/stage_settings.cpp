@@ -28,7 +28,9 @@ std::vector<SettingField<MotorControllerSettings>> motorControllerFields() {
   std::vector<SettingField<S>> f;
   f.push_back(custom<S>(
       "mode", [](const S& s) -> SettingValue { return toString(s.mode); },
-      [](S& s, const SettingValue& v) { s.mode = motorControlModeFromString(std::get<std::string>(v)); },
+      [](S& s, const SettingValue& v) {
+        s.mode = motorControlModeFromString(std::get<std::string>(v));
+      },
       {toString(MotorControlMode::kClosedLoopPid), toString(MotorControlMode::kOpenLoop)}));
   f.push_back(number<S>("kp", [](S& s) -> double& { return s.gains.kp; }));
   f.push_back(number<S>("ki", [](S& s) -> double& { return s.gains.ki; }));

@@ -109,7 +109,6 @@ class AllocationNodelet : public nodelet::Nodelet {
     // two lockstep timeouts when the rate stage is resynchronising in the same republish.
     const hexa_msgs::Stamp stamp{msg->header.stamp.sec, msg->header.stamp.nsec};
     if (last_speeds_ && msg->step == last_speeds_->step && stamp == last_demand_stamp_) {
-      ++resent_answers_;
       status_pub_.publish(last_status_);
       speeds_pub_.publish(last_speeds_);
       return;
@@ -160,7 +159,6 @@ class AllocationNodelet : public nodelet::Nodelet {
     status->condition_number = r.condition_number;
     status->rejected_inputs = rejected_inputs_;
     status->out_of_sequence_demands = out_of_sequence_;
-    status->resent_answers = resent_answers_;
     // The status first: in one manager the rate stage's queue then holds allocation_status k
     // before state k+1 can exist (the plant needs motor_cmd k, which needs rotor_speed_cmd k),
     // so the saturation feedback of step k is always in time for step k+1.
@@ -219,8 +217,7 @@ class AllocationNodelet : public nodelet::Nodelet {
   // Safe output: zero demand (all healthy rotors at speed_min) until a valid demand arrives.
   Eigen::Vector4d last_valid_demand_ = Eigen::Vector4d::Zero();
   std::uint64_t rejected_inputs_ = 0;
-  std::uint64_t out_of_sequence_ = 0;  // demands neither the next step nor a repeat
-  std::uint64_t resent_answers_ = 0;   // repeated demands answered again
+  std::uint64_t out_of_sequence_ = 0;                  // demands neither the next step nor a repeat
   hexa_msgs::AllocationStatus::ConstPtr last_status_;  // the cached answer of the last step
   hexa_msgs::RotorSpeeds::ConstPtr last_speeds_;
 

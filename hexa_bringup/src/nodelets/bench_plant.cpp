@@ -26,7 +26,8 @@ class BenchPlant : public nodelet::Nodelet {
     rotors_ = pnh.param("rotors", 6);
     dt_ = pnh.param("dt", 0.001);
     publish_clock_ = pnh.param("publish_clock", false);
-    clock_throttle_ = hexa_model::ClockThrottle(pnh.param("clock_rate", hexa_model::kDefaultClockRate));
+    clock_throttle_ =
+        hexa_model::ClockThrottle(pnh.param("clock_rate", hexa_model::kDefaultClockRate));
     max_steps_ = static_cast<std::uint64_t>(std::max(0, pnh.param("max_steps", 0)));
     const double timeout = pnh.param("lockstep_timeout", 0.5);
     state_pub_ = nh.advertise<hexa_msgs::PlantState>(hexa_msgs::topics::kState, 10);

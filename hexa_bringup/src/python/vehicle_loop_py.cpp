@@ -138,9 +138,7 @@ py::dict toDict(const hexa_sim::StepRecord& r, const std::string& body_frame) {
     put(d, "rotor_efficiency", a.rotor_efficiency);
     d["condition_number"] = a.condition_number;
     d["rejected_inputs"] = a.rejected_inputs;
-    // The loop hands each step's demand over once: nothing out of sequence, nothing re-sent.
-    d["out_of_sequence_demands"] = std::uint64_t{0};
-    d["resent_answers"] = std::uint64_t{0};
+    d["out_of_sequence_demands"] = std::uint64_t{0};  // the loop hands over each step's demand once
     topics["allocation_status"] = d;
     py::dict s;
     header(s, r.stamp, body_frame);

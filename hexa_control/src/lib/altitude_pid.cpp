@@ -21,7 +21,8 @@ void checkAltitudeModel(const AltitudeModel& model, const char* who) {
   };
   check(finitePositive(model.mass), "mass must be finite and > 0");
   check(finitePositive(model.gravity), "gravity must be finite and > 0");
-  check(finiteNonNegative(model.motor_time_constant), "motor_time_constant must be finite and >= 0");
+  check(finiteNonNegative(model.motor_time_constant),
+        "motor_time_constant must be finite and >= 0");
   check(finiteNonNegative(model.vertical_drag), "vertical_drag must be finite and >= 0");
 }
 

@@ -34,7 +34,7 @@ struct PlantSetup {
   int odom_decimation = 10;
   bool publish_clock = true;
   double clock_rate = kDefaultClockRate;  // Hz wall, at most (0 = every step; ClockThrottle)
-  double status_rate = 1.0;    // Hz, wall
+  double status_rate = 1.0;               // Hz, wall
   bool apply_rotor_faults = true;
   std::string world_frame;
   std::string body_frame;  // with ~tf_prefix

@@ -324,8 +324,7 @@ struct VehicleLoop::Chain {
     cmd.append = m.append;
     for (std::size_t i = 0; ok && i < m.points.size(); ++i) {
       const Eigen::Vector3d& p = m.points[i].position;
-      if (p.allFinite() && !hc::checkPositionBounds(p, limits.positionBounds()).empty())
-        ok = false;
+      if (p.allFinite() && !hc::checkPositionBounds(p, limits.positionBounds()).empty()) ok = false;
       cmd.knots.push_back({m.time_from_start[i].toSec(), m.points[i]});
     }
     if (!ok || !position->setTrajectory(cmd, in).empty()) {

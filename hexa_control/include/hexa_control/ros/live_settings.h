@@ -6,9 +6,10 @@
 //     numbers refused) is built on the nodelet's private handle with its own recursive mutex; it
 //     reads every field from the parameter server at start (what launch files set), clamps it to
 //     the .cfg bounds and calls back at once.
-//   - The callback decodes the Config through the stage's table (hexa_model/ros/config_codec.h), lets the stage
-//     complete it (`resolve`: airframe-dependent values) and check it (`validate`: throws). A
-//     refused set leaves the previous one in force and `dynparam get` shows that one.
+//   - The callback decodes the Config through the stage's table (hexa_model/ros/config_codec.h),
+//     lets the stage complete it (`resolve`: airframe-dependent values) and check it
+//     (`validate`: throws). A refused set leaves the previous one in force and `dynparam get`
+//     shows that one.
 //   - An accepted set waits in pending() (guarded by the stage's compute mutex) until the next
 //     step applies it, so a step never sees half a set.
 #pragma once
