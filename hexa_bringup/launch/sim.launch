@@ -50,6 +50,7 @@
   <arg name="lockstep_timeout" default=""/>
   <arg name="rate" default="1000"/>
   <arg name="one_manager" default="true"/>
+  <arg name="manager_threads" default="1"/>
   <!-- tools -->
   <arg name="rviz" default="false"/>
   <arg name="markers" default="$(arg rviz)"/>
@@ -96,6 +97,7 @@
     <arg name="lockstep_timeout" value="$(arg lockstep_timeout)"/>
     <arg name="rate" value="$(arg rate)"/>
     <arg name="one_manager" value="$(arg one_manager)"/>
+    <arg name="manager_threads" value="$(arg manager_threads)"/>
     <arg name="tf_prefix" value=""/>
     <arg name="publish_clock" value="true"/>
     <arg name="markers" value="$(arg markers)"/>

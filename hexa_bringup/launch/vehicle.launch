@@ -18,6 +18,11 @@
   <arg name="lockstep_timeout" default=""/>
   <arg name="rate" default="1000"/>
   <arg name="one_manager" default="true"/>
+  <!-- Worker threads of the manager: 1 hands each callback to the one worker without the
+       contention of two (benchmark_graph: 97 % of the bare relays against 86 % with nodelet's
+       default of one per core on this 2-core machine). The lockstep chain is sequential, so
+       nothing is lost. Per stage (one_manager:=false) the thread count changed nothing. -->
+  <arg name="manager_threads" default="1"/>
   <arg name="motor_input" default="throttle"/>
   <!-- Closed-loop motor speed control (lecture 11 section 5), following the motor model's response
        to the command; open_loop: sigma = (omega - omega_b) / C_R (hexa_allocation/README.md). -->
@@ -86,7 +91,9 @@
          stage's private parameter that its dynamic_reconfigure server starts from. -->
     <rosparam if="$(eval settings != '')" command="load" file="$(arg settings)"/>
     <node if="$(arg one_manager)" pkg="nodelet" type="nodelet" name="manager" args="manager"
-          output="screen" required="true"/>
+          output="screen" required="true">
+      <param name="num_worker_threads" value="$(arg manager_threads)"/>
+    </node>
 
     <node if="$(eval mode == 'position')" pkg="nodelet" type="nodelet" name="position"
           output="screen" required="true" args="$(arg _cmd) hexa_control/Position $(arg _manager)">
