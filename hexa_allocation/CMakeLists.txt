@@ -35,9 +35,9 @@ add_library(${PROJECT_NAME}
   src/lib/control_allocator.cpp
   src/lib/effectiveness.cpp
   src/lib/motor_controller.cpp
-  src/lib/stage_settings.cpp
   src/lib/prioritized_allocator.cpp
   src/lib/small_lp.cpp
+  src/lib/stage_settings.cpp
 )
 target_link_libraries(${PROJECT_NAME} ${hexa_model_LIBRARIES})
 

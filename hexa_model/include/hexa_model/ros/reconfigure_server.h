@@ -7,7 +7,8 @@
 // differs in one rule: a request with a non-finite double is refused whole. The previous values
 // stay in force, the response and `parameter_updates` carry them, and the refusal is logged
 // with the field's name and counted (refused()). Start-up parameters are checked the same way
-// and a non-finite one throws std::invalid_argument (the node must not start on it).
+// and a non-finite one throws std::invalid_argument (the node must not start on it); one outside
+// the cfg bounds is clamped, as dynamic_reconfigure does, with a warning naming it.
 #pragma once
 
 #include <cmath>
@@ -54,6 +55,16 @@ class ReconfigureServer {
       throw std::invalid_argument(why);
     }
     initial.__clamp__();
+    // A start-up value outside the cfg bounds is used clamped, as dynamic_reconfigure does;
+    // say so, with the parameter's name, rather than change it silently.
+    dynamic_reconfigure::Config clamped;
+    initial.__toMessage__(clamped);
+    for (std::size_t i = 0; i < raw.doubles.size() && i < clamped.doubles.size(); ++i) {
+      if (raw.doubles[i].value != clamped.doubles[i].value)
+        ROS_WARN("%s: parameter %s = %g is outside its bounds (cfg): using %g", who_.c_str(),
+                 nh_.resolveName(raw.doubles[i].name).c_str(), raw.doubles[i].value,
+                 clamped.doubles[i].value);
+    }
     descriptions_ = nh_.advertise<dynamic_reconfigure::ConfigDescription>("parameter_descriptions",
                                                                           1, /*latch=*/true);
     descriptions_.publish(describe());
