@@ -105,7 +105,14 @@ struct SpeedCommandCheck {
   SpeedCommandVerdict verdict = SpeedCommandVerdict::kAccepted;
   Eigen::VectorXd speeds;  // rad/s, what the controller is given
 };
-SpeedCommandCheck checkSpeedCommand(const std::vector<double>& speeds, int rotors, double speed_max,
-                                    const Eigen::VectorXd& last_valid);
+SpeedCommandCheck checkSpeedCommand(const Eigen::Ref<const Eigen::VectorXd>& speeds, int rotors,
+                                    double speed_max, const Eigen::VectorXd& last_valid);
+// The same for a message's array (mapped, not copied).
+inline SpeedCommandCheck checkSpeedCommand(const std::vector<double>& speeds, int rotors,
+                                           double speed_max, const Eigen::VectorXd& last_valid) {
+  return checkSpeedCommand(
+      Eigen::Map<const Eigen::VectorXd>(speeds.data(), static_cast<Eigen::Index>(speeds.size())),
+      rotors, speed_max, last_valid);
+}
 
 }  // namespace hexa_allocation

@@ -179,17 +179,15 @@ Eigen::VectorXd MotorSpeedController::throttle(const Eigen::VectorXd& speed_cmd,
   return sigma;
 }
 
-SpeedCommandCheck checkSpeedCommand(const std::vector<double>& speeds, int rotors, double speed_max,
-                                    const Eigen::VectorXd& last_valid) {
+SpeedCommandCheck checkSpeedCommand(const Eigen::Ref<const Eigen::VectorXd>& speeds, int rotors,
+                                    double speed_max, const Eigen::VectorXd& last_valid) {
   SpeedCommandCheck out;
-  const bool finite =
-      std::all_of(speeds.begin(), speeds.end(), [](double v) { return std::isfinite(v); });
-  if (static_cast<int>(speeds.size()) != rotors || !finite) {
+  if (speeds.size() != rotors || !speeds.allFinite()) {
     out.verdict = SpeedCommandVerdict::kRefused;
     out.speeds = last_valid;
     return out;
   }
-  out.speeds = Eigen::Map<const Eigen::VectorXd>(speeds.data(), rotors);
+  out.speeds = speeds;
   for (int i = 0; i < rotors; ++i) {
     const double c = std::clamp(out.speeds(i), 0.0, speed_max);
     if (c != out.speeds(i)) out.verdict = SpeedCommandVerdict::kClamped;

@@ -764,10 +764,9 @@ void VehicleLoop::computeStep() {
   Eigen::VectorXd command = r.rotor_speed_cmd;
   if (c.motor) {
     const int n = config_.vehicle.numRotors();
-    const std::vector<double> requested(r.rotor_speed_cmd.data(),
-                                        r.rotor_speed_cmd.data() + r.rotor_speed_cmd.size());
     const Eigen::VectorXd speed_cmd =
-        ha::checkSpeedCommand(requested, n, config_.vehicle.motor.speed_max, c.last_valid_speeds)
+        ha::checkSpeedCommand(r.rotor_speed_cmd, n, config_.vehicle.motor.speed_max,
+                              c.last_valid_speeds)
             .speeds;
     c.last_valid_speeds = speed_cmd;
     double dt = 0.0;  // the time the previous throttle was applied
