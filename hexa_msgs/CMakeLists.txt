@@ -37,8 +37,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 if(CATKIN_ENABLE_TESTING)
   include_directories(include)
   include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
-  catkin_add_gtest(test_${PROJECT_NAME} test/test_conversions.cpp test/test_step_pairing.cpp
-    test/test_lockstep.cpp)
+  catkin_add_gtest(test_${PROJECT_NAME} test/test_conversions.cpp test/test_lockstep.cpp)
   target_link_libraries(test_${PROJECT_NAME} gtest_main)
   add_dependencies(test_${PROJECT_NAME} ${PROJECT_NAME}_generate_messages_cpp)
 endif()

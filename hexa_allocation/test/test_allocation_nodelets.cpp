@@ -1,6 +1,6 @@
 // rostest: hexa_allocation/Allocation and hexa_allocation/MotorController in one manager.
-// The test plays the plant (state) and the rate controller (torque_thrust) and checks the
-// lockstep answers and the handling of bad input.
+// The test plays the rate controller (torque_thrust, carrying the state it answers, as the rate
+// stage sends it) and checks the lockstep answers and the handling of bad input.
 #include <cmath>
 #include <limits>
 #include <map>
@@ -33,7 +33,6 @@ class Harness {
  public:
   Harness() {
     ros::NodeHandle nh;  // namespace /hexa (the test node runs in the group)
-    state_pub_ = nh.advertise<hexa_msgs::PlantState>("state", 100);
     demand_pub_ = nh.advertise<hexa_msgs::TorqueThrust>("torque_thrust", 100);
     fault_pub_ = nh.advertise<hexa_msgs::RotorFault>("rotor_fault", 10);
     speeds_pub_ = nh.advertise<hexa_msgs::RotorSpeeds>("rotor_speed_cmd", 100);
@@ -46,7 +45,7 @@ class Harness {
   bool waitForGraph(double timeout) {
     const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
     while (ros::WallTime::now() < end) {
-      bool ok = state_pub_.getNumSubscribers() > 0 && demand_pub_.getNumSubscribers() > 0 &&
+      bool ok = demand_pub_.getNumSubscribers() > 0 &&
                 fault_pub_.getNumSubscribers() > 0 && speeds_pub_.getNumSubscribers() > 0;
       for (auto& s : subs_) ok = ok && s.getNumPublishers() > 0;
       // rotor_speed_cmd has two publishers (the allocation and this test).
@@ -59,22 +58,23 @@ class Harness {
 
   static ros::Time stampOf(std::uint64_t step) { return ros::Time(100.0 + step * kDt); }
 
-  // The first state of a test that does not follow the previous test's last step: the lockstep
-  // stages refuse a state that jumps ahead until the plant republishes it (its lockstep timeout),
-  // as a plant restarted at another step would; here the republish is sent at once.
-  void restartAt(std::uint64_t step) {
-    publishState(step);
-    publishState(step);
+  // The state of `step` that the demands carry (the plant's, passed on by the rate stage).
+  static hexa_msgs::PlantState stateOf(std::uint64_t step, ros::Time stamp = ros::Time()) {
+    hexa_msgs::PlantState s;
+    s.header.stamp = stamp.isZero() ? stampOf(step) : stamp;
+    s.header.frame_id = "world";
+    s.step = step;
+    s.orientation.w = 1.0;
+    s.rotor_speeds.assign(kRotors, 3795.0);
+    return s;
   }
 
-  void publishState(std::uint64_t step) {
-    auto s = boost::make_shared<hexa_msgs::PlantState>();
-    s->header.stamp = stampOf(step);
-    s->header.frame_id = "world";
-    s->step = step;
-    s->orientation.w = 1.0;
-    s->rotor_speeds.assign(kRotors, 3795.0);
-    state_pub_.publish(s);
+  // The first demand of a test that does not follow the previous test's last step: the motor
+  // controller refuses a state that jumps ahead until it sees it twice (the plant's republish,
+  // which the stages above answer again); here the repeat is sent at once.
+  void restartWith(std::uint64_t step, double thrust, double tx, double ty, double tz) {
+    publishDemand(step, thrust, tx, ty, tz);
+    publishDemand(step, thrust, tx, ty, tz);
   }
 
   // `stamp`: the step's own by default (a forged step's stamp must be given).
@@ -88,6 +88,7 @@ class Harness {
     d->torque.x = tx;
     d->torque.y = ty;
     d->torque.z = tz;
+    d->state = stateOf(step, d->header.stamp);
     demand_pub_.publish(d);
   }
 
@@ -97,6 +98,7 @@ class Harness {
     m->header.frame_id = "test";  // lets onSpeeds tell this test's messages apart
     m->step = step;
     m->speeds = speeds;
+    m->state = stateOf(step);
     speeds_pub_.publish(m);
   }
 
@@ -147,7 +149,7 @@ class Harness {
     motor_status_ = m;
   }
 
-  ros::Publisher state_pub_, demand_pub_, fault_pub_, speeds_pub_;
+  ros::Publisher demand_pub_, fault_pub_, speeds_pub_;
   std::vector<ros::Subscriber> subs_;
 };
 
@@ -185,10 +187,7 @@ TEST_F(AllocationNodelets, AnswersEveryStepExactlyOnce) {
   ASSERT_TRUE(h.waitForGraph(20.0)) << "nodelets did not come up";
   const std::uint64_t first = 1, last = 200;
   for (std::uint64_t k = first; k <= last; ++k) {
-    // Alternate the order of the two inputs of the motor controller.
-    if (k % 2 == 0) h.publishState(k);
     h.publishDemand(k, kHover, 0.1 * std::sin(0.1 * k), -0.05, 0.02);
-    if (k % 2 == 1) h.publishState(k);
     ASSERT_TRUE(h.waitForStep(k, true)) << "no answer to step " << k;
   }
   ros::WallDuration(0.5).sleep();  // late duplicates would show up here
@@ -200,6 +199,11 @@ TEST_F(AllocationNodelets, AnswersEveryStepExactlyOnce) {
     const auto& s = *h.speeds_[k].front();
     EXPECT_EQ(s.header.stamp, Harness::stampOf(k));
     EXPECT_EQ(h.motor_[k].front()->header.stamp, Harness::stampOf(k));
+    // The lockstep path: the command carries the demand's state on to the motor controller, and
+    // the allocation's saturation flags on to the plant.
+    EXPECT_EQ(s.state, Harness::stateOf(k));
+    EXPECT_EQ(s.allocation_saturated, h.status_[k].front()->axis_saturated);
+    EXPECT_EQ(h.motor_[k].front()->allocation_saturated, s.allocation_saturated);
     ASSERT_EQ(s.speeds.size(), static_cast<std::size_t>(kRotors));
     for (double w : s.speeds) {
       EXPECT_GE(w, kSpeedMin);
@@ -219,8 +223,7 @@ TEST_F(AllocationNodelets, BadDemandsNeverReachTheMotors) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   std::uint64_t k = 300;
-  h.restartAt(k);
-  h.publishDemand(k, kHover, 0.2, 0.0, 0.0);  // last valid demand
+  h.restartWith(k, kHover, 0.2, 0.0, 0.0);  // last valid demand
   ASSERT_TRUE(h.waitForStep(k, true));
   std::vector<double> valid;
   {
@@ -235,7 +238,6 @@ TEST_F(AllocationNodelets, BadDemandsNeverReachTheMotors) {
                                 {-1e6, 0, 0, 0}};
   for (const Bad& b : bad) {
     ++k;
-    h.publishState(k);
     h.publishDemand(k, b.thrust, b.tx, b.ty, b.tz);
     ASSERT_TRUE(h.waitForStep(k, true)) << "no answer to bad step " << k;
   }
@@ -266,19 +268,14 @@ TEST_F(AllocationNodelets, BadSpeedCommandsAreReplacedNotForwarded) {
   std::uint64_t k = 400;
   for (const auto& speeds : bad) {
     ++k;
-    if (k == 401) {
-      h.restartAt(k);
-    } else {
-      h.publishState(k);
-    }
-    auto m = speeds;
-    h.publishSpeeds(k, m);
+    h.publishSpeeds(k, speeds);
+    if (k == 401) h.publishSpeeds(k, speeds);  // the repeat a restart needs (restartWith)
     ASSERT_TRUE(h.waitForStep(k, false)) << "no motor_cmd for step " << k;
   }
   {
     std::lock_guard<std::mutex> lock(h.mutex_);
     for (std::uint64_t j = 401; j <= k; ++j) {
-      ASSERT_EQ(h.motor_[j].size(), 1u);
+      ASSERT_EQ(h.motor_[j].size(), 1u);  // 401: the first copy jumped ahead, the repeat computed
       expectSaneThrottle(*h.motor_[j].front());
     }
   }
@@ -302,9 +299,8 @@ TEST_F(AllocationNodelets, RotorFaultFromTopic) {
   h.publishFault(9, 0.5);  // refused: no rotor 9
   ros::WallDuration(0.5).sleep();
   const std::uint64_t k = 500;
-  h.restartAt(k);
   // Zero roll torque: rotor 2 (opposite the failed one) would have to stop for zero yaw.
-  h.publishDemand(k, kHover, 0.0, -0.2, 0.0);
+  h.restartWith(k, kHover, 0.0, -0.2, 0.0);
   ASSERT_TRUE(h.waitForStep(k, true));
   std::lock_guard<std::mutex> lock(h.mutex_);
   const auto& s = h.speeds_[k].front()->speeds;
@@ -351,8 +347,7 @@ TEST_F(AllocationNodelets, ReconfigureShowsWhatIsInForce) {
 
   Harness& h = *harness_;
   const std::uint64_t k = 600;
-  h.restartAt(k);
-  h.publishDemand(k, kHover, 0.0, 0.0, 0.0);
+  h.restartWith(k, kHover, 0.0, 0.0, 0.0);
   ASSERT_TRUE(h.waitForStep(k, true));
   std::lock_guard<std::mutex> lock(h.mutex_);
   EXPECT_EQ(h.status_[k].front()->strategy, "pseudo_inverse");
@@ -373,11 +368,7 @@ TEST_F(AllocationNodelets, ReconfigureShowsWhatIsInForce) {
 TEST_F(AllocationNodelets, OpenLoopModeStillAnswersEveryStep) {
   Harness& h = *harness_;
   for (std::uint64_t k = 700; k < 750; ++k) {
-    if (k == 700) {
-      h.restartAt(k);
-    } else {
-      h.publishState(k);
-    }
+    if (k == 700) h.publishDemand(k, kHover, 0.0, 0.0, 0.0);  // the restart's repeat
     h.publishDemand(k, kHover, 0.0, 0.0, 0.0);
     ASSERT_TRUE(h.waitForStep(k, true));
   }
@@ -396,12 +387,11 @@ TEST_F(AllocationNodelets, OpenLoopModeStillAnswersEveryStep) {
 
 // A repeat of the last demand (the rate stage's re-send) gets the cached answer, and a rotor fault
 // that arrived meanwhile waits for the next step; demands out of sequence (forged, stale) are
-// answered with their own step and counted, and the motor controller's pairing drops them.
+// answered with their own step and counted, and the motor controller's state guard drops them.
 TEST_F(AllocationNodelets, RepeatsGetTheCachedAnswerOutOfSequenceDemandsAreCounted) {
   Harness& h = *harness_;
   const std::uint64_t k = 800;
-  h.restartAt(k);
-  h.publishDemand(k, kHover, 0.1, 0.0, 0.0);
+  h.restartWith(k, kHover, 0.1, 0.0, 0.0);  // computed, then answered from the cache
   ASSERT_TRUE(h.waitForStep(k, true));
   hexa_msgs::AllocationStatus first;
   std::vector<double> first_speeds;
@@ -418,15 +408,14 @@ TEST_F(AllocationNodelets, RepeatsGetTheCachedAnswerOutOfSequenceDemandsAreCount
     std::lock_guard<std::mutex> lock(h.mutex_);
     return std::make_pair(h.speeds_[step].size(), h.status_[step].size());
   };
-  const auto two = std::make_pair(std::size_t{2}, std::size_t{2});
+  const auto three = std::make_pair(std::size_t{3}, std::size_t{3});
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(5.0);
-  while (answers(k) != two && ros::WallTime::now() < end) ros::WallDuration(0.001).sleep();
-  ASSERT_EQ(answers(k), two) << "no re-sent answer";
+  while (answers(k) != three && ros::WallTime::now() < end) ros::WallDuration(0.001).sleep();
+  ASSERT_EQ(answers(k), three) << "no re-sent answer";
   // Out of sequence: a forged step and an old one, answered with their step.
   const std::uint64_t forged = std::numeric_limits<std::uint64_t>::max();
   h.publishDemand(forged, kHover, 5.0, 0.0, 0.0, Harness::stampOf(k + 1));
   h.publishDemand(k - 1, kHover, 0.0, 0.0, 0.0);
-  h.publishState(k + 1);
   h.publishDemand(k + 1, kHover, 0.1, 0.0, 0.0);
   ASSERT_TRUE(h.waitForStep(k + 1, true));
   ros::WallDuration(0.3).sleep();  // late answers would show up here
@@ -443,8 +432,9 @@ TEST_F(AllocationNodelets, RepeatsGetTheCachedAnswerOutOfSequenceDemandsAreCount
   EXPECT_EQ(st.out_of_sequence_demands, first.out_of_sequence_demands + 3);
   EXPECT_EQ(st.rotor_efficiency[2], 0.5);  // the fault, at the next computed step
   EXPECT_DOUBLE_EQ(st.demanded_torque.x, 0.1);
-  // The motor controller answered each real step once and no forged one.
-  EXPECT_EQ(h.motor_[k].size(), 1u);
+  // The motor controller computed each real step once (k: computed at the restart's repeat,
+  // answered from its cache at the re-send) and answered no forged one.
+  EXPECT_EQ(h.motor_[k].size(), 2u);
   EXPECT_EQ(h.motor_[k + 1].size(), 1u);
   EXPECT_EQ(h.motor_.count(forged), 0u);
 }

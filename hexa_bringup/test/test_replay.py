@@ -5,7 +5,7 @@
    torque_thrust answer to every state (level-holding PD plus a known excitation, computed here
    so no controller package is needed) for N steps.
 2. Unloads the recorder (closes the bag) and checks one message per step on every chain topic.
-3. `replay` feeds state + torque_thrust into /replay: rotor_speed_cmd, motor_cmd and
+3. `replay` feeds state + torque_thrust (which carries the state) into /replay: rotor_speed_cmd, motor_cmd and
    allocation_status must be reproduced exactly; into /replay_lecture_pid (another motor
    controller) it must report differences on motor_cmd (the comparison can fail).
 """
@@ -28,7 +28,8 @@ SCRIPTS = os.path.join(HERE, "..", "scripts")
 
 
 class TorqueSource:
-    """Answers state k with torque_thrust k (same step and stamp). A republished state gets the
+    """Answers state k with torque_thrust k (same step and stamp, carrying state k as the rate
+    stage does: the motor controller computes with it). A republished state gets the
     same answer again, as the real stages do: the first answer may have been published before
     the allocation's subscription was connected (rospy drops it), and the plant republishes."""
 
@@ -54,6 +55,7 @@ class TorqueSource:
         m.torque.x = -3.0 * s.euler.x - 0.8 * s.angular_velocity.x + 0.4 * math.sin(7 * t)
         m.torque.y = -3.0 * s.euler.y - 0.8 * s.angular_velocity.y + 0.3 * math.cos(5 * t)
         m.torque.z = -1.0 * s.angular_velocity.z + 0.5 * math.sin(3 * t)
+        m.state = s
         self.answered = s.step
         self.last_answer = m
         self.pub.publish(m)

@@ -12,3 +12,4 @@ geometry_msgs/Vector3 euler_rate     # rad/s, optional feed-forward of the Euler
 uint8 thrust_mode                    # THRUST_FROM_ALTITUDE or THRUST_DIRECT
 float64 altitude                     # m, desired z in world ENU (THRUST_FROM_ALTITUDE)
 float64 thrust                       # N, total thrust demand along body z (THRUST_DIRECT)
+PlantState state                     # streamed (from the position stage): the state this setpoint answers, which the attitude stage computes with; empty from a user

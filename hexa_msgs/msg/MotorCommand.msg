@@ -2,3 +2,4 @@
 Header header
 uint64 step                          # step of the state this command answers (lockstep key)
 float64[] throttle                   # dimensionless, in [0, 1]
+bool[4] allocation_saturated         # AllocationStatus.axis_saturated of this step, passed on to the plant, which echoes it in the next state

@@ -14,3 +14,4 @@ geometry_msgs/Vector3 angular_velocity  # rad/s, body frame (P, Q, R)
 float64[] rotor_speeds                  # rad/s, actual rotor speeds (always >= 0), paper rotor numbering (index 0 = rotor 1)
 float64[] throttle                      # [0, 1], throttle currently applied to each motor (empty when motors are bypassed)
 bool on_ground                          # true while the ground contact at z = 0 holds the vehicle
+bool[4] allocation_saturated            # AllocationStatus.axis_saturated (AXIS_* indices) carried by the command this state was integrated with (step - 1; all false at step 0): the rate stage's saturation feedback, on the lockstep path

@@ -9,3 +9,4 @@ geometry_msgs/Vector3 body_rate      # rad/s, desired body rates P, Q, R (body F
 uint8 thrust_mode                    # THRUST_FROM_ALTITUDE (default: the altitude loop holds `altitude`) or THRUST_DIRECT
 float64 thrust                       # N, total thrust along body z (THRUST_DIRECT)
 float64 altitude                     # m, desired z in world ENU (THRUST_FROM_ALTITUDE)
+PlantState state                     # streamed (from the attitude stage): the state this setpoint answers, which the rate stage computes with (no pairing with `state`); empty from a user

@@ -263,56 +263,6 @@ TEST(SetpointTiming, LateOnlyWhenFirstUsedAfterItsStamp) {
   EXPECT_EQ(t.late(), 1u);
 }
 
-TEST(FeedbackGate, StepWaitsForTheStatusOfTheStepBeforeInEitherOrder) {
-  hexa_msgs::FeedbackGate<int> g;
-  // Status k-1 first: step k goes at once, with it.
-  EXPECT_FALSE(g.onFeedback(9));
-  auto r = g.offer(10, /*follows=*/true, 100);
-  ASSERT_TRUE(r);
-  EXPECT_TRUE(r->with_feedback);
-  EXPECT_EQ(r->inputs, 100);
-  // Step first: it waits, and the status releases it.
-  EXPECT_FALSE(g.offer(11, true, 101));
-  EXPECT_EQ(g.waitingStep(), std::optional<std::uint64_t>(11));
-  EXPECT_FALSE(g.onFeedback(5));  // another step's status does not
-  r = g.onFeedback(10);
-  ASSERT_TRUE(r);
-  EXPECT_TRUE(r->with_feedback);
-  EXPECT_EQ(r->inputs, 101);
-  EXPECT_FALSE(g.waitingStep());
-}
-
-TEST(FeedbackGate, RepublishOrALaterStateReleasesWithoutFeedback) {
-  hexa_msgs::FeedbackGate<int> g;
-  EXPECT_FALSE(g.offer(20, true, 1));
-  EXPECT_FALSE(g.onState(19));
-  auto r = g.onState(20);  // the plant republished state 20: it gave up waiting
-  ASSERT_TRUE(r);
-  EXPECT_FALSE(r->with_feedback);
-  EXPECT_FALSE(g.offer(21, true, 2));
-  r = g.onState(25);  // moved on
-  ASSERT_TRUE(r);
-  EXPECT_EQ(r->inputs, 2);
-  EXPECT_FALSE(r->with_feedback);
-}
-
-TEST(FeedbackGate, OnlyTheStepAfterTheLastComputedWaitsAndOnlyInLockstep) {
-  hexa_msgs::FeedbackGate<int> g;
-  auto r = g.offer(0, /*follows=*/false, 7);  // the first step: no status k-1 is coming
-  ASSERT_TRUE(r);
-  EXPECT_FALSE(r->with_feedback);
-  hexa_msgs::FeedbackGate<int> free_running(/*wait=*/false);
-  r = free_running.offer(5, true, 8);
-  ASSERT_TRUE(r);
-  EXPECT_FALSE(r->with_feedback);
-  EXPECT_FALSE(free_running.onFeedback(4));
-  EXPECT_TRUE(free_running.hasFeedback());
-  // A resync voids the waiting step.
-  EXPECT_FALSE(g.offer(1, true, 9));
-  g.reset();
-  EXPECT_FALSE(g.onFeedback(0));
-}
-
 TEST(TimedInputs, AnInputWaitsForTheStepItsStampNames) {
   hexa_msgs::TimedInputs<int> q;
   EXPECT_TRUE(q.push(at(500), 1, at(498)));  // sent while the plant holds at 498

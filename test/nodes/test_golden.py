@@ -35,8 +35,8 @@ class GoldenBag(unittest.TestCase):
         if record:
             golden.trim(bag, reference, last_step)
             rospy.logwarn("golden bag re-recorded: %s (steps 0..%d)", reference, last_step)
-        run = golden.read(bag, last_step)
         expected = golden.read(reference, last_step)
+        run = golden.read(bag, last_step, golden.classes_of(reference))
         for topic in ("state", "torque_thrust", "motor_cmd"):
             self.assertEqual(len(expected.get(topic, {})), last_step + 1,
                              "golden bag %s lacks %s steps" % (reference, topic))
@@ -44,6 +44,8 @@ class GoldenBag(unittest.TestCase):
         rospy.loginfo("golden %s: %d topics, steps 0..%d compared, %d differences", os.path.basename(reference),
                       len(expected), last_step, len(problems))
         self.assertFalse(problems, "run differs from %s:\n  %s" % (reference, "\n  ".join(problems)))
+        protocol = golden.protocol_problems(bag, last_step)
+        self.assertFalse(protocol, "run's lockstep fields:\n  %s" % "\n  ".join(protocol))
 
 
 if __name__ == "__main__":

@@ -61,6 +61,7 @@ class Injector:
         m = schedule(s.step)
         m.header = s.header
         m.step = s.step
+        m.state = s  # a streamed setpoint carries the state it answers (as the position stage's)
         self.pub.publish(m)
         with self.lock:
             self.max_step = max(self.max_step, s.step)

@@ -103,14 +103,14 @@ class AllocationNodelet : public nodelet::Nodelet {
     // repeat of the last computed demand gets the cached answer again (identical, nothing
     // recomputed, so a rotor fault that arrived meanwhile waits for step k+1). Any other demand is
     // computed, also one out of sequence (stale, jumping or forged: counted and warned about).
-    // The allocation has no memory to protect, and its answers carry the demand's step, so the
-    // motor controller's step pairing drops those of a wrong step; refusing them instead would
+    // The allocation has no memory to protect, and its answers carry the demand's state, so the
+    // motor controller's state guard drops those of a wrong step; refusing them instead would
     // let a forged demand wedge this stage until it saw a real one twice, which takes the plant
     // two lockstep timeouts when the rate stage is resynchronising in the same republish.
     const hexa_msgs::Stamp stamp{msg->header.stamp.sec, msg->header.stamp.nsec};
     if (last_speeds_ && msg->step == last_speeds_->step && stamp == last_demand_stamp_) {
-      status_pub_.publish(last_status_);
       speeds_pub_.publish(last_speeds_);
+      status_pub_.publish(last_status_);
       return;
     }
     if (last_speeds_ && msg->step != last_speeds_->step + 1) {
@@ -159,16 +159,16 @@ class AllocationNodelet : public nodelet::Nodelet {
     status->condition_number = r.condition_number;
     status->rejected_inputs = rejected_inputs_;
     status->out_of_sequence_demands = out_of_sequence_;
-    // The status first: in one manager the rate stage's queue then holds allocation_status k
-    // before state k+1 can exist (the plant needs motor_cmd k, which needs rotor_speed_cmd k),
-    // so the saturation feedback of step k is always in time for step k+1.
-    status_pub_.publish(status);
-
+    // The command first (the lockstep path); it carries the state on to the motor controller and
+    // the saturation flags on to the plant, which echoes them to the rate stage in state k+1.
     auto speeds = boost::make_shared<hexa_msgs::RotorSpeeds>();
     speeds->header = msg->header;
     speeds->step = msg->step;
     speeds->speeds = hexa_msgs::toStdVector(r.rotor_speeds);
+    speeds->allocation_saturated = status->axis_saturated;
+    speeds->state = msg->state;
     speeds_pub_.publish(speeds);
+    status_pub_.publish(status);
     last_status_ = status;  // the cached answer of this step
     last_speeds_ = speeds;
   }

@@ -1,4 +1,4 @@
-// hexa_allocation/MotorController: rotor_speed_cmd k + state k (paired by step) -> motor_cmd k.
+// hexa_allocation/MotorController: rotor_speed_cmd k (carrying state k) -> motor_cmd k.
 // Thin wrapper around hexa_allocation::MotorSpeedController; answers every step exactly once.
 #include <cmath>
 #include <memory>
@@ -24,7 +24,6 @@
 #include "hexa_msgs/RotorSpeeds.h"
 #include "hexa_msgs/conversions.h"
 #include "hexa_msgs/lockstep.h"
-#include "hexa_msgs/step_pairing.h"
 #include "hexa_msgs/topics.h"
 
 namespace hexa_allocation {
@@ -33,9 +32,6 @@ constexpr const char* kMotorStatusTopic = "motor_status";  // diagnostic_msgs/Di
 
 class MotorControllerNodelet : public nodelet::Nodelet {
  private:
-  using Pairing =
-      hexa_msgs::StepPairing<hexa_msgs::PlantState::ConstPtr, hexa_msgs::RotorSpeeds::ConstPtr>;
-
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
@@ -43,7 +39,6 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     pnh.param("lockstep", lockstep, true);
     guard_ = hexa_msgs::StateGuard(lockstep ? hexa_msgs::StateGuard::Mode::kLockstep
                                             : hexa_msgs::StateGuard::Mode::kFreeRunning);
-    pairing_ = Pairing(kPairingCapacity, guard_.maxStepJump());
     // The server reads the start-up parameters (~mode and the gains) and throws (logged) on a
     // non-finite one; the controller is built from them through the settings table, so an
     // unknown mode or invalid gains fail the load too.
@@ -66,8 +61,6 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     status_pub_ = nh.advertise<diagnostic_msgs::DiagnosticStatus>(kMotorStatusTopic, 1);
     // No Nagle delay on the lockstep path when the stages are separate processes (TCP).
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-    state_sub_ =
-        nh.subscribe(hexa_msgs::topics::kState, 10, &MotorControllerNodelet::onState, this, hints);
     cmd_sub_ = nh.subscribe(hexa_msgs::topics::kRotorSpeedCmd, 10,
                             &MotorControllerNodelet::onSpeedCmd, this, hints);
     status_timer_ =
@@ -95,17 +88,19 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     hexa_model::configFromSettings(in_force, motorControllerSettingsCodec(), config);
   }
 
-  void onState(const hexa_msgs::PlantState::ConstPtr& msg) {
+  void onSpeedCmd(const hexa_msgs::RotorSpeeds::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    // The plant republishes state k when no answer arrived in time (start-up, a lost message):
+    // The command carries the state it answers. The plant republishes state k when no answer
+    // arrived in time (start-up, a lost message), and the stages above re-send their answers:
     // re-send the answer already computed for k (identical, nothing recomputed) instead of
     // dropping the repeat and stalling the lockstep. Stale, jumping or forged states are dropped
     // and counted; a confirmed one resynchronises (hexa_msgs::StateGuard). The stage reads only
     // the rotor speeds, and falls back to open loop when they are unusable, so no field is bad.
+    const hexa_msgs::PlantState& state = msg->state;
     std::string warning;
-    const auto use =
-        guard_.triage(msg->step, hexa_msgs::Stamp{msg->header.stamp.sec, msg->header.stamp.nsec},
-                      "", last_output_ != nullptr, warning);
+    const auto use = guard_.triage(
+        state.step, hexa_msgs::Stamp{state.header.stamp.sec, state.header.stamp.nsec}, "",
+        last_output_ != nullptr, warning);
     if (use == hexa_msgs::StateGuard::Use::kResendAnswer) {
       ++resent_answers_;
       motor_pub_.publish(last_output_);
@@ -113,22 +108,10 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     }
     if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
     if (use == hexa_msgs::StateGuard::Use::kDrop) return;
-    if (use == hexa_msgs::StateGuard::Use::kResync)
-      pairing_.restartAt(msg->step);  // commands of void steps
-    if (auto pair = pairing_.addA(msg)) compute(*pair->first, *pair->second);
-  }
 
-  void onSpeedCmd(const hexa_msgs::RotorSpeeds::ConstPtr& msg) {
-    std::lock_guard<std::mutex> lock(mutex_);
     const int n = params_.numRotors();
     const SpeedCommandCheck check =
         checkSpeedCommand(msg->speeds, n, params_.motor.speed_max, last_valid_speeds_);
-    hexa_msgs::RotorSpeeds::ConstPtr cmd = msg;
-    if (check.verdict != SpeedCommandVerdict::kAccepted) {
-      auto fixed = boost::make_shared<hexa_msgs::RotorSpeeds>(*msg);
-      fixed->speeds = hexa_msgs::toStdVector(check.speeds);
-      cmd = fixed;
-    }
     if (check.verdict == SpeedCommandVerdict::kRefused) {
       // Still answer the step (lockstep), with the last valid command.
       ++rejected_commands_;
@@ -143,15 +126,12 @@ class MotorControllerNodelet : public nodelet::Nodelet {
                             static_cast<unsigned long>(msg->step), params_.motor.speed_max);
     }
     last_valid_speeds_ = check.speeds;
-    if (auto pair = pairing_.addB(cmd)) compute(*pair->first, *pair->second);
+    compute(state, check.speeds, msg->allocation_saturated);
   }
 
-  void compute(const hexa_msgs::PlantState& state, const hexa_msgs::RotorSpeeds& cmd) {
+  void compute(const hexa_msgs::PlantState& state, const Eigen::VectorXd& speed_cmd,
+               const hexa_msgs::RotorSpeeds::_allocation_saturated_type& allocation_saturated) {
     const int n = params_.numRotors();
-    const Eigen::VectorXd speed_cmd = hexa_msgs::toEigen(cmd.speeds);
-    if (guard_.check(state.step, {state.header.stamp.sec, state.header.stamp.nsec}) !=
-        hexa_msgs::StateGuard::Verdict::kFresh)
-      return;  // computed meanwhile
     // dt = time the previous throttle was applied (sim time between computed states); 0 for the
     // first one and after a resync.
     double dt = guard_.accept(state.step, {state.header.stamp.sec, state.header.stamp.nsec});
@@ -183,6 +163,7 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     m->header = state.header;
     m->step = state.step;
     m->throttle = hexa_msgs::toStdVector(throttle);
+    m->allocation_saturated = allocation_saturated;  // to the plant, which echoes it
     last_output_ = m;
     motor_pub_.publish(m);
     ++steps_;
@@ -208,9 +189,8 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     kv("rejected_commands", std::to_string(rejected_commands_));
     kv("clamped_commands", std::to_string(clamped_commands_));
     kv("open_loop_fallbacks", std::to_string(open_loop_fallbacks_));
-    kv("dropped_states", std::to_string(guard_.notUsed() - resent_answers_ + pairing_.droppedA()));
+    kv("dropped_commands", std::to_string(guard_.notUsed() - resent_answers_));
     kv("resyncs", std::to_string(guard_.resyncs()));
-    kv("dropped_commands", std::to_string(pairing_.droppedB()));
     kv("resent_answers", std::to_string(resent_answers_));
     kv("reconfigure_refused", std::to_string(reconfigure_ ? reconfigure_->refused() : 0));
     status_pub_.publish(s);
@@ -221,16 +201,14 @@ class MotorControllerNodelet : public nodelet::Nodelet {
   hexa_model::VehicleParams params_;
   std::mutex mutex_;  // guards everything below
   std::unique_ptr<MotorSpeedController> controller_;
-  static constexpr std::size_t kPairingCapacity = 16;
   hexa_msgs::StateGuard guard_;
-  Pairing pairing_;
   hexa_msgs::MotorCommand::ConstPtr last_output_;  // answer of the last computed step
   std::uint64_t resent_answers_ = 0;               // republished states answered again
   Eigen::VectorXd last_valid_speeds_;
   std::uint64_t steps_ = 0, rejected_commands_ = 0, clamped_commands_ = 0, open_loop_fallbacks_ = 0;
 
   ros::Publisher motor_pub_, status_pub_;
-  ros::Subscriber state_sub_, cmd_sub_;
+  ros::Subscriber cmd_sub_;
   ros::WallTimer status_timer_;
   boost::recursive_mutex reconfigure_mutex_;
   std::shared_ptr<ReconfigureServer> reconfigure_;

@@ -1,10 +1,11 @@
 // hexa_control/Attitude: attitude_setpoint + state -> rate_setpoint (body rates + the thrust of the
-// altitude loop, THRUST_DIRECT, same step and stamp as the state) + attitude_status. Thin wrapper
-// of hexa_control::AttitudeDi / EulerPidAttitude / AltitudePid (README "Nodelets").
+// altitude loop, THRUST_DIRECT, same step and stamp as the state, carrying the state) +
+// attitude_status. Thin wrapper of hexa_control::AttitudeDi / EulerPidAttitude / AltitudePid
+// (README "Nodelets").
 //
 // Triggering:
-//   ~setpoint_stream true and ~lockstep true (below the position stage): attitude_setpoint k and
-//   state k are paired by step (hexa_msgs::StepPairing);
+//   ~setpoint_stream true (below the position stage): each attitude_setpoint computes the state
+//   it carries; the stage does not subscribe to `state`;
 //   otherwise (attitude mode, user setpoints): every fresh state triggers a step with the last
 //   valid setpoint held; until the first one: level attitude, the first state's yaw and
 //   ~initial_altitude (default: the first state's altitude).
@@ -23,7 +24,6 @@
 #include <hexa_msgs/PlantState.h>
 #include <hexa_msgs/RateSetpoint.h>
 #include <hexa_msgs/conversions.h>
-#include <hexa_msgs/step_pairing.h>
 #include <hexa_msgs/topics.h>
 
 #include "hexa_control/AttitudeConfig.h"
@@ -79,8 +79,9 @@ class AttitudeNodelet : public nodelet::Nodelet {
                                                max_total_thrust_, initial);
     }
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-    state_sub_ =
-        nh.subscribe(hexa_msgs::topics::kState, 10, &AttitudeNodelet::onState, this, hints);
+    if (!setpoint_stream_)
+      state_sub_ =
+          nh.subscribe(hexa_msgs::topics::kState, 10, &AttitudeNodelet::onState, this, hints);
     setpoint_sub_ = nh.subscribe(hexa_msgs::topics::kAttitudeSetpoint, 10,
                                  &AttitudeNodelet::onSetpoint, this, hints);
     NODELET_INFO("hexa_control/Attitude: %s, controller %s, %s setpoint, %s", vehicle_.name.c_str(),
@@ -108,8 +109,8 @@ class AttitudeNodelet : public nodelet::Nodelet {
   // ---------------------------------------------------------------- inputs
   void onSetpoint(const SetpointPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (setpoint_stream_ && lockstep_) {
-      if (auto pair = pairing_.addB(msg)) compute(pair->first, pair->second);
+    if (setpoint_stream_) {  // it carries the state it answers
+      step(msg->state, msg.get());
       return;
     }
     if (!nc::queueInput(inputs_, msg, guard_)) ++rejected_setpoints_;  // a flood: oldest dropped
@@ -117,20 +118,20 @@ class AttitudeNodelet : public nodelet::Nodelet {
 
   void onState(const StatePtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
+    step(*msg, nullptr);
+  }
+
+  // The state is computed, answered again from the cache (a republish) or dropped and counted.
+  void step(const hexa_msgs::PlantState& x, const hexa_msgs::AttitudeSetpoint* setpoint) {
     std::string warning;
-    const nc::StateGuard::Use use = nc::triageState(guard_, *msg, /*reads_orientation=*/false,
-                                                    last_output_ != nullptr, warning);
+    const bool have_answer = last_output_ != nullptr;
+    const nc::StateGuard::Use use =
+        setpoint ? nc::triageCarriedState(guard_, x, have_answer, warning)
+                 : nc::triageState(guard_, x, /*reads_orientation=*/false, have_answer, warning);
     if (use == nc::StateGuard::Use::kResendAnswer)
       rate_pub_.publish(last_output_);  // not recomputed
     if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
-    if (use == nc::StateGuard::Use::kResync)
-      pairing_.restartAt(msg->step);  // setpoints of void steps
-    if (!nc::computes(use)) return;
-    if (setpoint_stream_ && lockstep_) {
-      if (auto pair = pairing_.addA(msg)) compute(pair->first, pair->second);
-      return;
-    }
-    compute(msg, nullptr);
+    if (nc::computes(use)) compute(x, setpoint);
   }
 
   void acceptSetpoint(const hexa_msgs::AttitudeSetpoint& sp) {
@@ -148,9 +149,7 @@ class AttitudeNodelet : public nodelet::Nodelet {
   }
 
   // ---------------------------------------------------------------- one step (under mutex_)
-  void compute(const StatePtr& state, const SetpointPtr& setpoint) {
-    const hexa_msgs::PlantState& x = *state;
-    if (!nc::isFresh(guard_, x)) return;
+  void compute(const hexa_msgs::PlantState& x, const hexa_msgs::AttitudeSetpoint* setpoint) {
     if (setpoint) acceptSetpoint(*setpoint);
     nc::takeDueInputs(inputs_, applied_, hexa_msgs::topics::kAttitudeSetpoint, x,
                       [this](const hexa_msgs::AttitudeSetpoint& sp) { acceptSetpoint(sp); });
@@ -191,15 +190,14 @@ class AttitudeNodelet : public nodelet::Nodelet {
     cmd->thrust = y(3);
     // Informative only (THRUST_DIRECT): the altitude command in force, else the measured height.
     cmd->altitude = out.altitude ? held_.altitude : x.position.z;
+    cmd->state = x;  // what the rate stage computes with (lockstep path)
     rate_pub_.publish(cmd);
     last_output_ = cmd;
 
-    // Not used: stale, repeated, jumping or forged states, and streamed setpoints the pairing
-    // dropped (a re-sent answer to a republish, an out-of-order or far-ahead step).
-    auto status = nc::makeStatus(
-        cmd->header, x.step, stage_->active().controller, "attitude", y(3), out.hover_thrust,
-        {rejected_setpoints_, guard_.notUsed() + pairing_.droppedA() + pairing_.droppedB(),
-         timing_.late()});
+    // Not used: stale, repeated, jumping or forged states (carried by a streamed setpoint or not).
+    auto status =
+        nc::makeStatus(cmd->header, x.step, stage_->active().controller, "attitude", y(3),
+                       out.hover_thrust, {rejected_setpoints_, guard_.notUsed(), timing_.late()});
     status->attitude_error = hexa_msgs::toVector3Msg(out.law.euler_error);
     status->rate_command = cmd->body_rate;
     status->rate_error =
@@ -224,7 +222,6 @@ class AttitudeNodelet : public nodelet::Nodelet {
   hexa_model::AppliedInputs applied_;           // and the record of the step they took effect
   hexa_msgs::RateSetpoint::ConstPtr
       last_output_;  // answer of the last computed step (re-sent on a republish)
-  hexa_msgs::StepPairing<StatePtr, SetpointPtr> pairing_;
   hexa_msgs::AttitudeSetpoint held_;
   nc::SetpointTiming timing_;
   bool have_setpoint_ = false;

@@ -147,6 +147,19 @@ inline StateGuard::Use triageState(StateGuard& guard, const hexa_msgs::PlantStat
   return guard.triage(s.step, stampOf(s.header.stamp), bad, have_answer, warning);
 }
 
+// The same for the state a streamed input carries (docs/ARCHITECTURE.md, lockstep protocol). A
+// message without one (a user's setpoint on a streamed stage's topic: all zeros) has no unit
+// quaternion and is dropped and counted with the reason.
+inline StateGuard::Use triageCarriedState(StateGuard& guard, const hexa_msgs::PlantState& s,
+                                          bool have_answer, std::string& warning) {
+  std::string bad = checkState(s);
+  const auto& q = s.orientation;
+  const double norm2 = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
+  if (bad.empty() && !(std::abs(norm2 - 1.0) < 1e-6))
+    bad = "the streamed input carries no state (orientation not a unit quaternion)";
+  return guard.triage(s.step, stampOf(s.header.stamp), bad, have_answer, warning);
+}
+
 // A state the stage computes (fresh, or resynchronising after a wedge: see StateGuard).
 inline bool computes(StateGuard::Use use) {
   return use == StateGuard::Use::kCompute || use == StateGuard::Use::kResync;
@@ -180,10 +193,6 @@ void takeDueInputs(hexa_msgs::TimedInputs<Ptr>& inputs, hexa_model::AppliedInput
     applied.publish(*due.input, topic, x.step, x.header.stamp);
     use(*due.input);
   }
-}
-
-inline bool isFresh(const StateGuard& guard, const hexa_msgs::PlantState& s) {
-  return guard.check(s.step, stampOf(s.header.stamp)) == StateGuard::Verdict::kFresh;
 }
 
 inline double acceptState(StateGuard& guard, const hexa_msgs::PlantState& s) {

@@ -203,6 +203,7 @@ class PositionNodelet : public nodelet::Nodelet {
     cmd->thrust_mode = hexa_msgs::AttitudeSetpoint::THRUST_DIRECT;
     cmd->thrust = out.thrust;
     cmd->altitude = z_ref;  // informative only (THRUST_DIRECT)
+    cmd->state = x;         // what the attitude stage computes with (lockstep path)
     attitude_pub_.publish(cmd);
     last_output_ = cmd;
 

@@ -71,7 +71,7 @@ inline RateStageInput stageInput(const hexa_msgs::RateSetpoint& held,
   return in;
 }
 
-// torque_thrust k: y = (torque in the body frame, total thrust), stamped as state k.
+// torque_thrust k: y = (torque in the body frame, total thrust), stamped as state k and carrying it.
 inline hexa_msgs::TorqueThrust::Ptr torqueThrust(const hexa_msgs::PlantState& x,
                                                  const std::string& body_frame,
                                                  const Eigen::Vector4d& y) {
@@ -81,6 +81,7 @@ inline hexa_msgs::TorqueThrust::Ptr torqueThrust(const hexa_msgs::PlantState& x,
   cmd->step = x.step;
   cmd->torque = hexa_msgs::toVector3Msg(y.head<3>());
   cmd->thrust = y(3);
+  cmd->state = x;  // passed on by the allocation to the motor controller (lockstep path)
   return cmd;
 }
 

@@ -1,16 +1,16 @@
-// hexa_control/Rate: rate_setpoint + state (+ allocation_status of step k-1) -> torque_thrust +
-// rate_status. Thin wrapper of hexa_control::RateDi / RatePid / AltitudePid (docs/ARCHITECTURE.md
+// hexa_control/Rate: rate_setpoint + state -> torque_thrust (carrying the state) + rate_status.
+// Thin wrapper of hexa_control::RateDi / RatePid / RateIndi / AltitudePid (docs/ARCHITECTURE.md
 // lockstep protocol, README "Nodelets").
 //
 // Triggering:
-//   ~setpoint_stream true and ~lockstep true: rate_setpoint k and state k are paired by step;
+//   ~setpoint_stream true (below the attitude stage): each rate_setpoint computes the state it
+//   carries; the stage does not subscribe to `state`;
 //   otherwise every fresh state triggers a step with the last valid setpoint held (rate mode:
 //   the user's `rostopic pub`; until the first one: zero rates, altitude ~initial_altitude or the
 //   first state's height).
-//   ~lockstep && ~use_allocation_feedback: step k waits for allocation_status k-1 (the answer to
-//   this stage's own torque_thrust k-1), so the adaptation freeze does not depend on delivery
-//   order. If the plant republishes state k while we wait (its lockstep timeout), step k is
-//   computed without the feedback (warned) so the loop cannot dead-lock.
+//   ~use_allocation_feedback: the saturation feedback is the state's allocation_saturated, the
+//   allocation's flags of step k-1 echoed by the motor command and the plant, so it reaches the
+//   stage on the lockstep path whatever the delivery order.
 #include <array>
 #include <memory>
 #include <mutex>
@@ -21,12 +21,11 @@
 #include <ros/ros.h>
 #include <pluginlib/class_list_macros.hpp>
 
-#include <hexa_msgs/AllocationStatus.h>
+#include <hexa_msgs/AllocationStatus.h>  // AXIS_*
 #include <hexa_msgs/ControllerStatus.h>
 #include <hexa_msgs/PlantState.h>
 #include <hexa_msgs/RateSetpoint.h>
 #include <hexa_msgs/TorqueThrust.h>
-#include <hexa_msgs/step_pairing.h>
 #include <hexa_msgs/topics.h>
 
 #include "hexa_control/RateConfig.h"
@@ -66,8 +65,6 @@ class RateNodelet : public nodelet::Nodelet {
       NODELET_FATAL("hexa_control/Rate: %s", e.what());
       throw;
     }
-    wait_feedback_ = lockstep_ && use_allocation_feedback_;
-    gate_ = hexa_msgs::FeedbackGate<std::pair<StatePtr, SetpointPtr>>(wait_feedback_);
 
     torque_pub_ = nh.advertise<hexa_msgs::TorqueThrust>(hexa_msgs::topics::kTorqueThrust, 10);
     status_pub_ = nh.advertise<hexa_msgs::ControllerStatus>(hexa_msgs::topics::kRateStatus, 10);
@@ -89,26 +86,21 @@ class RateNodelet : public nodelet::Nodelet {
     }
 
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-    state_sub_ = nh.subscribe(hexa_msgs::topics::kState, 10, &RateNodelet::onState, this, hints);
+    if (!setpoint_stream_)
+      state_sub_ = nh.subscribe(hexa_msgs::topics::kState, 10, &RateNodelet::onState, this, hints);
     setpoint_sub_ =
         nh.subscribe(hexa_msgs::topics::kRateSetpoint, 10, &RateNodelet::onSetpoint, this, hints);
-    if (use_allocation_feedback_) {
-      feedback_sub_ = nh.subscribe(hexa_msgs::topics::kAllocationStatus, 10,
-                                   &RateNodelet::onAllocationStatus, this, hints);
-    }
-    const char* feedback = !use_allocation_feedback_ ? ""
-                           : wait_feedback_          ? ", waits for allocation feedback"
-                                                     : ", allocation feedback";
     NODELET_INFO("hexa_control/Rate: %s, controller %s, %s setpoint, %s%s", vehicle_.name.c_str(),
                  initial.controller.c_str(), setpoint_stream_ ? "streamed" : "user (held)",
-                 lockstep_ ? "lockstep" : "free-running", feedback);
+                 lockstep_ ? "lockstep" : "free-running",
+                 use_allocation_feedback_ ? ", allocation feedback" : "");
   }
 
   // ---------------------------------------------------------------- inputs
   void onSetpoint(const SetpointPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (setpoint_stream_ && lockstep_) {
-      if (auto pair = pairing_.addB(msg)) candidate(pair->first, pair->second);
+    if (setpoint_stream_) {  // it carries the state it answers
+      step(msg->state, msg.get());
       return;
     }
     if (!nc::queueInput(inputs_, msg, guard_)) ++rejected_setpoints_;  // a flood: oldest dropped
@@ -116,50 +108,20 @@ class RateNodelet : public nodelet::Nodelet {
 
   void onState(const StatePtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (auto waited = gate_.onState(msg->step)) {
-      const bool republished = waited->inputs.first->step == msg->step;
-      if (republished) {
-        NODELET_WARN_THROTTLE(
-            1.0,
-            "allocation_status of step %lu did not arrive before the plant republished state "
-            "%lu: computing without the saturation feedback",
-            static_cast<unsigned long>(msg->step - 1), static_cast<unsigned long>(msg->step));
-      }
-      compute(waited->inputs.first, waited->inputs.second, false);
-      if (republished) return;
-    }
+    step(*msg, nullptr);
+  }
+
+  // The state is computed, answered again from the cache (a republish) or dropped and counted.
+  void step(const hexa_msgs::PlantState& x, const hexa_msgs::RateSetpoint* setpoint) {
     std::string warning;
-    const nc::StateGuard::Use use = nc::triageState(guard_, *msg, /*reads_orientation=*/false,
-                                                    last_output_ != nullptr, warning);
+    const bool have_answer = last_output_ != nullptr;
+    const nc::StateGuard::Use use =
+        setpoint ? nc::triageCarriedState(guard_, x, have_answer, warning)
+                 : nc::triageState(guard_, x, /*reads_orientation=*/false, have_answer, warning);
     if (use == nc::StateGuard::Use::kResendAnswer)
       torque_pub_.publish(last_output_);  // not recomputed
     if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
-    if (use == nc::StateGuard::Use::kResync) {  // setpoints and a waiting step are void
-      pairing_.restartAt(msg->step);
-      gate_.reset();
-    }
-    if (!nc::computes(use)) return;
-    if (setpoint_stream_ && lockstep_) {
-      if (auto pair = pairing_.addA(msg)) candidate(pair->first, pair->second);
-      return;
-    }
-    candidate(msg, nullptr);
-  }
-
-  void onAllocationStatus(const hexa_msgs::AllocationStatus::ConstPtr& msg) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    feedback_saturated_ = {{bool(msg->axis_saturated[hexa_msgs::AllocationStatus::AXIS_ROLL]),
-                            bool(msg->axis_saturated[hexa_msgs::AllocationStatus::AXIS_PITCH]),
-                            bool(msg->axis_saturated[hexa_msgs::AllocationStatus::AXIS_YAW])}};
-    if (auto waited = gate_.onFeedback(msg->step))
-      compute(waited->inputs.first, waited->inputs.second, true);
-  }
-
-  // A step's inputs are complete except possibly the allocation feedback of step k-1.
-  void candidate(const StatePtr& state, const SetpointPtr& setpoint) {
-    const bool follows = guard_.hasComputed() && guard_.lastStep() + 1 == state->step;
-    if (auto go = gate_.offer(state->step, follows, {state, setpoint}))
-      compute(go->inputs.first, go->inputs.second, go->with_feedback);
+    if (nc::computes(use)) compute(x, setpoint);
   }
 
   void acceptSetpoint(const hexa_msgs::RateSetpoint& sp) {
@@ -177,9 +139,7 @@ class RateNodelet : public nodelet::Nodelet {
   }
 
   // ---------------------------------------------------------------- one step (under mutex_)
-  void compute(const StatePtr& state, const SetpointPtr& setpoint, bool use_feedback) {
-    const hexa_msgs::PlantState& x = *state;
-    if (!nc::isFresh(guard_, x)) return;  // e.g. computed meanwhile
+  void compute(const hexa_msgs::PlantState& x, const hexa_msgs::RateSetpoint* setpoint) {
     if (setpoint) acceptSetpoint(*setpoint);
     nc::takeDueInputs(inputs_, applied_, hexa_msgs::topics::kRateSetpoint, x,
                       [this](const hexa_msgs::RateSetpoint& sp) { acceptSetpoint(sp); });
@@ -193,7 +153,11 @@ class RateNodelet : public nodelet::Nodelet {
     if (!late.empty()) NODELET_WARN_THROTTLE(1.0, "%s", late.c_str());
 
     RateStageInput in = rate_messages::stageInput(held_, x);
-    if (use_feedback || (!lockstep_ && gate_.hasFeedback())) in.saturated = feedback_saturated_;
+    if (use_allocation_feedback_) {
+      using A = hexa_msgs::AllocationStatus;
+      const auto& f = x.allocation_saturated;
+      in.saturated = {{bool(f[A::AXIS_ROLL]), bool(f[A::AXIS_PITCH]), bool(f[A::AXIS_YAW])}};
+    }
     const RateStageOutput out = stage_->step(in, dt, settings_.pending());
     if (!out.settings_error.empty())
       NODELET_ERROR("hexa_control/Rate: settings not applied: %s", out.settings_error.c_str());
@@ -206,12 +170,9 @@ class RateNodelet : public nodelet::Nodelet {
     auto cmd = rate_messages::torqueThrust(x, body_frame_, out.y);
     torque_pub_.publish(cmd);
     last_output_ = cmd;
-    // Not used: stale, repeated, jumping or forged states, and streamed setpoints the pairing
-    // dropped (a re-sent answer to a republish, an out-of-order or far-ahead step).
-    auto status = rate_messages::status(
-        *cmd, stage_->active().controller, in, out,
-        {rejected_setpoints_, guard_.notUsed() + pairing_.droppedA() + pairing_.droppedB(),
-         timing_.late()});
+    // Not used: stale, repeated, jumping or forged states (carried by a streamed setpoint or not).
+    auto status = rate_messages::status(*cmd, stage_->active().controller, in, out,
+                                        {rejected_setpoints_, guard_.notUsed(), timing_.late()});
     status_pub_.publish(status);
   }
 
@@ -220,7 +181,7 @@ class RateNodelet : public nodelet::Nodelet {
   nc::SetpointLimits limits_;
   bool setpoint_stream_ = false;
   bool lockstep_ = true;
-  bool use_allocation_feedback_ = true, wait_feedback_ = true;
+  bool use_allocation_feedback_ = true;
   double max_dt_ = kDefaultMaxDt;
   std::string body_frame_;
 
@@ -231,18 +192,14 @@ class RateNodelet : public nodelet::Nodelet {
   hexa_msgs::TimedInputs<SetpointPtr> inputs_;     // user setpoints waiting for their step
   hexa_model::AppliedInputs applied_;              // and the record of the step they took effect
   hexa_msgs::TorqueThrust::ConstPtr last_output_;  // of the last step computed (re-sent)
-  hexa_msgs::StepPairing<StatePtr, SetpointPtr> pairing_;
-  // Step k waits for the allocation status of step k-1 (lockstep).
-  hexa_msgs::FeedbackGate<std::pair<StatePtr, SetpointPtr>> gate_;
   hexa_msgs::RateSetpoint held_;
   bool have_setpoint_ = false;
   nc::SetpointTiming timing_;
   std::optional<double> initial_altitude_;
-  std::array<bool, 3> feedback_saturated_{{false, false, false}};
   std::uint64_t rejected_setpoints_ = 0, nonfinite_outputs_ = 0;
 
   ros::Publisher torque_pub_, status_pub_;
-  ros::Subscriber state_sub_, setpoint_sub_, feedback_sub_;
+  ros::Subscriber state_sub_, setpoint_sub_;
 };
 
 }  // namespace hexa_control

@@ -6,7 +6,7 @@ import threading
 import time
 
 import rospy
-from hexa_msgs.msg import AllocationStatus, PlantState
+from hexa_msgs.msg import PlantState
 
 HOVER_SPEED = 3795.0  # rad/s, hexa_x_paper hover (only used to fill rotor_speeds)
 
@@ -97,14 +97,6 @@ def publish_until_used(loop, msg, taken):
             return True
         time.sleep(0.02)
     return False
-
-
-def allocation_status(step, saturated=(False, False, False)):
-    a = AllocationStatus()
-    a.step = step
-    a.axis_saturated = [False, saturated[0], saturated[1], saturated[2]]
-    a.axis_controllable = [True] * 4
-    return a
 
 
 def finite(*values):

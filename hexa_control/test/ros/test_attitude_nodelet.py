@@ -3,7 +3,7 @@
 one rate_setpoint per state (same step and stamp, THRUST_DIRECT), the initial hold, eq. (17)
 through the graph at a large attitude, bad setpoints refused and held, stale states not used,
 dynamic_reconfigure (gains in force, clamped and refused values, bumpless changes) and the
-streamed-setpoint pairing. Numbers: hexa_x_paper (Table 1) and the library defaults."""
+streamed setpoint that carries its state. Numbers: hexa_x_paper (Table 1) and the library defaults."""
 import math
 import os
 import sys
@@ -219,31 +219,27 @@ class AttitudeNodeletTest(unittest.TestCase):
         self.client.update_configuration({"altitude_K_i": 0.5, "K_phi": 8.0, "bumpless_time": 0.05})
         self.send(roll=0.0)
 
-    def test_07_streamed_setpoint_paired_by_step(self):
-        state_pub = rospy.Publisher("/hexa_stream/state", PlantState, queue_size=100, tcp_nodelay=True)
+    def test_07_streamed_setpoint_carries_its_state(self):
         sp_pub = rospy.Publisher("/hexa_stream/attitude_setpoint", AttitudeSetpoint, queue_size=100, tcp_nodelay=True)
         out = harness.Collector("/hexa_stream/rate_setpoint", RateSetpoint)
-        self.assertTrue(harness.wait_connected([state_pub, sp_pub], [out]))
+        self.assertTrue(harness.wait_connected([sp_pub], [out]))
         for k in range(1, 21):
-            s = harness.make_state(k, k * DT, z=1.0)
             sp = setpoint(roll=0.01 * k, yaw=0.0, mode=AttitudeSetpoint.THRUST_DIRECT, thrust=40.0 + k, step=k)
-            if k % 2:
-                state_pub.publish(s)
-                time.sleep(0.01)
-                self.assertEqual(out.count(k), 0, "computed step %d before its setpoint" % k)
-                sp_pub.publish(sp)
-            else:
-                sp_pub.publish(sp)
-                time.sleep(0.01)
-                state_pub.publish(s)
+            sp.state = harness.make_state(k, k * DT, z=1.0)  # as the position stage streams it
+            sp_pub.publish(sp)
             o = out.wait_for(k)
             self.assertIsNotNone(o, "no output for step %d" % k)
             self.assertAlmostEqual(o.body_rate.x, 8.0 * 0.01 * k, places=9)  # PID K_phi e, step k's setpoint
             self.assertAlmostEqual(o.thrust, 40.0 + k, places=9)            # direct thrust passed through
-            self.assertEqual(o.header.stamp, s.header.stamp)
+            self.assertEqual(o.header.stamp, sp.state.header.stamp)
+            self.assertEqual(o.state, sp.state)  # carried on to the rate stage
+        # one without a state (a user's setpoint on a streamed stage): no answer
+        sp_pub.publish(setpoint(roll=0.3, yaw=0.0, mode=AttitudeSetpoint.THRUST_DIRECT, thrust=40.0, step=21))
         time.sleep(0.3)
         for k in range(1, 21):
             self.assertEqual(out.count(k), 1)
+        self.assertEqual(out.count(21), 0)
+        self.assertEqual(out.count(0), 0)
 
     def test_08_missing_vehicle_file_fails_the_load(self):
         self.assertTrue(harness.load_fails("/hexa/manager", "/hexa/attitude_without_vehicle", "hexa_control/Attitude"),

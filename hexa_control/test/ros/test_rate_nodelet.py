@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """rostest of hexa_control/Rate loaded into a nodelet manager and fed with synthetic states:
-one answer per state (same step and stamp), the allocation-feedback wait of the lockstep
-protocol, bad setpoints refused and held, stale states not integrated, dynamic_reconfigure
-(gains in force, clamped and refused values, reset button, bumpless DI <-> PID switch) and
-the streamed-setpoint pairing. Numbers: hexa_x_paper (Table 1) and the library defaults."""
+one answer per state (same step and stamp), the saturation feedback the state carries, a
+republished state answered from the cache, bad setpoints refused and held, stale states not
+integrated, dynamic_reconfigure (gains in force, clamped and refused values, reset button,
+bumpless DI <-> PID switch) and the streamed setpoint that carries its state. Numbers:
+hexa_x_paper (Table 1) and the library defaults."""
 import math
 import os
 import sys
@@ -13,7 +14,7 @@ import unittest
 import rospy
 import rostest
 import dynamic_reconfigure.client
-from hexa_msgs.msg import AllocationStatus, ControllerStatus, PlantState, RateSetpoint, TorqueThrust
+from hexa_msgs.msg import ControllerStatus, PlantState, RateSetpoint, TorqueThrust
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import harness  # noqa: E402
@@ -31,32 +32,31 @@ def k_eff(kp, kd, dt=DT):
 
 
 class Loop(object):
-    """Plays the plant and the allocation for one Rate nodelet in namespace `ns`."""
+    """Plays the plant for one Rate nodelet in namespace `ns` (its states carry the allocation's
+    saturation flags of the step before, as the plant echoes them)."""
 
     def __init__(self, ns):
         self.state_pub = rospy.Publisher(ns + "/state", PlantState, queue_size=100, tcp_nodelay=True)
         self.setpoint_pub = rospy.Publisher(ns + "/rate_setpoint", RateSetpoint, queue_size=100, tcp_nodelay=True)
-        self.feedback_pub = rospy.Publisher(ns + "/allocation_status", AllocationStatus, queue_size=100,
-                                            tcp_nodelay=True)
         self.out = harness.Collector(ns + "/torque_thrust", TorqueThrust)
         self.status = harness.Collector(ns + "/rate_status", ControllerStatus)
         self.step = 0
         self.stamp = 0.0
-        assert harness.wait_connected([self.state_pub, self.setpoint_pub, self.feedback_pub],
+        assert harness.wait_connected([self.state_pub, self.setpoint_pub],
                                       [self.out, self.status]), "nodelet not connected"
 
-    def next_state(self, rates=(0.0, 0.0, 0.0), z=1.0, dt=DT):
+    def next_state(self, rates=(0.0, 0.0, 0.0), z=1.0, dt=DT, saturated=(False, False, False)):
         self.step += 1
         self.stamp += dt
-        return harness.make_state(self.step, self.stamp, rates=rates, z=z)
+        s = harness.make_state(self.step, self.stamp, rates=rates, z=z)
+        s.allocation_saturated = [False] + list(saturated)  # AXIS_THRUST, ROLL, PITCH, YAW
+        return s
 
-    def cycle(self, rates=(0.0, 0.0, 0.0), feedback=True, saturated=(False, False, False), dt=DT):
-        s = self.next_state(rates, dt=dt)
+    def cycle(self, rates=(0.0, 0.0, 0.0), saturated=(False, False, False), dt=DT):
+        s = self.next_state(rates, dt=dt, saturated=saturated)
         self.state_pub.publish(s)
         out = self.out.wait_for(s.step)
         status = self.status.wait_for(s.step)
-        if feedback and out is not None:
-            self.feedback_pub.publish(harness.allocation_status(s.step, saturated))
         return s, out, status
 
 
@@ -110,41 +110,32 @@ class RateNodeletTest(unittest.TestCase):
         self.assertEqual(loop.status.last().controller, "di")
         self.assertEqual(loop.status.last().stage, "rate")
 
-    def test_02_waits_for_allocation_feedback_of_previous_step(self):
+    def test_02_saturation_feedback_comes_with_the_state(self):
         loop = self.loop
-        s, out, _ = loop.cycle(feedback=False)
+        # the state echoes allocation_status k-1: its roll saturation freezes the roll
+        # adaptation at step k, only roll
+        _, out, status = loop.cycle(saturated=(True, False, False))
         self.assertIsNotNone(out)
-        nxt = loop.next_state()
-        loop.state_pub.publish(nxt)
-        self.assertIsNone(loop.out.wait_for(nxt.step, timeout=0.4), "computed step k before allocation_status k-1")
-        loop.feedback_pub.publish(harness.allocation_status(s.step, saturated=(True, False, False)))
-        out = loop.out.wait_for(nxt.step)
-        status = loop.status.wait_for(nxt.step)
-        self.assertIsNotNone(out, "allocation_status k-1 did not release step k")
-        # the roll saturation of step k-1 freezes the roll adaptation at step k, only roll
         self.assertEqual(list(status.adaptation_frozen), [True, False, False])
-        loop.feedback_pub.publish(harness.allocation_status(nxt.step))
+        _, _, status = loop.cycle(saturated=(False, False, True))
+        self.assertEqual(list(status.adaptation_frozen), [False, False, True])
         _, _, status = loop.cycle()
         self.assertEqual(list(status.adaptation_frozen), [False, False, False])
 
-    def test_03_republished_state_is_answered_without_feedback_once(self):
+    def test_03_republished_state_is_answered_from_the_cache(self):
         loop = self.loop
-        loop.cycle(feedback=False)
-        nxt = loop.next_state()
-        loop.state_pub.publish(nxt)
-        self.assertIsNone(loop.out.wait_for(nxt.step, timeout=0.3))
+        s, first, _ = loop.cycle()
+        self.assertIsNotNone(first)
         stale_before = loop.status.last().stale_states
-        loop.state_pub.publish(nxt)  # the plant's lockstep timeout republishes state k
-        self.assertIsNotNone(loop.out.wait_for(nxt.step), "republished state not answered")
-        first = loop.out.wait_for(nxt.step)
-        loop.state_pub.publish(nxt)  # a second republish: already computed -> the cached answer again
-        time.sleep(0.3)
-        self.assertEqual(loop.out.count(nxt.step), 2)
-        again = [m for m in loop.out.messages if m.step == nxt.step][1]
+        loop.state_pub.publish(s)  # the plant's lockstep timeout republishes state k
+        deadline = time.time() + 5.0
+        while loop.out.count(s.step) < 2 and time.time() < deadline:
+            time.sleep(0.01)
+        self.assertEqual(loop.out.count(s.step), 2, "republished state not answered")
+        again = [m for m in loop.out.messages if m.step == s.step][1]
         again.header.seq = first.header.seq  # roscpp numbers every publish
         self.assertEqual(again, first)  # identical message: not recomputed
-        self.assertEqual(loop.status.count(nxt.step), 1)
-        loop.feedback_pub.publish(harness.allocation_status(nxt.step))
+        self.assertEqual(loop.status.count(s.step), 1)
         _, out, status = loop.cycle()
         self.assertIsNotNone(out)
         self.assertEqual(status.stale_states, stale_before + 1)
@@ -271,47 +262,44 @@ class RateNodeletTest(unittest.TestCase):
         self.assertAlmostEqual(back.torque.x, out.torque.x, delta=0.01)
         self.set_setpoint(p=0.0)
 
-    def test_08_streamed_setpoint_paired_by_step(self):
-        state_pub = rospy.Publisher("/hexa_stream/state", PlantState, queue_size=100, tcp_nodelay=True)
+    def test_08_streamed_setpoint_carries_its_state(self):
         sp_pub = rospy.Publisher("/hexa_stream/rate_setpoint", RateSetpoint, queue_size=100, tcp_nodelay=True)
         out = harness.Collector("/hexa_stream/torque_thrust", TorqueThrust)
         status = harness.Collector("/hexa_stream/rate_status", ControllerStatus)
-        self.assertTrue(harness.wait_connected([state_pub, sp_pub], [out, status]))
+        self.assertTrue(harness.wait_connected([sp_pub], [out, status]))
         self.assertEqual(harness.dynparam_get("/hexa_stream/rate")["K_p_yaw"], 1000.0)  # launch value 5000 clamped
 
-        def setpoint(step, p, thrust=50.0):
+        def setpoint(step, p, thrust=50.0, state=True):
             m = RateSetpoint()
             m.step = step
             m.body_rate.x = p
             m.thrust_mode = RateSetpoint.THRUST_DIRECT
             m.thrust = thrust
+            if state:  # as the attitude stage streams it
+                m.state = harness.make_state(step, step * DT)
             return m
 
         for k in range(1, 21):
-            s = harness.make_state(k, k * DT)
-            if k % 2:  # both arrival orders
-                state_pub.publish(s)
-                time.sleep(0.01)
-                self.assertEqual(out.count(k), 0, "computed step %d before its setpoint" % k)
-                sp_pub.publish(setpoint(k, 0.01 * k))
-            else:
-                sp_pub.publish(setpoint(k, 0.01 * k))
-                time.sleep(0.01)
-                state_pub.publish(s)
+            sp = setpoint(k, 0.01 * k)
+            sp_pub.publish(sp)
             o = out.wait_for(k)
             st = status.wait_for(k)
             self.assertIsNotNone(o, "no output for step %d" % k)
             self.assertAlmostEqual(st.rate_command.x, 0.01 * k, places=12)  # the setpoint of step k
             self.assertAlmostEqual(o.thrust, 50.0, places=12)
-            self.assertEqual(o.header.stamp, s.header.stamp)
+            self.assertEqual(o.header.stamp, sp.state.header.stamp)
+            self.assertEqual(o.state, sp.state)  # carried on to the allocation
+        # a setpoint that carries no state (a user's, on a streamed stage): dropped and counted
+        stale = status.last().stale_states
+        sp_pub.publish(setpoint(21, 0.5, state=False))
         # a bad streamed setpoint: refused, the step is still answered with the held setpoint
         k = 21
         sp_pub.publish(setpoint(k, float("nan")))
-        state_pub.publish(harness.make_state(k, k * DT))
         o = out.wait_for(k)
         st = status.wait_for(k)
         self.assertIsNotNone(o)
         self.assertEqual(st.rejected_setpoints, 1)
+        self.assertEqual(st.stale_states, stale + 1)
         self.assertAlmostEqual(st.rate_command.x, 0.2, places=12)
         self.assertTrue(harness.finite(o.torque.x, o.torque.y, o.torque.z, o.thrust))
         time.sleep(0.3)

@@ -36,11 +36,11 @@ class PlantNodelet : public nodelet::Nodelet {
   // Every callback holds mutex_ for all it does.
   void motorCmdCallback(const hexa_msgs::MotorCommand::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    handleCommand(msg->step, msg->throttle);
+    handleCommand(msg->step, msg->throttle, msg->allocation_saturated);
   }
   void rotorSpeedCallback(const hexa_msgs::RotorSpeeds::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    handleCommand(msg->step, msg->speeds);
+    handleCommand(msg->step, msg->speeds, msg->allocation_saturated);
   }
   void clearanceCallback(const std_msgs::UInt64::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -71,7 +71,8 @@ class PlantNodelet : public nodelet::Nodelet {
     act(decision);
   }
 
-  void handleCommand(std::uint64_t step, const std::vector<double>& values) {
+  void handleCommand(std::uint64_t step, const std::vector<double>& values,
+                     const AllocationFlags& allocation_saturated) {
     const char* topic = setup_.command_topic;
     const Match match = scheduler_->admitCommand(step);
     if (match == Match::kStaleOutOfOrder) {
@@ -104,6 +105,9 @@ class PlantNodelet : public nodelet::Nodelet {
                               ul(step), check.reason.c_str(), ul(commands_.clamped));
       }
       applyCommand(*plant_, setup_.motor_input, check.command);
+      // The next state carries the command's saturation flags to the rate stage (a rejected
+      // command leaves the held command's flags, as it leaves its values).
+      outputs_.setAllocationSaturated(allocation_saturated);
     }
     act(scheduler_->onCommandChecked(step, check.verdict != CommandVerdict::kRejected, wallNow()));
   }

@@ -25,8 +25,12 @@
 
 namespace hexa_model {
 
+// PlantState.allocation_saturated: echoed from the command in force (docs/ARCHITECTURE.md).
+using AllocationFlags = hexa_msgs::PlantState::_allocation_saturated_type;
+
 inline hexa_msgs::PlantState::Ptr toStateMsg(const StateMeasurement& s,
-                                             const std::string& world_frame) {
+                                             const std::string& world_frame,
+                                             const AllocationFlags& allocation_saturated) {
   auto msg = boost::make_shared<hexa_msgs::PlantState>();
   msg->header.stamp = ros::Time(s.time);
   msg->header.frame_id = world_frame;
@@ -41,6 +45,7 @@ inline hexa_msgs::PlantState::Ptr toStateMsg(const StateMeasurement& s,
   msg->rotor_speeds = hexa_msgs::toStdVector(s.rotor_speeds);
   msg->throttle = hexa_msgs::toStdVector(s.throttle);
   msg->on_ground = s.on_ground;
+  msg->allocation_saturated = allocation_saturated;
   return msg;
 }
 
@@ -85,11 +90,11 @@ class PlantPublisher {
           !m->angular_velocity.allFinite() || !m->orientation.coeffs().allFinite())
         return false;
     }
-    const hexa_msgs::PlantState::Ptr msg = toStateMsg(state, setup_.world_frame);
+    const hexa_msgs::PlantState::Ptr msg = toStateMsg(state, setup_.world_frame, allocation_saturated_);
     last_state_ = msg;
     state_pub_.publish(msg);
     const hexa_msgs::PlantState::Ptr truth_msg =
-        &state == &truth ? msg : toStateMsg(truth, setup_.world_frame);
+        &state == &truth ? msg : toStateMsg(truth, setup_.world_frame, allocation_saturated_);
     if (truth_pub_) truth_pub_.publish(truth_msg);
     publishClock(msg->header.stamp, /*flush=*/false);
     if (truth.step % static_cast<std::uint64_t>(setup_.odom_decimation) != 0) return true;
@@ -113,6 +118,9 @@ class PlantPublisher {
     tf_broadcaster_->sendTransform(tf);
     return true;
   }
+  // The saturation flags of the command the next published states are integrated with.
+  void setAllocationSaturated(const AllocationFlags& flags) { allocation_saturated_ = flags; }
+
   // The last state again, same step and stamp (the lockstep stages drop it if they have
   // answered it already); false when none is out yet.
   // Twice, back to back: a stage that forged input has wedged (hexa_msgs::StateGuard) follows the
@@ -182,6 +190,7 @@ class PlantPublisher {
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
   std::unique_ptr<SensorModel> sensors_;  // null: the controllers get the truth
   hexa_msgs::PlantState::ConstPtr last_state_;
+  AllocationFlags allocation_saturated_{};  // all false until the first command
   double status_last_sim_ = 0.0;
   ros::WallTime status_last_wall_;
   ClockThrottle clock_throttle_;

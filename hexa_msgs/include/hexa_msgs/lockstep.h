@@ -4,7 +4,6 @@
 //     with the cached answer; anything older, repeated, going back in time or jumping ahead is
 //     dropped and counted, and a confirmed stream resynchronises the stage;
 //   - SetpointTiming: a setpoint first used at a later step than its stamp is counted as late;
-//   - FeedbackGate: the rate stage's step k waits for the allocation status of step k-1;
 //   - TimedInputs: an asynchronous input waits for the step its stamp names.
 // Stamps are the (sec, nsec) pairs of the message headers, and differences are converted to
 // seconds exactly as ros::Duration::toSec() does, so results are the same bits as with ros::Time.
@@ -13,7 +12,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -76,7 +74,7 @@ class StateGuard {
 
   enum class Verdict { kFresh, kRepeatedStep, kStampBackwards, kJumpAhead };
   // What an arriving state is used for. kResync: compute it after forgetting every earlier step
-  // (the caller also drops what it paired or held for those steps).
+  // (the caller also drops what it held for those steps).
   enum class Use { kCompute, kResync, kResendAnswer, kDrop };
 
   explicit StateGuard(Mode mode = Mode::kLockstep)
@@ -224,67 +222,6 @@ class SetpointTiming {
   Stamp stamp_;
   bool unused_ = false;
   std::uint64_t late_ = 0;
-};
-
-// The rate stage's saturation feedback (docs/ARCHITECTURE.md, lockstep protocol): step k uses
-// the allocation status of step k-1. In lockstep the stage waits for that status, so the result
-// does not depend on which of the two messages is delivered first (one manager vs separate
-// processes); it computes without it when the plant gives up on step k (republishes state k) or
-// has moved on. `Inputs` is what waits: the step's state and setpoint.
-template <class Inputs>
-class FeedbackGate {
- public:
-  struct Release {
-    Inputs inputs;
-    bool with_feedback;  // the status of step k-1 is in (saturation() is the one to use)
-  };
-
-  explicit FeedbackGate(bool wait = true) : wait_(wait) {}
-
-  // The inputs of step k are complete. `follows`: k is the step after the last computed one
-  // (only then is a status k-1 coming). Returns them when they may be computed now; otherwise
-  // they wait for onFeedback() or onState().
-  std::optional<Release> offer(std::uint64_t k, bool follows, Inputs inputs) {
-    if (wait_ && follows && !readyFor(k)) {
-      waiting_.emplace(k, std::move(inputs));
-      return std::nullopt;
-    }
-    return Release{std::move(inputs), readyFor(k)};
-  }
-
-  // An allocation status of step s arrived (with its saturation flags): releases step s+1.
-  std::optional<Release> onFeedback(std::uint64_t s) {
-    has_feedback_ = true;
-    feedback_step_ = s;
-    if (waiting_ && s + 1 == waiting_->first) return take(true);
-    return std::nullopt;
-  }
-
-  // A state of step k arrived: a republish of the waiting step or a later step releases it
-  // without feedback (the plant gave up on it or moved on: never leave a step unanswered).
-  std::optional<Release> onState(std::uint64_t k) {
-    if (waiting_ && k >= waiting_->first) return take(false);
-    return std::nullopt;
-  }
-
-  bool readyFor(std::uint64_t k) const { return has_feedback_ && feedback_step_ + 1 == k; }
-  bool hasFeedback() const { return has_feedback_; }
-  std::optional<std::uint64_t> waitingStep() const {
-    return waiting_ ? std::optional<std::uint64_t>(waiting_->first) : std::nullopt;
-  }
-  void reset() { waiting_.reset(); }  // a resync: the waiting step is void
-
- private:
-  Release take(bool with_feedback) {
-    Release r{std::move(waiting_->second), with_feedback};
-    waiting_.reset();
-    return r;
-  }
-
-  bool wait_;
-  bool has_feedback_ = false;
-  std::uint64_t feedback_step_ = 0;
-  std::optional<std::pair<std::uint64_t, Inputs>> waiting_;
 };
 
 // Asynchronous inputs of a stage (a user's or the scenario player's setpoint, a rotor fault) wait
