@@ -3,7 +3,7 @@
   <name>hexa_msgs</name>
   <version>0.1.0</version>
   <description>Messages of the hexa topic contract, default topic names, Eigen conversions and
-    the step pairing used by lockstep stages.</description>
+    the lockstep rules the stages apply (lockstep.h).</description>
   <maintainer email="dev@hexa.invalid">hexa developers</maintainer>
   <license>BSD-3-Clause</license>
 

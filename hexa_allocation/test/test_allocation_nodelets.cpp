@@ -45,8 +45,8 @@ class Harness {
   bool waitForGraph(double timeout) {
     const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
     while (ros::WallTime::now() < end) {
-      bool ok = demand_pub_.getNumSubscribers() > 0 &&
-                fault_pub_.getNumSubscribers() > 0 && speeds_pub_.getNumSubscribers() > 0;
+      bool ok = demand_pub_.getNumSubscribers() > 0 && fault_pub_.getNumSubscribers() > 0 &&
+                speeds_pub_.getNumSubscribers() > 0;
       for (auto& s : subs_) ok = ok && s.getNumPublishers() > 0;
       // rotor_speed_cmd has two publishers (the allocation and this test).
       ok = ok && subs_[0].getNumPublishers() >= 2;
@@ -274,10 +274,13 @@ TEST_F(AllocationNodelets, BadSpeedCommandsAreReplacedNotForwarded) {
   }
   {
     std::lock_guard<std::mutex> lock(h.mutex_);
+    // 401: the first copy jumped ahead, the repeat resynchronised, and a resync is answered twice
+    // (the pair goes on, so a stage below resynchronises in the same republish).
     for (std::uint64_t j = 401; j <= k; ++j) {
-      ASSERT_EQ(h.motor_[j].size(), 1u);  // 401: the first copy jumped ahead, the repeat computed
+      ASSERT_EQ(h.motor_[j].size(), j == 401 ? 2u : 1u);
       expectSaneThrottle(*h.motor_[j].front());
     }
+    EXPECT_EQ(h.motor_[401].front()->throttle, h.motor_[401].back()->throttle);
   }
   // The motor controller's 1 Hz status counts them.
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(5.0);
@@ -375,7 +378,7 @@ TEST_F(AllocationNodelets, OpenLoopModeStillAnswersEveryStep) {
   ros::WallDuration(0.3).sleep();
   std::lock_guard<std::mutex> lock(h.mutex_);
   for (std::uint64_t k = 700; k < 750; ++k) {
-    ASSERT_EQ(h.motor_[k].size(), 1u);
+    ASSERT_EQ(h.motor_[k].size(), k == 700 ? 2u : 1u);  // 700: a resync, answered twice
     expectSaneThrottle(*h.motor_[k].front());
     // sigma = (omega - omega_b) / C_R exactly in open loop.
     const auto& w = h.speeds_[k].front()->speeds;
@@ -432,9 +435,9 @@ TEST_F(AllocationNodelets, RepeatsGetTheCachedAnswerOutOfSequenceDemandsAreCount
   EXPECT_EQ(st.out_of_sequence_demands, first.out_of_sequence_demands + 3);
   EXPECT_EQ(st.rotor_efficiency[2], 0.5);  // the fault, at the next computed step
   EXPECT_DOUBLE_EQ(st.demanded_torque.x, 0.1);
-  // The motor controller computed each real step once (k: computed at the restart's repeat,
-  // answered from its cache at the re-send) and answered no forged one.
-  EXPECT_EQ(h.motor_[k].size(), 2u);
+  // The motor controller computed each real step once (k: at the restart's repeat, a resync
+  // answered twice, then from its cache at the re-send) and answered no forged one.
+  EXPECT_EQ(h.motor_[k].size(), 3u);
   EXPECT_EQ(h.motor_[k + 1].size(), 1u);
   EXPECT_EQ(h.motor_.count(forged), 0u);
 }

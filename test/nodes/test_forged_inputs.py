@@ -8,7 +8,9 @@ sim.launch at real_time_factor 0. While the vehicle hovers, the test sends:
    with a NaN position at the next step; a forged state with NaN Euler angles at step 2^64-1;
 2. a seeded random burst on the same topics and `state`: huge, old, near and far-ahead steps,
    exact duplicates (sent twice, as a plant republish looks), replays of real states, NaN fields,
-   bursts. Values are otherwise copies of the real messages, so nothing flies away.
+   bursts (identical messages: what wedges a stage, as a forged state sent twice does). A chain
+   message carries the state it answers, and that state's step is forged with the message's.
+   Values are otherwise copies of the real messages, so nothing flies away.
 Then it stops and measures, by wall clock, how long the plant takes to publish a new step. Bound:
 the plant's lockstep_timeout (0.5 s) plus a stated 0.3 s margin for message latency on a loaded
 2-core machine (the measured value is logged). After that, 1 s of sim time must pass with every
@@ -128,6 +130,8 @@ class ForgedInputs(unittest.TestCase):
                                         altitude=z0, yaw=latest.get("state").euler.z)
             m = copy.deepcopy(latest.get(topic))
             m.step = step
+            if hasattr(m, "state"):  # a chain message carries the state it answers: forged too
+                m.state.step = step
             return m
 
         # 1. The sequence of the issue.

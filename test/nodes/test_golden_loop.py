@@ -39,9 +39,11 @@ CASES = {
 }
 NOT_COMPARED = {"header.seq", "stale_states"}
 # Fields added since the bags were recorded (ControllerStatus, issue 13: the hover-thrust
-# estimator; AllocationStatus, issue 9: the allocation's out-of-sequence counter); the loop's
-# messages are compared without them (nodes/golden.py likewise).
-NEWER_FIELDS = {"hover_mass", "hover_thrust_active", "hover_thrust_refused", "out_of_sequence_demands"}
+# estimator; AllocationStatus, issue 9: the allocation's out-of-sequence counter; PlantState,
+# issue 9: the saturation flags the state carries, checked against allocation_status k-1 below);
+# the loop's messages are compared without them (nodes/golden.py likewise).
+NEWER_FIELDS = {"hover_mass", "hover_thrust_active", "hover_thrust_refused", "out_of_sequence_demands",
+                "allocation_saturated"}
 EVENT_TOPICS = ("disturbance", "rotor_fault")
 # The entry stage's setpoint topic in each mode is the player's (events, not per step).
 ENTRY_TOPIC = {"rate": "rate_setpoint", "attitude": "attitude_setpoint",
@@ -155,6 +157,16 @@ def compare(case):
                 if bad:
                     problems.append("%s step %d: %s (bag %r, loop %r)" % (
                         topic, step, ", ".join(bad), theirs[bad[0]], mine[bad[0]]))
+    # State k carries the allocation's axis_saturated of step k-1 (the plant's echo in the graph).
+    status = golden.get("allocation_status", {})
+    for step in range(min(len(run.steps), last_step + 1)):
+        flags = [bool(b) for b in run.steps[step]["state"]["allocation_saturated"]]
+        before = status.get(step - 1)
+        expected = [bool(b) for b in before[0]["axis_saturated"]] if before else [False] * 4
+        compared += 1
+        if flags != expected:
+            problems.append("state %d: allocation_saturated %s, allocation_status %d has %s" % (
+                step, flags, step - 1, expected))
     # The events of the compared steps, on the topics the bag recorded (not position_setpoint).
     loop_events = [(t, event_fields(t, v, now)) for t, v, now in run.events
                    if t in recorded and now <= (last_step + 0.5) * 1e-3]

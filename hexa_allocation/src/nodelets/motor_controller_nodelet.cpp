@@ -98,9 +98,9 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     // the rotor speeds, and falls back to open loop when they are unusable, so no field is bad.
     const hexa_msgs::PlantState& state = msg->state;
     std::string warning;
-    const auto use = guard_.triage(
-        state.step, hexa_msgs::Stamp{state.header.stamp.sec, state.header.stamp.nsec}, "",
-        last_output_ != nullptr, warning);
+    const auto use =
+        guard_.triage(state.step, hexa_msgs::Stamp{state.header.stamp.sec, state.header.stamp.nsec},
+                      "", last_output_ != nullptr, warning);
     if (use == hexa_msgs::StateGuard::Use::kResendAnswer) {
       ++resent_answers_;
       motor_pub_.publish(last_output_);
@@ -127,6 +127,9 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     }
     last_valid_speeds_ = check.speeds;
     compute(state, check.speeds, msg->allocation_saturated);
+    // A resync (the same state twice) is answered twice, as the controller stages do; the plant
+    // drops the duplicate as stale.
+    if (use == hexa_msgs::StateGuard::Use::kResync) motor_pub_.publish(last_output_);
   }
 
   void compute(const hexa_msgs::PlantState& state, const Eigen::VectorXd& speed_cmd,
@@ -189,7 +192,7 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     kv("rejected_commands", std::to_string(rejected_commands_));
     kv("clamped_commands", std::to_string(clamped_commands_));
     kv("open_loop_fallbacks", std::to_string(open_loop_fallbacks_));
-    kv("dropped_commands", std::to_string(guard_.notUsed() - resent_answers_));
+    kv("dropped_states", std::to_string(guard_.notUsed() - resent_answers_));
     kv("resyncs", std::to_string(guard_.resyncs()));
     kv("resent_answers", std::to_string(resent_answers_));
     kv("reconfigure_refused", std::to_string(reconfigure_ ? reconfigure_->refused() : 0));

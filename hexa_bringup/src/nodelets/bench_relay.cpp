@@ -91,13 +91,12 @@ class BenchRelay : public nodelet::Nodelet {
   void subscribeAs(const std::string& topic) {
     // Unbounded queue: a relay off the lockstep path (e.g. the test's `bench_echo`) falls behind
     // a free-running loop by more than a few messages and would otherwise drop.
-    sub_ = getNodeHandle().subscribe<In>(
-        topic, 0,
-        boost::function<void(const boost::shared_ptr<In const>&)>(
-            [this](const boost::shared_ptr<In const>& m) {
-              forward_(m->step, m->header, carried(*m));
-            }),
-        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+    sub_ = getNodeHandle().subscribe<In>(topic, 0,
+                                         boost::function<void(const boost::shared_ptr<In const>&)>(
+                                             [this](const boost::shared_ptr<In const>& m) {
+                                               forward_(m->step, m->header, carried(*m));
+                                             }),
+                                         ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   }
   bool subscribe(const std::string& type, const std::string& topic) {
     if (type == "state")

@@ -81,6 +81,8 @@ py::dict toDict(const hexa_sim::StepRecord& r, const std::string& body_frame) {
     put(d, "rotor_speeds", x.rotor_speeds);
     put(d, "throttle", x.throttle);
     d["on_ground"] = x.on_ground;
+    d["allocation_saturated"] =
+        std::vector<bool>(r.allocation_saturated.begin(), r.allocation_saturated.end());
     return d;
   };
   topics["state"] = stateDict(r.state);

@@ -131,7 +131,10 @@ class AttitudeNodelet : public nodelet::Nodelet {
     if (use == nc::StateGuard::Use::kResendAnswer)
       rate_pub_.publish(last_output_);  // not recomputed
     if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
-    if (nc::computes(use)) compute(x, setpoint);
+    if (!nc::computes(use)) return;
+    compute(x, setpoint);
+    if (use == nc::StateGuard::Use::kResync)
+      rate_pub_.publish(last_output_);  // the pair (nc::computes)
   }
 
   void acceptSetpoint(const hexa_msgs::AttitudeSetpoint& sp) {

@@ -161,6 +161,9 @@ inline StateGuard::Use triageCarriedState(StateGuard& guard, const hexa_msgs::Pl
 }
 
 // A state the stage computes (fresh, or resynchronising after a wedge: see StateGuard).
+// After a resync the stage publishes its answer twice: the resync came from the same state twice
+// in a row (the plant's republish), and the stages below see that state only in this stage's
+// answers, so one that forged input wedged as well resynchronises in the same republish.
 inline bool computes(StateGuard::Use use) {
   return use == StateGuard::Use::kCompute || use == StateGuard::Use::kResync;
 }
@@ -256,8 +259,8 @@ std::optional<Previous<Stage, Settings>> applyPending(std::optional<Settings>& p
 }
 
 // What every stage's ControllerStatus reports of step `step`: the law in force, the thrust and
-// hover-thrust estimator, and the input counters (stale_states: inputs not used; the caller's sum
-// of its guard's and pairing's counts). The caller adds its stage's own fields.
+// hover-thrust estimator, and the input counters (stale_states: the states its guard did not
+// use). The caller adds its stage's own fields.
 struct StatusCounters {
   std::uint64_t rejected_setpoints = 0;
   std::uint64_t stale_states = 0;

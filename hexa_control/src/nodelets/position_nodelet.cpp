@@ -162,6 +162,8 @@ class PositionNodelet : public nodelet::Nodelet {
     if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
     if (!nc::computes(use)) return;
     compute(*msg);
+    if (use == nc::StateGuard::Use::kResync)
+      attitude_pub_.publish(last_output_);  // the pair (nc::computes)
   }
 
   // ---------------------------------------------------------------- one step (under mutex_)

@@ -71,7 +71,8 @@ inline RateStageInput stageInput(const hexa_msgs::RateSetpoint& held,
   return in;
 }
 
-// torque_thrust k: y = (torque in the body frame, total thrust), stamped as state k and carrying it.
+// torque_thrust k: y = (torque in the body frame, total thrust), stamped as state k and carrying
+// it.
 inline hexa_msgs::TorqueThrust::Ptr torqueThrust(const hexa_msgs::PlantState& x,
                                                  const std::string& body_frame,
                                                  const Eigen::Vector4d& y) {

@@ -121,7 +121,10 @@ class RateNodelet : public nodelet::Nodelet {
     if (use == nc::StateGuard::Use::kResendAnswer)
       torque_pub_.publish(last_output_);  // not recomputed
     if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
-    if (nc::computes(use)) compute(x, setpoint);
+    if (!nc::computes(use)) return;
+    compute(x, setpoint);
+    if (use == nc::StateGuard::Use::kResync)
+      torque_pub_.publish(last_output_);  // the pair (nc::computes)
   }
 
   void acceptSetpoint(const hexa_msgs::RateSetpoint& sp) {

@@ -1,7 +1,7 @@
 // hexa_model/Plant: ROS adapter of hexa_model::MultirotorPlant; owns simulated time (/clock), the
 // timers and topics. LockstepScheduler decides when to step, hold or republish, TimedInputQueue
 // holds inputs stamped ahead, plant_inputs.h vets inputs (README "Where each lockstep rule
-// lives").
+// lives"). A command's allocation saturation flags are echoed in the next state.
 #include <memory>
 #include <mutex>
 #include <string>
@@ -72,17 +72,13 @@ class PlantNodelet : public nodelet::Nodelet {
   }
 
   void handleCommand(std::uint64_t step, const std::vector<double>& values,
-                     const AllocationFlags& allocation_saturated) {
+                     const AllocationFlags& flags) {
     const char* topic = setup_.command_topic;
     const Match match = scheduler_->admitCommand(step);
-    if (match == Match::kStaleOutOfOrder) {
-      NODELET_WARN_THROTTLE(1.0, "%s for step %lu dropped: out of order (last used %lu)", topic,
-                            ul(step), ul(scheduler_->lastCommandStep()));
-      return;
-    }
-    if (match == Match::kStaleAhead) {
-      NODELET_WARN_THROTTLE(1.0, "%s for step %lu dropped: the plant is at step %lu", topic,
-                            ul(step), ul(scheduler_->step()));
+    if (match == Match::kStaleOutOfOrder || match == Match::kStaleAhead) {
+      NODELET_WARN_THROTTLE(1.0, "%s for step %lu dropped: %s (last used %lu, the plant is at %lu)",
+                            topic, ul(step), match == Match::kStaleAhead ? "ahead" : "out of order",
+                            ul(scheduler_->lastCommandStep()), ul(scheduler_->step()));
       return;
     }
     if (match != Match::kUse) {
@@ -105,9 +101,7 @@ class PlantNodelet : public nodelet::Nodelet {
                               ul(step), check.reason.c_str(), ul(commands_.clamped));
       }
       applyCommand(*plant_, setup_.motor_input, check.command);
-      // The next state carries the command's saturation flags to the rate stage (a rejected
-      // command leaves the held command's flags, as it leaves its values).
-      outputs_.setAllocationSaturated(allocation_saturated);
+      outputs_.setAllocationSaturated(flags);  // a rejected command keeps the held one's
     }
     act(scheduler_->onCommandChecked(step, check.verdict != CommandVerdict::kRejected, wallNow()));
   }

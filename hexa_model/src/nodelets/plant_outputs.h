@@ -90,7 +90,8 @@ class PlantPublisher {
           !m->angular_velocity.allFinite() || !m->orientation.coeffs().allFinite())
         return false;
     }
-    const hexa_msgs::PlantState::Ptr msg = toStateMsg(state, setup_.world_frame, allocation_saturated_);
+    const hexa_msgs::PlantState::Ptr msg =
+        toStateMsg(state, setup_.world_frame, allocation_saturated_);
     last_state_ = msg;
     state_pub_.publish(msg);
     const hexa_msgs::PlantState::Ptr truth_msg =

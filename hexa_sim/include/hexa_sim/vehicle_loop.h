@@ -213,6 +213,9 @@ struct StepRecord {
   double time = 0.0;  // s, the plant's sim time of state k
   Stamp stamp;        // of state k, carried by every answer
   StateRecord state;  // what the stages received (the sensor model's measurement, if on)
+  // What state k (and ground_truth k) carries: the allocation's axis_saturated of step k-1, as
+  // the plant echoes it from the motor command (all false at step 0).
+  std::array<bool, 4> allocation_saturated{};
   std::optional<StateRecord> ground_truth;  // with a sensor model: the plant's truth
   std::optional<AttitudeSetpointRecord> attitude_setpoint;  // position mode
   std::optional<ControllerStatusRecord> position_status;    // position mode

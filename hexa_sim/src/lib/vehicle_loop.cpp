@@ -288,10 +288,9 @@ struct VehicleLoop::Chain {
   std::optional<double> rate_initial_altitude;
   std::uint64_t rate_rejected = 0;
   std::optional<hc::RateSettings> rate_pending;
-  // allocation_status of the previous step (the rate stage's saturation feedback)
-  bool have_feedback = false;
-  std::uint64_t feedback_step = 0;
-  std::array<bool, 3> feedback_saturated{{false, false, false}};
+  // The allocation's axis_saturated of the last step, which the plant echoes in the next state
+  // (the rate stage's saturation feedback; all false before the first step).
+  std::array<bool, 4> echoed_saturated{};
 
   std::unique_ptr<ha::ControlAllocator> allocator;
   Eigen::Vector4d authority = Eigen::Vector4d::Ones();
@@ -581,6 +580,7 @@ void VehicleLoop::computeStep() {
   r.time = c.plant->state().time;
   r.stamp = x.stamp;
   r.state = xs;
+  r.allocation_saturated = c.echoed_saturated;
   // Emplaced: the optional's copy assignment trips GCC 12's -Wmaybe-uninitialized (Eigen).
   if (c.ground_truth) r.ground_truth.emplace(*c.ground_truth);
 
@@ -689,10 +689,8 @@ void VehicleLoop::computeStep() {
     streamed_rate = rate_in;
   }
 
-  // Rate stage (rate_nodelet.cpp compute): torque_thrust k, with allocation_status k-1.
+  // Rate stage (rate_nodelet.cpp compute): torque_thrust k, with the saturation state k carries.
   if (!inner) {
-    const bool use_feedback =
-        config_.use_allocation_feedback && c.have_feedback && c.feedback_step + 1 == x.step;
     if (streamed_rate) {
       if (rateSetpointOk(*streamed_rate, c.limits)) {
         c.rate_held = *streamed_rate;
@@ -715,7 +713,10 @@ void VehicleLoop::computeStep() {
     in.rate_cmd = h.body_rate;
     in.rate = xs.angular_velocity;
     in.rotor_speeds = xs.rotor_speeds;
-    if (use_feedback) in.saturated = c.feedback_saturated;
+    if (config_.use_allocation_feedback) {
+      const std::array<bool, 4>& f = r.allocation_saturated;
+      in.saturated = {{f[ha::kRoll], f[ha::kPitch], f[ha::kYaw]}};
+    }
     in.thrust = thrustInput(h.direct_thrust, h.thrust, h.altitude, xs);
     const hc::RateStageOutput out = c.rate->step(in, dt, c.rate_pending);
     r.torque_thrust = out.y;
@@ -754,10 +755,7 @@ void VehicleLoop::computeStep() {
     al.condition_number = ar.condition_number;
     al.rejected_inputs = c.allocation_rejected;
     r.rotor_speed_cmd = ar.rotor_speeds;
-    c.have_feedback = true;
-    c.feedback_step = x.step;
-    c.feedback_saturated = {
-        {ar.axis_saturated[ha::kRoll], ar.axis_saturated[ha::kPitch], ar.axis_saturated[ha::kYaw]}};
+    c.echoed_saturated = ar.axis_saturated;  // in state k+1
   }
 
   // Motor controller (motor_controller_nodelet.cpp): motor_cmd k from rotor_speed_cmd k + state k.
