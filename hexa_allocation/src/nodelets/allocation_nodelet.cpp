@@ -104,9 +104,8 @@ class AllocationNodelet : public nodelet::Nodelet {
     // recomputed, so a rotor fault that arrived meanwhile waits for step k+1). Any other demand is
     // computed, also one out of sequence (stale, jumping or forged: counted and warned about).
     // The allocation has no memory to protect, and its answers carry the demand's state, so the
-    // motor controller's state guard drops those of a wrong step; refusing them instead would
-    // let a forged demand wedge this stage until it saw a real one twice, which takes the plant
-    // two lockstep timeouts when the rate stage is resynchronising in the same republish.
+    // motor controller's state guard drops those of a wrong step; refusing them here would only
+    // add a stage that forged demands can wedge.
     const hexa_msgs::Stamp stamp{msg->header.stamp.sec, msg->header.stamp.nsec};
     if (last_speeds_ && msg->step == last_speeds_->step && stamp == last_demand_stamp_) {
       speeds_pub_.publish(last_speeds_);
