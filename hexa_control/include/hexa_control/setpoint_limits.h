@@ -18,9 +18,12 @@ struct SetpointLimits {
   double max_tilt = M_PI / 3.0;  // rad, |roll|, |pitch| of an attitude setpoint
   double max_yaw = 2.0 * M_PI;   // rad, |yaw| (it is wrapped; more is most likely degrees)
   double max_rate = 10.0;        // rad/s, |P|, |Q|, |R| and |Euler-rate feed-forward|
-  double min_altitude = -1.0;    // m, world ENU z
+  double min_altitude = -1.0;    // m, world ENU z (also of a position reference)
   double max_altitude = 1000.0;  // m
   double max_thrust = 0.0;       // N, direct thrust (set to n c_T w_max^2 of the airframe)
+  // m, |x|, |y| of a position reference (the Position stage's setpoints and trajectory points,
+  // ~max_horizontal_setpoint)
+  double max_horizontal = 1000.0;
 };
 
 inline std::string outside(const char* what, double value, double lo, double hi) {
@@ -70,16 +73,9 @@ inline std::string checkBodyRate(const Eigen::Vector3d& body_rate, const Setpoin
   return "";
 }
 
-// Bounds of a position reference (the Position stage's setpoints and trajectory points):
-// |x|, |y| <= max_horizontal (m, ~max_horizontal_setpoint), z in [min_altitude, max_altitude]
-// (m, world ENU; the stage copies SetpointLimits').
-struct PositionBounds {
-  double max_horizontal = 1000.0;
-  double min_altitude = -1.0, max_altitude = 1000.0;
-};
-
-// Empty when the (finite) point is within the bounds, else why.
-inline std::string checkPositionBounds(const Eigen::Vector3d& p, const PositionBounds& b) {
+// Empty when the (finite) position reference is within the limits (|x|, |y| <= max_horizontal,
+// z in [min_altitude, max_altitude]), else why.
+inline std::string checkPositionBounds(const Eigen::Vector3d& p, const SetpointLimits& b) {
   if (std::abs(p.x()) > b.max_horizontal || std::abs(p.y()) > b.max_horizontal)
     return outside("|x| or |y| (m)", std::max(std::abs(p.x()), std::abs(p.y())), 0.0,
                    b.max_horizontal);

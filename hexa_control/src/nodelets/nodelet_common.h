@@ -153,10 +153,9 @@ inline StateGuard::Use triageState(StateGuard& guard, const hexa_msgs::PlantStat
 inline StateGuard::Use triageCarriedState(StateGuard& guard, const hexa_msgs::PlantState& s,
                                           bool have_answer, std::string& warning) {
   std::string bad = checkState(s);
-  const auto& q = s.orientation;
-  const double norm2 = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
-  if (bad.empty() && !(std::abs(norm2 - 1.0) < 1e-6))
-    bad = "the streamed input carries no state (orientation not a unit quaternion)";
+  const std::string orientation = checkUnitQuaternion(hexa_msgs::toEigen(s.orientation));
+  if (bad.empty() && !orientation.empty())
+    bad = "the streamed input carries no state (" + orientation + ")";
   return guard.triage(s.step, stampOf(s.header.stamp), bad, have_answer, warning);
 }
 

@@ -40,7 +40,7 @@ inline std::string yawOf(const geometry_msgs::Quaternion& m, double& yaw) {
   return bad;
 }
 
-inline std::string checkSetpoint(const geometry_msgs::PoseStamped& m, const PositionBounds& b,
+inline std::string checkSetpoint(const geometry_msgs::PoseStamped& m, const SetpointLimits& b,
                                  Eigen::Vector3d& p, double& yaw) {
   std::string bad = checkFrame(m.header.frame_id);
   if (!bad.empty()) return bad;
@@ -69,7 +69,7 @@ inline void setStart(const ros::Time& stamp, TrajectoryCommand& c) {
   c.start = stamp.toSec();
 }
 
-inline std::string toCommand(const hexa_msgs::FlatTrajectory& m, const PositionBounds& b,
+inline std::string toCommand(const hexa_msgs::FlatTrajectory& m, const SetpointLimits& b,
                              TrajectoryCommand& c) {
   std::string bad = checkFrame(m.header.frame_id);
   if (!bad.empty()) return bad;
@@ -97,7 +97,7 @@ inline std::string toCommand(const hexa_msgs::FlatTrajectory& m, const PositionB
 }
 
 inline std::string toCommand(const trajectory_msgs::MultiDOFJointTrajectory& m,
-                             const PositionBounds& b, TrajectoryCommand& c) {
+                             const SetpointLimits& b, TrajectoryCommand& c) {
   std::string bad = checkFrame(m.header.frame_id);
   if (!bad.empty()) return bad;
   if (m.joint_names.size() > 1)

@@ -52,10 +52,8 @@ class PositionNodelet : public nodelet::Nodelet {
       plant_.vertical_drag = vehicle_.linear_drag(2);
       max_total_thrust_ = maxTotalThrust(vehicle_);
       limits_ = nc::readSetpointLimits(pnh, max_total_thrust_);
-      pnh.param("max_horizontal_setpoint", bounds_.max_horizontal, 1000.0);
-      bounds_.min_altitude = limits_.min_altitude;
-      bounds_.max_altitude = limits_.max_altitude;
-      if (!(std::isfinite(bounds_.max_horizontal) && bounds_.max_horizontal > 0.0))
+      pnh.param("max_horizontal_setpoint", limits_.max_horizontal, 1000.0);
+      if (!(std::isfinite(limits_.max_horizontal) && limits_.max_horizontal > 0.0))
         throw std::invalid_argument("~max_horizontal_setpoint must be finite and > 0 m");
       pnh.param("lockstep", lockstep_, true);
       guard_ = nc::makeStateGuard(lockstep_);
@@ -130,7 +128,7 @@ class PositionNodelet : public nodelet::Nodelet {
   template <class Msg>
   void applyTrajectory(const Msg& m, const char* topic, const PositionStageInput& in) {
     TrajectoryCommand c;
-    std::string bad = nc::toCommand(m, bounds_, c);
+    std::string bad = nc::toCommand(m, limits_, c);
     if (bad.empty()) bad = stage_->setTrajectory(c, in);
     if (!bad.empty()) return refuse(topic, bad);
     if (!c.start_now) timing_.received(nc::stampOf(m.header.stamp));
@@ -140,7 +138,7 @@ class PositionNodelet : public nodelet::Nodelet {
   void applySetpoint(const geometry_msgs::PoseStamped& sp) {
     Eigen::Vector3d p;
     double yaw = 0.0;
-    const std::string bad = nc::checkSetpoint(sp, bounds_, p, yaw);
+    const std::string bad = nc::checkSetpoint(sp, limits_, p, yaw);
     if (!bad.empty()) return refuse("position_setpoint", bad);
     if (!stage_->setTarget(SetpointTrajectory(p, yaw).sample(0.0))) {
       NODELET_WARN_THROTTLE(1.0,
@@ -223,7 +221,6 @@ class PositionNodelet : public nodelet::Nodelet {
   PositionPlantConstants plant_;
   double max_total_thrust_ = 0.0;
   nc::SetpointLimits limits_;
-  PositionBounds bounds_;
   bool lockstep_ = true;
   std::string world_frame_, body_frame_;
 

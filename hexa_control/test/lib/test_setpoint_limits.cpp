@@ -48,7 +48,10 @@ TEST(SetpointLimits, AttitudeAndBodyRate) {
 }
 
 TEST(SetpointLimits, PositionBoundsAndUnitQuaternion) {
-  const PositionBounds b{50.0, -1.0, 120.0};
+  SetpointLimits b;
+  b.max_horizontal = 50.0;
+  b.min_altitude = -1.0;
+  b.max_altitude = 120.0;
   EXPECT_EQ(checkPositionBounds(Eigen::Vector3d(50.0, -50.0, 120.0), b), "");
   EXPECT_EQ(checkPositionBounds(Eigen::Vector3d(0.0, 0.0, -1.0), b), "");
   EXPECT_NE(checkPositionBounds(Eigen::Vector3d(0.0, -50.0 - 1e-9, 1.0), b).find("|x| or |y|"),

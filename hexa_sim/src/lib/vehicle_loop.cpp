@@ -73,12 +73,8 @@ PositionSetpointInput PositionSetpointInput::fromYaw(const Eigen::Vector3d& p, d
 // ------------------------------------------------------------------------ the nodelets' checks
 namespace {
 
-// hexa_control's setpoint limits with the nodelets' defaults (sim.launch sets none of them),
-// and Position's bounds (~max_horizontal_setpoint; the altitude limits are the same).
-struct SetpointLimits : hc::SetpointLimits {
-  double max_horizontal = 1000.0;
-  hc::PositionBounds positionBounds() const { return {max_horizontal, min_altitude, max_altitude}; }
-};
+// hexa_control's setpoint limits with the nodelets' defaults (sim.launch sets none of them).
+using SetpointLimits = hc::SetpointLimits;
 
 bool attitudeSetpointOk(const AttitudeSetpointInput& m, const SetpointLimits& l) {
   return hc::checkAttitude(m.roll, m.pitch, m.yaw, m.euler_rate, l).empty() &&
@@ -323,7 +319,7 @@ struct VehicleLoop::Chain {
     cmd.append = m.append;
     for (std::size_t i = 0; ok && i < m.points.size(); ++i) {
       const Eigen::Vector3d& p = m.points[i].position;
-      if (p.allFinite() && !hc::checkPositionBounds(p, limits.positionBounds()).empty()) ok = false;
+      if (p.allFinite() && !hc::checkPositionBounds(p, limits).empty()) ok = false;
       cmd.knots.push_back({m.time_from_start[i].toSec(), m.points[i]});
     }
     if (!ok || !position->setTrajectory(cmd, in).empty()) {
@@ -492,7 +488,7 @@ void VehicleLoop::send(const PositionSetpointInput& in) {
   const Eigen::Vector3d& p = in.position;
   const Eigen::Quaterniond& q = in.orientation;
   const bool ok = (in.frame_id.empty() || in.frame_id == "world") && p.allFinite() &&
-                  hc::checkPositionBounds(p, c.limits.positionBounds()).empty() &&
+                  hc::checkPositionBounds(p, c.limits).empty() &&
                   hc::checkUnitQuaternion(q).empty();
   if (!ok) {
     ++c.position_rejected;
