@@ -33,7 +33,7 @@ from hexa_msgs.msg import (AttitudeSetpoint, ControllerStatus, MotorCommand, Pla
 
 HUGE = 2 ** 64 - 1
 LOCKSTEP_TIMEOUT = 0.5  # s, the plant's default (hexa_model/README.md)
-MARGIN = 0.3  # s, message latency on a loaded machine (measured stalls: 0.50-0.61 s)
+MARGIN = 0.3  # s, message latency on a loaded machine (measured stalls: 0.49-0.61 s)
 
 
 class Latest:

@@ -123,18 +123,10 @@ class AttitudeNodelet : public nodelet::Nodelet {
 
   // The state is computed, answered again from the cache (a republish) or dropped and counted.
   void step(const hexa_msgs::PlantState& x, const hexa_msgs::AttitudeSetpoint* setpoint) {
-    std::string warning;
-    const bool have_answer = last_output_ != nullptr;
-    const nc::StateGuard::Use use =
-        setpoint ? nc::triageCarriedState(guard_, x, have_answer, warning)
-                 : nc::triageState(guard_, x, /*reads_orientation=*/false, have_answer, warning);
-    if (use == nc::StateGuard::Use::kResendAnswer)
-      rate_pub_.publish(last_output_);  // not recomputed
-    if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
-    if (!nc::computes(use)) return;
-    compute(x, setpoint);
-    if (use == nc::StateGuard::Use::kResync)
-      rate_pub_.publish(last_output_);  // the pair (nc::computes)
+    nc::guardStep(
+        guard_, x, setpoint ? nc::StateSource::kCarried : nc::StateSource::kPlant, rate_pub_,
+        last_output_, [&] { compute(x, setpoint); },
+        [this](const std::string& w) { NODELET_WARN_THROTTLE(1.0, "%s", w.c_str()); });
   }
 
   void acceptSetpoint(const hexa_msgs::AttitudeSetpoint& sp) {

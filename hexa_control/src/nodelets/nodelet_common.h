@@ -167,6 +167,32 @@ inline bool computes(StateGuard::Use use) {
   return use == StateGuard::Use::kCompute || use == StateGuard::Use::kResync;
 }
 
+// Where a step's state comes from: `state` itself (the first stage; the position stage also reads
+// its quaternion) or the stage's streamed input, which carries it.
+enum class StateSource { kPlant, kPlantWithOrientation, kCarried };
+
+// The stage template's guard (docs/ARCHITECTURE.md): triage the state, re-send the cached answer
+// to a republish, compute a fresh or resynchronising state, drop and count the rest. The answer of
+// a resync is published twice (see computes). `last_answer` refers to the stage's cached answer,
+// which compute() replaces; `warn` logs a throttled warning under the nodelet's name.
+template <class AnswerPtr, class Compute, class Warn>
+void guardStep(StateGuard& guard, const hexa_msgs::PlantState& x, StateSource source,
+               const ros::Publisher& pub, const AnswerPtr& last_answer, Compute compute,
+               Warn warn) {
+  std::string warning;
+  const bool have_answer = last_answer != nullptr;
+  const StateGuard::Use use =
+      source == StateSource::kCarried
+          ? triageCarriedState(guard, x, have_answer, warning)
+          : triageState(guard, x, source == StateSource::kPlantWithOrientation, have_answer,
+                        warning);
+  if (use == StateGuard::Use::kResendAnswer) pub.publish(last_answer);  // not recomputed
+  if (!warning.empty()) warn(warning);
+  if (!computes(use)) return;
+  compute();
+  if (use == StateGuard::Use::kResync) pub.publish(last_answer);
+}
+
 // The guard for the stage's ~lockstep.
 inline StateGuard makeStateGuard(bool lockstep) {
   return StateGuard(lockstep ? StateGuard::Mode::kLockstep : StateGuard::Mode::kFreeRunning);

@@ -152,16 +152,10 @@ class PositionNodelet : public nodelet::Nodelet {
 
   void onState(const hexa_msgs::PlantState::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    std::string warning;
-    const nc::StateGuard::Use use =
-        nc::triageState(guard_, *msg, /*reads_orientation=*/true, last_output_ != nullptr, warning);
-    if (use == nc::StateGuard::Use::kResendAnswer)
-      attitude_pub_.publish(last_output_);  // not recomputed
-    if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
-    if (!nc::computes(use)) return;
-    compute(*msg);
-    if (use == nc::StateGuard::Use::kResync)
-      attitude_pub_.publish(last_output_);  // the pair (nc::computes)
+    nc::guardStep(
+        guard_, *msg, nc::StateSource::kPlantWithOrientation, attitude_pub_, last_output_,
+        [&] { compute(*msg); },
+        [this](const std::string& w) { NODELET_WARN_THROTTLE(1.0, "%s", w.c_str()); });
   }
 
   // ---------------------------------------------------------------- one step (under mutex_)
