@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "hexa_msgs/lockstep.h"
 
@@ -244,6 +246,56 @@ TEST(StateGuard, NonFiniteStateIsDroppedWithItsReason) {
   EXPECT_NE(warning.find("euler not finite"), std::string::npos) << warning;
   EXPECT_FALSE(g.hasComputed());
   EXPECT_EQ(g.notUsed(), 1u);
+}
+
+TEST(AnswerState, ResendComputeDropAndTheResyncPair) {
+  using Use = hexa_msgs::StateGuard::Use;
+  const auto run = [](Use use) {
+    std::string log;
+    hexa_msgs::answerState(
+        use, [&] { log += "c"; }, [&] { log += "s"; });
+    return log;
+  };
+  EXPECT_EQ(run(Use::kCompute), "c");       // the caller publishes its new answer itself
+  EXPECT_EQ(run(Use::kResendAnswer), "s");  // the cached answer again, nothing recomputed
+  EXPECT_EQ(run(Use::kDrop), "");
+  EXPECT_EQ(run(Use::kResync), "cs");  // computed, then sent once more: the pair goes on
+}
+
+// A chain of guarded stages (each answers with the state it computed, as the stages carry it):
+// after forged input wedged every stage, the plant's republish pair reaches the last one within
+// that one republish.
+TEST(AnswerState, APairResynchronisesAChainOfWedgedStages) {
+  using Use = hexa_msgs::StateGuard::Use;
+  const hexa_msgs::Stamp forged{5000, 0}, real{1, 0};
+  constexpr int kStages = 4;
+  std::vector<hexa_msgs::StateGuard> guards(kStages);
+  std::vector<std::uint64_t> computed(kStages, 0);
+  std::function<void(int, std::uint64_t, hexa_msgs::Stamp)> deliver = [&](int i, std::uint64_t step,
+                                                                          hexa_msgs::Stamp stamp) {
+    if (i == kStages) return;
+    std::string warning;
+    const Use use = guards[i].triage(step, stamp, "", computed[i] > 0, warning);
+    hexa_msgs::answerState(
+        use,
+        [&] {
+          guards[i].accept(step, stamp);
+          computed[i] = step;
+          deliver(i + 1, step, stamp);
+        },
+        [&] { deliver(i + 1, computed[i], stamp); });
+  };
+  for (int k = 0; k < 2; ++k) deliver(0, 1, real);  // steps computed normally: 0 is skipped
+  for (int i = 0; i < kStages; ++i) {               // each stage wedged by a forged pair
+    std::string w;
+    guards[i].triage(1000000, forged, "", true, w);
+    guards[i].triage(1000000, forged, "", true, w);
+    guards[i].accept(1000000, forged);
+    computed[i] = 1000000;
+  }
+  deliver(0, 2, hexa_msgs::Stamp{2, 0});  // the real next state: dropped (a candidate)
+  deliver(0, 2, hexa_msgs::Stamp{2, 0});  // the plant's republish (the second copy of the pair)
+  for (int i = 0; i < kStages; ++i) EXPECT_EQ(computed[i], 2u) << "stage " << i;
 }
 
 TEST(SetpointTiming, LateOnlyWhenFirstUsedAfterItsStamp) {

@@ -101,35 +101,33 @@ class MotorControllerNodelet : public nodelet::Nodelet {
     const auto use =
         guard_.triage(state.step, hexa_msgs::Stamp{state.header.stamp.sec, state.header.stamp.nsec},
                       "", last_output_ != nullptr, warning);
-    if (use == hexa_msgs::StateGuard::Use::kResendAnswer) {
-      ++resent_answers_;
-      motor_pub_.publish(last_output_);
-      return;
-    }
+    if (use == hexa_msgs::StateGuard::Use::kResendAnswer) ++resent_answers_;
     if (!warning.empty()) NODELET_WARN_THROTTLE(1.0, "%s", warning.c_str());
-    if (use == hexa_msgs::StateGuard::Use::kDrop) return;
+    // The plant drops the second answer to a resync as stale.
+    hexa_msgs::answerState(
+        use, [&] { computeCommand(*msg); }, [this] { motor_pub_.publish(last_output_); });
+  }
 
+  // The command of a computed step: checked (refused: the last valid one), then the throttle.
+  void computeCommand(const hexa_msgs::RotorSpeeds& cmd) {
     const int n = params_.numRotors();
     const SpeedCommandCheck check =
-        checkSpeedCommand(msg->speeds, n, params_.motor.speed_max, last_valid_speeds_);
+        checkSpeedCommand(cmd.speeds, n, params_.motor.speed_max, last_valid_speeds_);
     if (check.verdict == SpeedCommandVerdict::kRefused) {
       // Still answer the step (lockstep), with the last valid command.
       ++rejected_commands_;
       NODELET_WARN_THROTTLE(1.0,
                             "rotor_speed_cmd step %lu refused (%zu entries for %d motors or "
                             "non-finite): holding the last valid command (%lu refused so far)",
-                            static_cast<unsigned long>(msg->step), msg->speeds.size(), n,
+                            static_cast<unsigned long>(cmd.step), cmd.speeds.size(), n,
                             static_cast<unsigned long>(rejected_commands_));
     } else if (check.verdict == SpeedCommandVerdict::kClamped) {
       ++clamped_commands_;
       NODELET_WARN_THROTTLE(1.0, "rotor_speed_cmd step %lu clamped into [0, %g] rad/s",
-                            static_cast<unsigned long>(msg->step), params_.motor.speed_max);
+                            static_cast<unsigned long>(cmd.step), params_.motor.speed_max);
     }
     last_valid_speeds_ = check.speeds;
-    compute(state, check.speeds, msg->allocation_saturated);
-    // A resync (the same state twice) is answered twice, as the controller stages do; the plant
-    // drops the duplicate as stale.
-    if (use == hexa_msgs::StateGuard::Use::kResync) motor_pub_.publish(last_output_);
+    compute(cmd.state, check.speeds, cmd.allocation_saturated);
   }
 
   void compute(const hexa_msgs::PlantState& state, const Eigen::VectorXd& speed_cmd,

@@ -159,22 +159,14 @@ inline StateGuard::Use triageCarriedState(StateGuard& guard, const hexa_msgs::Pl
   return guard.triage(s.step, stampOf(s.header.stamp), bad, have_answer, warning);
 }
 
-// A state the stage computes (fresh, or resynchronising after a wedge: see StateGuard).
-// After a resync the stage publishes its answer twice: the resync came from the same state twice
-// in a row (the plant's republish), and the stages below see that state only in this stage's
-// answers, so one that forged input wedged as well resynchronises in the same republish.
-inline bool computes(StateGuard::Use use) {
-  return use == StateGuard::Use::kCompute || use == StateGuard::Use::kResync;
-}
-
 // Where a step's state comes from: `state` itself (the first stage; the position stage also reads
 // its quaternion) or the stage's streamed input, which carries it.
 enum class StateSource { kPlant, kPlantWithOrientation, kCarried };
 
-// The stage template's guard (docs/ARCHITECTURE.md): triage the state, re-send the cached answer
-// to a republish, compute a fresh or resynchronising state, drop and count the rest. The answer of
-// a resync is published twice (see computes). `last_answer` refers to the stage's cached answer,
-// which compute() replaces; `warn` logs a throttled warning under the nodelet's name.
+// The stage template's guard (docs/ARCHITECTURE.md): triage the state, then re-send, compute or
+// drop it (hexa_msgs::answerState: a resync's answer goes out twice). `last_answer` refers to the
+// stage's cached answer, which compute() replaces; `warn` logs a throttled warning under the
+// nodelet's name.
 template <class AnswerPtr, class Compute, class Warn>
 void guardStep(StateGuard& guard, const hexa_msgs::PlantState& x, StateSource source,
                const ros::Publisher& pub, const AnswerPtr& last_answer, Compute compute,
@@ -186,11 +178,8 @@ void guardStep(StateGuard& guard, const hexa_msgs::PlantState& x, StateSource so
           ? triageCarriedState(guard, x, have_answer, warning)
           : triageState(guard, x, source == StateSource::kPlantWithOrientation, have_answer,
                         warning);
-  if (use == StateGuard::Use::kResendAnswer) pub.publish(last_answer);  // not recomputed
   if (!warning.empty()) warn(warning);
-  if (!computes(use)) return;
-  compute();
-  if (use == StateGuard::Use::kResync) pub.publish(last_answer);
+  hexa_msgs::answerState(use, compute, [&] { pub.publish(last_answer); });
 }
 
 // The guard for the stage's ~lockstep.

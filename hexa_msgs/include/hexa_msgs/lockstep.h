@@ -3,6 +3,7 @@
 //   - StateGuard: a state is computed once; a republish of the last computed state is answered
 //     with the cached answer; anything older, repeated, going back in time or jumping ahead is
 //     dropped and counted, and a confirmed stream resynchronises the stage;
+//   - answerState: what a stage does with a sorted state (re-send, compute, the resync's pair);
 //   - SetpointTiming: a setpoint first used at a later step than its stamp is counted as late;
 //   - TimedInputs: an asynchronous input waits for the step its stamp names.
 // Stamps are the (sec, nsec) pairs of the message headers, and differences are converted to
@@ -189,6 +190,20 @@ class StateGuard {
   std::uint64_t candidate_step_ = 0;
   Stamp candidate_stamp_;
 };
+
+// What a stage does with a state StateGuard::triage sorted: re-send the cached answer to a
+// republish, compute a fresh or resynchronising one, nothing for a dropped one. The answer of a
+// resync is sent twice: the resync came from the same state twice in a row (the plant's
+// republish), and the stages below see that state only in this stage's answers, so one that
+// forged input wedged as well resynchronises in the same republish. `send` publishes the cached
+// answer (after compute(), the new one).
+template <class Compute, class Send>
+void answerState(StateGuard::Use use, Compute compute, Send send) {
+  if (use == StateGuard::Use::kResendAnswer) send();
+  if (use != StateGuard::Use::kCompute && use != StateGuard::Use::kResync) return;
+  compute();
+  if (use == StateGuard::Use::kResync) send();
+}
 
 // Counts setpoints first used at a later step than their stamp says. The scenario player (in
 // lockstep) stamps each event with the time of the step it is due at, so a non-zero count means
